@@ -1,0 +1,34 @@
+"""Errors a user can cause and fix: each names what was wrong and where."""
+
+from __future__ import annotations
+
+
+class PglError(Exception):
+    """Base class of every error the CLI reports as one line (exit status 2), without a traceback."""
+
+
+class SceneError(PglError):
+    """A scene file (or scene data) breaks a rule.
+
+    ``where`` is the field path (``lights[2].attenuation``); ``source`` the file it came from.
+    """
+
+    def __init__(self, where: str, rule: str, source: str | None = None) -> None:
+        self.where = where
+        self.rule = rule
+        self.source = source
+        prefix = f"{source}: " if source else ""
+        location = f"{where}: " if where else ""
+        super().__init__(f"{prefix}{location}{rule}")
+
+
+class MeshError(PglError):
+    """A mesh file is missing, unreadable, or holds no usable triangles."""
+
+
+class ShaderError(PglError):
+    """A shader failed to compile or link; the message lists ``file:line: message`` entries."""
+
+
+class ContextError(PglError):
+    """No OpenGL context could be created; the message says what to install."""

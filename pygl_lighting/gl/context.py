@@ -1,0 +1,91 @@
+"""The one place OpenGL contexts are created: headless EGL, headless OSMesa, or a glfw window."""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import os
+from typing import Any
+
+import moderngl
+
+from ..errors import ContextError
+
+BACKENDS = ("auto", "egl", "osmesa")
+REQUIRED_GL = 330
+
+# OSMesa constants (GL/osmesa.h).
+_OSMESA_FORMAT, _OSMESA_RGBA = 0x22, 0x1908
+_OSMESA_DEPTH_BITS = 0x30
+_OSMESA_PROFILE, _OSMESA_CORE_PROFILE = 0x33, 0x34
+_OSMESA_CONTEXT_MAJOR_VERSION, _OSMESA_CONTEXT_MINOR_VERSION = 0x36, 0x37
+_GL_UNSIGNED_BYTE = 0x1401
+
+_INSTALL_HINT = (
+    "install Mesa's EGL (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri) "
+    "or OSMesa (Debian: apt-get install libosmesa6)"
+)
+
+
+def create_context(backend: str | None = None) -> moderngl.Context:
+    """A headless OpenGL >= 3.3 core context.
+
+    ``backend`` is ``"egl"``, ``"osmesa"`` or ``"auto"`` (EGL, then OSMesa if EGL cannot start);
+    ``None`` reads the ``PGL_BACKEND`` environment variable, default ``auto``. The backend used is
+    recorded in ``ctx.extra["backend"]``. Raises ContextError, saying what to install, on failure.
+    """
+    backend = backend or os.environ.get("PGL_BACKEND", "auto")
+    if backend not in BACKENDS:
+        raise ContextError(f"unknown OpenGL backend {backend!r} (expected one of: {', '.join(BACKENDS)})")
+    failures = []
+    for name in ("egl", "osmesa") if backend == "auto" else (backend,):
+        try:
+            ctx = _EGL() if name == "egl" else _osmesa()
+        except Exception as exc:  # each backend fails in its own way; report them all
+            failures.append(f"{name}: {exc}")
+            continue
+        if ctx.version_code < REQUIRED_GL:
+            failures.append(f"{name}: OpenGL {ctx.version_code} is below the required {REQUIRED_GL}")
+            continue
+        ctx.extra = {**(ctx.extra or {}), "backend": name}
+        return ctx
+    raise ContextError("cannot create an OpenGL context (" + "; ".join(failures) + "); " + _INSTALL_HINT)
+
+
+def _EGL() -> moderngl.Context:
+    return moderngl.create_context(standalone=True, backend="egl", require=REQUIRED_GL)
+
+
+class _OSMesaLoader:
+    """Resolves GL functions through OSMesa for moderngl."""
+
+    def __init__(self, lib: Any) -> None:
+        self.lib = lib
+
+    def load_opengl_function(self, name: str) -> int:
+        return self.lib.OSMesaGetProcAddress(name.encode()) or 0
+
+
+def _osmesa() -> moderngl.Context:
+    path = ctypes.util.find_library("OSMesa") or "libOSMesa.so.8"
+    lib = ctypes.CDLL(path)
+    lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
+    lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
+    lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int]
+    lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
+    lib.OSMesaGetProcAddress.argtypes = [ctypes.c_char_p]
+    attributes = (ctypes.c_int * 11)(
+        _OSMESA_FORMAT, _OSMESA_RGBA, _OSMESA_DEPTH_BITS, 24, _OSMESA_PROFILE, _OSMESA_CORE_PROFILE,
+        _OSMESA_CONTEXT_MAJOR_VERSION, 3, _OSMESA_CONTEXT_MINOR_VERSION, 3, 0,
+    )
+    handle = lib.OSMesaCreateContextAttribs(attributes, None)
+    if not handle:
+        raise ContextError("OSMesaCreateContextAttribs failed (no OpenGL 3.3 core profile)")
+    # OSMesa needs a default framebuffer to be current; we render to our own FBOs, so 1x1 will do.
+    surface = (ctypes.c_ubyte * 4)()
+    if not lib.OSMesaMakeCurrent(handle, surface, _GL_UNSIGNED_BYTE, 1, 1):
+        raise ContextError("OSMesaMakeCurrent failed")
+    moderngl.init_context(_OSMesaLoader(lib))
+    ctx = moderngl.get_context()
+    ctx.extra = {"osmesa": (lib, handle, surface)}  # keep them alive as long as the context
+    return ctx

@@ -1,0 +1,159 @@
+"""Rendering a scene with the shader pack, and reading the images back."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..geometry import build_mesh
+from ..model import MAX_LIGHTS, MeshSource, Scene
+from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
+from ..uniforms import LIGHT_DTYPE, pack_lights
+from ..variant import ShaderVariant, active_lights, variant_for
+from .programs import ProgramCache
+
+LIGHT_BLOCK = "pgl_LightBlock"
+LIGHT_BLOCK_BINDING = 0
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A rendered image, top row first. ``color`` (H, W, 4) is float32 or uint8; ``ids`` (H, W, 2)
+    int32 holds (object index + 1, triangle index) per pixel, 0 for background, when requested."""
+
+    color: np.ndarray
+    ids: np.ndarray | None
+
+
+@dataclass
+class _GpuMesh:
+    positions: moderngl.Buffer
+    normals: moderngl.Buffer
+    indices: moderngl.Buffer
+
+
+@dataclass
+class _Target:
+    color: moderngl.Texture
+    ids: moderngl.Texture | None
+    draw: moderngl.Framebuffer  # colour (+ ids) + depth
+    color_only: moderngl.Framebuffer  # for clearing colour and depth
+    ids_only: moderngl.Framebuffer | None  # for clearing the ids to integer 0
+
+
+def _mat_bytes(m: np.ndarray) -> bytes:
+    return np.ascontiguousarray(m.T, dtype=np.float32).tobytes()  # GLSL matrices are column-major
+
+
+class Renderer:
+    """Renders scenes on one context; programs, meshes and targets are created once and reused."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.programs = ProgramCache(ctx)
+        self._meshes: dict[MeshSource, _GpuMesh] = {}
+        self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
+        self._targets: dict[tuple[tuple[int, int], str, bool], _Target] = {}
+        self._lights = ctx.buffer(reserve=MAX_LIGHTS * LIGHT_DTYPE.itemsize)
+        self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
+
+    def render(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> Frame:
+        """Render ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target ("f4": float32, "f1": 8-bit unorm);
+        with ``ids``, also the coverage target the oracle needs."""
+        self.draw(scene, size, dtype, ids)
+        target = self._target(size, dtype, ids)
+        width, height = size
+        color = np.frombuffer(target.color.read(), np.float32 if dtype == "f4" else np.uint8)
+        id_image = None
+        if target.ids is not None:
+            id_image = np.frombuffer(target.ids.read(), np.int32).reshape(height, width, 2)[::-1].copy()
+        return Frame(color.reshape(height, width, 4)[::-1].copy(), id_image)
+
+    def draw(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> None:
+        """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back."""
+        target = self._target(size, dtype, ids)
+        ctx = self.ctx
+        target.color_only.use()
+        ctx.clear(*scene.background, depth=1.0)
+        if target.ids_only is not None:
+            target.ids_only.use()
+            ctx.clear(0.0, 0.0, 0.0, 0.0)  # all-zero bits: integer 0 = background
+        target.draw.use()
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, size[0] / size[1])
+        for index, obj in enumerate(scene.objects):
+            variant = variant_for(scene, obj.material, output_id=ids)
+            program = self.programs.get(variant)
+            model_view = view @ model_matrix(obj.transform)
+            uniforms: dict[str, object] = {
+                "u_model_view": _mat_bytes(model_view),
+                "u_projection": _mat_bytes(projection),
+                "u_normal_matrix": _mat_bytes(normal_matrix(model_view)),
+                "u_light_model_ambient": scene.global_ambient,
+                "u_object_id": index + 1,
+                "u_material.emission": obj.material.emission,
+                "u_material.ambient": obj.material.ambient,
+                "u_material.diffuse": obj.material.diffuse,
+                "u_material.specular": obj.material.specular,
+                "u_material.shininess": obj.material.shininess,
+            }
+            for name, value in uniforms.items():
+                if name in program:  # a variant leaves out the uniforms its terms do not use
+                    if isinstance(value, bytes):
+                        program[name].write(value)
+                    else:
+                        program[name].value = value
+            lights = active_lights(scene, obj.material)
+            if lights:
+                self._lights.write(pack_lights(lights, view))
+                program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
+                self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
+            self._vao(variant, program, obj.mesh).render(moderngl.TRIANGLES)
+
+    def _mesh(self, source: MeshSource) -> _GpuMesh:
+        gpu = self._meshes.get(source)
+        if gpu is None:
+            mesh = build_mesh(source)
+            gpu = _GpuMesh(
+                self.ctx.buffer(mesh.positions.astype("f4").tobytes()),
+                self.ctx.buffer(mesh.normals.astype("f4").tobytes()),
+                self.ctx.buffer(mesh.indices.astype("u4").tobytes()),
+            )
+            self._meshes[source] = gpu
+            self.uploads += 1
+        return gpu
+
+    def _vao(self, variant: ShaderVariant, program: moderngl.Program, source: MeshSource) -> moderngl.VertexArray:
+        key = (variant, source)
+        vao = self._vaos.get(key)
+        if vao is None:
+            gpu = self._mesh(source)
+            content = [(gpu.positions, "3f", "a_position")]
+            if variant.needs_normal:
+                content.append((gpu.normals, "3f", "a_normal"))
+            vao = self.ctx.vertex_array(program, content, gpu.indices, index_element_size=4)
+            self._vaos[key] = vao
+        return vao
+
+    def _target(self, size: tuple[int, int], dtype: str, ids: bool) -> _Target:
+        key = (size, dtype, ids)
+        target = self._targets.get(key)
+        if target is None:
+            ctx = self.ctx
+            color = ctx.texture(size, 4, dtype=dtype)
+            depth = ctx.depth_renderbuffer(size)
+            id_texture = ctx.texture(size, 2, dtype="i4") if ids else None
+            attachments = [color] + ([id_texture] if id_texture else [])
+            target = _Target(
+                color=color,
+                ids=id_texture,
+                draw=ctx.framebuffer(attachments, depth),
+                color_only=ctx.framebuffer([color], depth),
+                ids_only=ctx.framebuffer([id_texture]) if id_texture else None,
+            )
+            self._targets[key] = target
+        return target

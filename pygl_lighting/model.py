@@ -1,0 +1,113 @@
+"""The scene model: plain, immutable dataclasses. No OpenGL here.
+
+Colours are RGBA tuples (alpha used only where OpenGL uses it: the material's diffuse alpha is
+the result's alpha). Positions and directions are in world space.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+Vec3 = tuple[float, float, float]
+Color = tuple[float, float, float, float]
+
+LightType = Literal["directional", "positional"]
+SpecularModel = Literal["phong", "blinn-phong"]
+AttenuationForm = Literal["clamped", "unclamped"]
+
+MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
+
+
+@dataclass(frozen=True)
+class Light:
+    """A light source; mirrors gl_LightSourceParameters.
+
+    ``vector`` is the direction towards the light for a directional light (OpenGL's position
+    with w = 0), or the light's position for a positional one. ``attenuation`` holds
+    (c0, c1, c2) of f_att = 1 / (c0 + c1 d + c2 d^2); directional lights are never attenuated.
+    """
+
+    type: LightType
+    vector: Vec3
+    ambient: Color = (0.0, 0.0, 0.0, 1.0)
+    diffuse: Color = (1.0, 1.0, 1.0, 1.0)
+    specular: Color = (1.0, 1.0, 1.0, 1.0)
+    attenuation: Vec3 = (1.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Material:
+    """Per-object material; mirrors gl_MaterialParameters, with OpenGL 2.1's defaults."""
+
+    emission: Color = (0.0, 0.0, 0.0, 1.0)
+    ambient: Color = (0.2, 0.2, 0.2, 1.0)
+    diffuse: Color = (0.8, 0.8, 0.8, 1.0)
+    specular: Color = (0.0, 0.0, 0.0, 1.0)
+    shininess: float = 0.0
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A look-at camera with a symmetric perspective projection."""
+
+    eye: Vec3 = (0.0, 0.0, 5.0)
+    target: Vec3 = (0.0, 0.0, 0.0)
+    up: Vec3 = (0.0, 1.0, 0.0)
+    fov_y_deg: float = 45.0
+    near: float = 0.1
+    far: float = 100.0
+
+
+@dataclass(frozen=True)
+class Transform:
+    """Model transform M = T(translate) * Rz * Ry * Rx * S(scale): rotations about the world
+    X, then Y, then Z axis, in degrees; ``scale`` may be non-uniform."""
+
+    translate: Vec3 = (0.0, 0.0, 0.0)
+    rotate_deg: Vec3 = (0.0, 0.0, 0.0)
+    scale: Vec3 = (1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class PrimitiveMesh:
+    """A procedural mesh with exact normals. ``params`` are sorted (name, value) pairs."""
+
+    kind: Literal["sphere", "torus", "plane", "cube"]
+    params: tuple[tuple[str, float], ...] = ()
+
+    def param(self, name: str) -> float:
+        return dict(self.params)[name]
+
+
+@dataclass(frozen=True)
+class FileMesh:
+    """A mesh read from a file by trimesh (OBJ, PLY, STL, glTF/GLB, ...)."""
+
+    path: Path
+
+
+MeshSource = PrimitiveMesh | FileMesh
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    name: str
+    mesh: MeshSource
+    transform: Transform = Transform()
+    material: Material = Material()
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything one render needs. ``lights`` keep the file's order."""
+
+    camera: Camera = Camera()
+    lights: tuple[Light, ...] = ()
+    objects: tuple[SceneObject, ...] = ()
+    global_ambient: Color = (0.2, 0.2, 0.2, 1.0)
+    specular_model: SpecularModel = "blinn-phong"
+    attenuation: AttenuationForm = "clamped"
+    background: Color = (0.0, 0.0, 0.0, 1.0)
+    source: str = field(default="<memory>", compare=False)

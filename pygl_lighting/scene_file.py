@@ -1,0 +1,333 @@
+"""Reading and validating scene files (JSON, format "pygl_lighting/scene", version 1).
+
+Every rule a scene breaks is reported as a SceneError naming the field path and the rule, e.g.
+``lights[2].attenuation: coefficients must be finite and >= 0, not all zero``. The format is
+documented in the README ("Scene format").
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from importlib import resources
+from pathlib import Path
+from typing import Any, TypeVar
+
+from .errors import SceneError
+from .geometry import PRIMITIVE_PARAMS
+from .model import (
+    MAX_LIGHTS,
+    Camera,
+    Color,
+    FileMesh,
+    Light,
+    Material,
+    MeshSource,
+    PrimitiveMesh,
+    Scene,
+    SceneObject,
+    Transform,
+    Vec3,
+)
+
+FORMAT = "pygl_lighting/scene"
+VERSION = 1
+MAX_SHININESS = 10_000.0  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
+
+T = TypeVar("T")
+_MISSING = object()
+
+
+def default_scene_path() -> Path:
+    """The built-in default scene: a sphere and a torus on a plane, two lights."""
+    return Path(str(resources.files("pygl_lighting") / "data" / "default_scene.json"))
+
+
+def load_scene(path: str | Path | None = None) -> Scene:
+    """Read and validate a scene file; ``None`` loads the built-in default scene."""
+    path = Path(path) if path is not None else default_scene_path()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SceneError("", "scene file not found", str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError("", f"cannot read the scene file ({exc})", str(path)) from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise SceneError("", f"line {exc.lineno}, column {exc.colno}: invalid JSON: {exc.msg}", str(path)) from None
+    return parse_scene(data, base_dir=path.parent, source=str(path))
+
+
+def parse_scene(data: Any, base_dir: Path = Path("."), source: str = "<memory>") -> Scene:
+    """Validate already-decoded scene data (a dict as from ``json.load``)."""
+    try:
+        return _scene(data, base_dir, source)
+    except SceneError as exc:
+        raise SceneError(exc.where, exc.rule, source) from None
+
+
+class _Fields:
+    """The keys of one JSON object, taken one by one; what is left over at the end is unknown."""
+
+    def __init__(self, data: Any, where: str) -> None:
+        if not isinstance(data, dict):
+            raise SceneError(where, f"must be an object, not {_json_type(data)}")
+        self.data = dict(data)
+        self.where = where
+
+    def path(self, key: str) -> str:
+        return f"{self.where}.{key}" if self.where else key
+
+    def take(self, key: str, parse: Callable[[Any, str], T], default: Any = _MISSING) -> T:
+        if key not in self.data:
+            if default is _MISSING:
+                raise SceneError(self.path(key), "required field is missing")
+            return default
+        return parse(self.data.pop(key), self.path(key))
+
+    def finish(self, known: list[str]) -> None:
+        for key in self.data:
+            raise SceneError(self.path(key), f"unknown field (expected one of: {', '.join(known)})")
+
+
+def _json_type(value: Any) -> str:
+    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(
+        type(value), "a number"
+    )
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(where, f"must be a number, not {_json_type(value)}")
+    if not math.isfinite(value):
+        raise SceneError(where, "must be finite (NaN and Infinity are not allowed)")
+    return float(value)
+
+
+def _numbers(value: Any, where: str, sizes: tuple[int, ...]) -> tuple[float, ...]:
+    if not isinstance(value, list) or len(value) not in sizes:
+        wanted = " or ".join(str(n) for n in sizes)
+        raise SceneError(where, f"must be an array of {wanted} numbers")
+    return tuple(_number(v, f"{where}[{i}]") for i, v in enumerate(value))
+
+
+def _vec3(value: Any, where: str) -> Vec3:
+    return _numbers(value, where, (3,))  # type: ignore[return-value]
+
+
+def _nonzero_vec3(value: Any, where: str) -> Vec3:
+    v = _vec3(value, where)
+    if not any(v):
+        raise SceneError(where, "must not be the zero vector")
+    return v
+
+
+def _color(value: Any, where: str) -> Color:
+    """RGB or RGBA, each channel finite and >= 0 (light intensities may exceed 1); alpha defaults to 1."""
+    c = _numbers(value, where, (3, 4))
+    if min(c) < 0.0:
+        raise SceneError(where, "colour channels must be >= 0")
+    return (*c, 1.0) if len(c) == 3 else c  # type: ignore[return-value]
+
+
+def _unit_color(value: Any, where: str) -> Color:
+    c = _color(value, where)
+    if max(c) > 1.0:
+        raise SceneError(where, "colour channels must be in [0, 1]")
+    return c
+
+
+def _choice(options: tuple[str, ...]) -> Callable[[Any, str], str]:
+    def parse(value: Any, where: str) -> str:
+        if value not in options:
+            raise SceneError(where, f"must be one of {', '.join(repr(o) for o in options)}, not {value!r}")
+        return value
+
+    return parse
+
+
+def _scene(data: Any, base_dir: Path, source: str) -> Scene:
+    f = _Fields(data, "")
+    fmt = f.take("format", lambda v, w: v)
+    if fmt != FORMAT:
+        raise SceneError("format", f"must be {FORMAT!r}, not {fmt!r}")
+    version = f.take("version", lambda v, w: v)
+    if version != VERSION or isinstance(version, bool):
+        raise SceneError("version", f"unsupported version {version!r}: this build reads version {VERSION}")
+    defaults = Scene()
+    scene = Scene(
+        camera=f.take("camera", _camera, Camera()),
+        global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
+        specular_model=f.take("specular_model", _choice(("blinn-phong", "phong")), defaults.specular_model),
+        attenuation=f.take("attenuation", _choice(("clamped", "unclamped")), defaults.attenuation),
+        background=f.take("background", _unit_color, defaults.background),
+        lights=f.take("lights", _lights, ()),
+        objects=f.take("objects", lambda v, w: _objects(v, w, base_dir)),
+        source=source,
+    )
+    f.finish(["format", "version", "camera", "global_ambient", "specular_model", "attenuation",
+              "background", "lights", "objects"])
+    return scene
+
+
+def _camera(data: Any, where: str) -> Camera:
+    f = _Fields(data, where)
+    d = Camera()
+    camera = Camera(
+        eye=f.take("eye", _vec3, d.eye),
+        target=f.take("target", _vec3, d.target),
+        up=f.take("up", _nonzero_vec3, d.up),
+        fov_y_deg=f.take("fov_y_deg", _number, d.fov_y_deg),
+        near=f.take("near", _number, d.near),
+        far=f.take("far", _number, d.far),
+    )
+    f.finish(["eye", "target", "up", "fov_y_deg", "near", "far"])
+    forward = [t - e for t, e in zip(camera.target, camera.eye)]
+    if not any(forward):
+        raise SceneError(f"{where}.target", "must differ from camera.eye")
+    cross = [forward[1] * camera.up[2] - forward[2] * camera.up[1],
+             forward[2] * camera.up[0] - forward[0] * camera.up[2],
+             forward[0] * camera.up[1] - forward[1] * camera.up[0]]
+    if math.hypot(*cross) <= 1e-9 * math.hypot(*forward) * math.hypot(*camera.up):
+        raise SceneError(f"{where}.up", "must not be parallel to the viewing direction (target - eye)")
+    if not 0.0 < camera.fov_y_deg < 180.0:
+        raise SceneError(f"{where}.fov_y_deg", "must be in (0, 180) degrees")
+    if not 0.0 < camera.near < camera.far:
+        raise SceneError(f"{where}.near", "must satisfy 0 < near < far")
+    return camera
+
+
+def _attenuation(value: Any, where: str) -> Vec3:
+    c = _numbers(value, where, (3,))
+    if min(c) < 0.0 or not any(c):
+        raise SceneError(where, "coefficients must be finite and >= 0, not all zero")
+    return c  # type: ignore[return-value]
+
+
+def _lights(data: Any, where: str) -> tuple[Light, ...]:
+    if not isinstance(data, list):
+        raise SceneError(where, f"must be an array, not {_json_type(data)}")
+    if len(data) > MAX_LIGHTS:
+        raise SceneError(where, f"at most {MAX_LIGHTS} lights are supported, not {len(data)}")
+    return tuple(_light(item, f"{where}[{i}]") for i, item in enumerate(data))
+
+
+def _light(data: Any, where: str) -> Light:
+    f = _Fields(data, where)
+    kind = f.take("type", _choice(("directional", "positional")))
+    d = Light(kind, (0.0, 0.0, 1.0))
+    if kind == "directional":
+        vector = f.take("to_light", _nonzero_vec3)
+        attenuation = d.attenuation
+        known = ["type", "to_light"]
+    else:
+        vector = f.take("position", _vec3)
+        attenuation = f.take("attenuation", _attenuation, d.attenuation)
+        known = ["type", "position", "attenuation"]
+    light = Light(
+        type=kind,
+        vector=vector,
+        ambient=f.take("ambient", _color, d.ambient),
+        diffuse=f.take("diffuse", _color, d.diffuse),
+        specular=f.take("specular", _color, d.specular),
+        attenuation=attenuation,
+    )
+    f.finish(known + ["ambient", "diffuse", "specular"])
+    return light
+
+
+def _objects(data: Any, where: str, base_dir: Path) -> tuple[SceneObject, ...]:
+    if not isinstance(data, list) or not data:
+        raise SceneError(where, "must be a non-empty array of objects")
+    objects = tuple(_object(item, f"{where}[{i}]", base_dir) for i, item in enumerate(data))
+    names = [o.name for o in objects]
+    for i, name in enumerate(names):
+        if name in names[:i]:
+            raise SceneError(f"{where}[{i}].name", f"duplicate object name {name!r}")
+    return objects
+
+
+def _object(data: Any, where: str, base_dir: Path) -> SceneObject:
+    f = _Fields(data, where)
+    obj = SceneObject(
+        name=f.take("name", _name, where),
+        mesh=f.take("mesh", lambda v, w: _mesh(v, w, base_dir)),
+        transform=f.take("transform", _transform, Transform()),
+        material=f.take("material", _material, Material()),
+    )
+    f.finish(["name", "mesh", "transform", "material"])
+    return obj
+
+
+def _name(value: Any, where: str) -> str:
+    if not isinstance(value, str) or not value:
+        raise SceneError(where, "must be a non-empty string")
+    return value
+
+
+def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
+    f = _Fields(data, where)
+    if ("primitive" in f.data) == ("file" in f.data):
+        raise SceneError(where, "must have exactly one of 'primitive' or 'file'")
+    if "file" in f.data:
+        path = f.take("file", _name)
+        f.finish(["file"])
+        resolved = (base_dir / path).resolve()
+        if not resolved.is_file():
+            raise SceneError(f"{where}.file", f"mesh file not found: {resolved}")
+        return FileMesh(resolved)
+    kind = f.take("primitive", _choice(tuple(PRIMITIVE_PARAMS)))
+    params = []
+    for name, (_, minimum) in PRIMITIVE_PARAMS[kind].items():
+        value = f.take(name, _number, None)
+        if value is None:
+            continue
+        if minimum is None and value <= 0.0:
+            raise SceneError(f"{where}.{name}", "must be > 0")
+        if minimum is not None and (value != int(value) or value < minimum):
+            raise SceneError(f"{where}.{name}", f"must be an integer >= {minimum}")
+        params.append((name, value))
+    f.finish(["primitive", *PRIMITIVE_PARAMS[kind]])
+    return PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]
+
+
+def _scale(value: Any, where: str) -> Vec3:
+    s = (_number(value, where),) * 3 if not isinstance(value, list) else _vec3(value, where)
+    if not all(s):
+        raise SceneError(where, "scale must be non-zero on every axis (a zero scale leaves normals undefined)")
+    return s  # type: ignore[return-value]
+
+
+def _transform(data: Any, where: str) -> Transform:
+    f = _Fields(data, where)
+    d = Transform()
+    transform = Transform(
+        translate=f.take("translate", _vec3, d.translate),
+        rotate_deg=f.take("rotate_deg", _vec3, d.rotate_deg),
+        scale=f.take("scale", _scale, d.scale),
+    )
+    f.finish(["translate", "rotate_deg", "scale"])
+    return transform
+
+
+def _shininess(value: Any, where: str) -> float:
+    n = _number(value, where)
+    if not 0.0 <= n <= MAX_SHININESS:
+        raise SceneError(where, f"must be in [0, {MAX_SHININESS:g}]")
+    return n
+
+
+def _material(data: Any, where: str) -> Material:
+    f = _Fields(data, where)
+    d = Material()
+    material = Material(
+        emission=f.take("emission", _color, d.emission),
+        ambient=f.take("ambient", _color, d.ambient),
+        diffuse=f.take("diffuse", _unit_color, d.diffuse),
+        specular=f.take("specular", _color, d.specular),
+        shininess=f.take("shininess", _shininess, d.shininess),
+    )
+    f.finish(["emission", "ambient", "diffuse", "specular", "shininess"])
+    return material

@@ -1,0 +1,36 @@
+"""Uniform data laid out as the shaders declare it. No OpenGL here.
+
+LIGHT_DTYPE mirrors ``pgl_LightSourceParameters`` in the std140 block ``pgl_LightBlock``; its size
+is checked against the driver's block size in the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import Light
+from .transforms import light_vector
+
+LIGHT_DTYPE = np.dtype(
+    [
+        ("ambient", "<f4", 4),
+        ("diffuse", "<f4", 4),
+        ("specular", "<f4", 4),
+        ("position", "<f4", 4),
+        ("constantAttenuation", "<f4"),
+        ("linearAttenuation", "<f4"),
+        ("quadraticAttenuation", "<f4"),
+        ("padding", "<f4"),
+    ]
+)
+
+
+def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
+    """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix."""
+    block = np.zeros(len(lights), LIGHT_DTYPE)
+    for i, light in enumerate(lights):
+        block[i]["position"] = (*light_vector(view, light), float(light.type == "positional"))
+        block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
+        c0, c1, c2 = light.attenuation
+        block[i]["constantAttenuation"], block[i]["linearAttenuation"], block[i]["quadraticAttenuation"] = c0, c1, c2
+    return block.tobytes()

@@ -1,0 +1,23 @@
+#!/bin/sh
+# Everything pygl_lighting needs on a Debian machine, idempotent: the system libraries (Mesa EGL,
+# OSMesa, glslangValidator) through apt where missing, then a virtual environment in .venv with
+# the package and its test and window extras.
+set -eu
+cd "$(dirname "$0")/.."
+
+need=""
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need="$need $pkg"
+done
+# Debian's own python3 needs python3-venv for `python3 -m venv` to bring pip.
+python3 -c "import ensurepip, venv" 2>/dev/null || need="$need python3-venv"
+if [ -n "$need" ]; then
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    echo "setup: installing Debian packages:$need"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq $need >/dev/null
+fi
+
+[ -x .venv/bin/python ] || python3 -m venv .venv
+.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[test,window]"
