@@ -1,0 +1,163 @@
+"""Frame-time benchmark: the lighting shader against a flat-colour shader, readback, and the oracle.
+
+Measured (run as ``.venv/bin/python benchmarks/bench_frame.py [--size 1920x1080] [--frames 30]``):
+
+1. ms per frame (``Renderer.draw`` + ``ctx.finish()``, no readback, f4 target without ids) for the
+   default scene lit by its 2 lights, by its directional light only, and the same geometry with every
+   material turned into emission only, which compiles the flat-colour variant (no lights, no
+   varyings). lit/flat is the cost of the lighting itself; the rest (clears, rasterising, depth, the
+   vertex stage) is common to both.
+2. readback: ``Renderer.render`` (draw + read colour and ids) against ``draw`` + finish, f4 with ids.
+3. the float64 oracle ``reference_image``, single-threaded, as pixel-lights per second
+   (covered pixels * lights / seconds), for 2 lights and 1 light, at the full and at half size.
+
+Cases are interleaved round by round, so that noise from other processes hits them alike; medians
+(and minima) are reported because frame times have a long upper tail on a shared machine, and
+ratios of medians cancel what is common to the machine.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"  # before numpy is imported: the oracle is measured single-threaded
+
+import argparse  # noqa: E402
+import dataclasses  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+
+import moderngl  # noqa: E402
+import numpy as np  # noqa: E402
+
+from pygl_lighting.gl import Renderer, create_context  # noqa: E402
+from pygl_lighting.model import Material, Scene  # noqa: E402
+from pygl_lighting.oracle import reference_image  # noqa: E402
+from pygl_lighting.scene_file import load_scene  # noqa: E402
+from pygl_lighting.variant import variant_for  # noqa: E402
+
+Size = tuple[int, int]
+WARMUP = 3  # rounds before timing: compile programs, upload meshes, allocate targets
+
+
+def parse_args() -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT (default 1920x1080)")
+    parser.add_argument("--frames", type=int, default=30, help="timed frames per case (default 30)")
+    parser.add_argument("--oracle-runs", type=int, default=5, help="timed oracle runs per case (default 5)")
+    return parser.parse_args()
+
+
+def flat_twin(scene: Scene) -> Scene:
+    """Same geometry; each material emits its diffuse colour and has no light-dependent term."""
+    def flat(m: Material) -> Material:
+        return Material(emission=m.diffuse, ambient=(0.0, 0.0, 0.0, 1.0),
+                        diffuse=(0.0, 0.0, 0.0, m.diffuse[3]), specular=(0.0, 0.0, 0.0, 1.0))
+    return dataclasses.replace(scene, objects=tuple(dataclasses.replace(o, material=flat(o.material)) for o in scene.objects))
+
+
+def one_light(scene: Scene) -> Scene:
+    return dataclasses.replace(scene, lights=tuple(l for l in scene.lights if l.type == "directional"))
+
+
+def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
+    """Print each object's fragment defines; for a flat scene, assert it really is the flat variant."""
+    for obj in scene.objects:
+        variant = variant_for(scene, obj.material)
+        defines = variant.fragment_defines()
+        print(f"  {label:8s} {obj.name:7s} {defines} varyings={variant.vertex_defines()}")
+        if flat:
+            for name in ("PGL_USE_AMBIENT", "PGL_USE_DIFFUSE", "PGL_USE_SPECULAR",
+                         "PGL_NUM_DIRECTIONAL_LIGHTS", "PGL_NUM_POSITIONAL_LIGHTS"):
+                assert defines[name] == 0, (obj.name, name, defines[name])
+            assert defines["PGL_USE_EMISSION"] == 1 and not any(variant.vertex_defines().values())
+
+
+def timed_ms(action: Callable[[], object]) -> float:
+    start = time.perf_counter()
+    action()
+    return (time.perf_counter() - start) * 1e3
+
+
+def interleaved(cases: dict[str, Callable[[], object]], rounds: int) -> dict[str, list[float]]:
+    """Run every case once per round, in turn; return each case's timings (ms) after warm-up."""
+    times: dict[str, list[float]] = {name: [] for name in cases}
+    for round_ in range(WARMUP + rounds):
+        for name, action in cases.items():
+            ms = timed_ms(action)
+            if round_ >= WARMUP:
+                times[name].append(ms)
+    return times
+
+
+def draw_case(renderer: Renderer, ctx: moderngl.Context, scene: Scene, size: Size, ids: bool) -> Callable[[], None]:
+    def frame() -> None:
+        renderer.draw(scene, size, "f4", ids)
+        ctx.finish()
+    return frame
+
+
+def print_row(name: str, values: list[float]) -> None:
+    print(f"  {name:34s} {statistics.median(values):9.2f} {min(values):9.2f}")
+
+
+def oracle_rate(scene: Scene, ids: np.ndarray, runs: int) -> tuple[float, float]:
+    """(median seconds, pixel-lights per second) of reference_image on this coverage."""
+    seconds = statistics.median(timed_ms(lambda: reference_image(scene, ids)) / 1e3 for _ in range(runs))
+    covered = int(np.count_nonzero(ids[..., 0]))
+    return seconds, covered * len(scene.lights) / seconds
+
+
+def main() -> None:
+    args = parse_args()
+    size: Size = tuple(int(v) for v in args.size.lower().split("x"))  # type: ignore[assignment]
+    ctx = create_context()
+    renderer = Renderer(ctx)
+    lit2 = load_scene()
+    lit1, flat = one_light(lit2), flat_twin(lit2)
+    print(f"GL_RENDERER: {ctx.info['GL_RENDERER']}  (backend {ctx.extra['backend']}); os.cpu_count() = {os.cpu_count()}")
+    print(f"size {size[0]}x{size[1]}, {args.frames} frames per case after {WARMUP} warm-up rounds, interleaved\n")
+    print("Variants (fragment defines per object):")
+    show_variants("lit 2L", lit2)
+    show_variants("lit 1L", lit1)
+    show_variants("flat", flat, flat=True)
+
+    frames = interleaved({
+        "(a) lit, 2 lights": draw_case(renderer, ctx, lit2, size, False),
+        "(b) flat (emission only)": draw_case(renderer, ctx, flat, size, False),
+        "(c) lit, 1 light (directional)": draw_case(renderer, ctx, lit1, size, False),
+    }, args.frames)
+    print("\n1. draw + finish, f4, no ids          median ms    min ms")
+    for name, values in frames.items():
+        print_row(name, values)
+    med = {name: statistics.median(v) for name, v in frames.items()}
+    flat_ms = med["(b) flat (emission only)"]
+    print(f"  ratio lit/flat, 2 lights: {med['(a) lit, 2 lights'] / flat_ms:.2f}   "
+          f"1 light: {med['(c) lit, 1 light (directional)'] / flat_ms:.2f}")
+
+    readback = interleaved({
+        "draw + finish": draw_case(renderer, ctx, lit2, size, True),
+        "render (draw + readback)": lambda: renderer.render(lit2, size, "f4", ids=True),
+    }, args.frames)
+    print("\n2. readback, f4 + ids, 2 lights       median ms    min ms")
+    for name, values in readback.items():
+        print_row(name, values)
+    cost = statistics.median(readback["render (draw + readback)"]) - statistics.median(readback["draw + finish"])
+    print(f"  readback cost (difference of medians): {cost:.2f} ms")
+
+    print(f"\n3. oracle reference_image, 1 thread, median of {args.oracle_runs}")
+    print(f"  {'case':22s} {'covered px':>10s} {'s/image':>8s} {'Mpixel-lights/s':>16s}")
+    for scale in (1, 2):
+        sub = (size[0] // scale, size[1] // scale)
+        ids = renderer.render(lit2, sub, "f4", ids=True).ids
+        assert ids is not None
+        for scene in (lit2, lit1):
+            seconds, rate = oracle_rate(scene, ids, args.oracle_runs)
+            label = f"{sub[0]}x{sub[1]}, {len(scene.lights)} light(s)"
+            print(f"  {label:22s} {np.count_nonzero(ids[..., 0]):10d} {seconds:8.3f} {rate / 1e6:16.2f}")
+
+
+if __name__ == "__main__":
+    main()

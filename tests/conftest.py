@@ -1,0 +1,30 @@
+"""Shared fixtures: one OpenGL context for the whole run, checked for GL errors around each test."""
+
+from __future__ import annotations
+
+import moderngl
+import pytest
+
+from pygl_lighting.gl import Renderer, create_context
+
+
+@pytest.fixture(scope="session")
+def gl_context() -> moderngl.Context:
+    return create_context()
+
+
+@pytest.fixture
+def ctx(gl_context: moderngl.Context):
+    assert gl_context.error == "GL_NO_ERROR"
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="session")
+def session_renderer(gl_context: moderngl.Context) -> Renderer:
+    return Renderer(gl_context)
+
+
+@pytest.fixture
+def renderer(ctx: moderngl.Context, session_renderer: Renderer) -> Renderer:
+    return session_renderer

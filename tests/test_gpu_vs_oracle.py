@@ -1,0 +1,97 @@
+"""Every covered pixel of a GPU render against the float64 oracle, on small scenes."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import trimesh
+
+from pygl_lighting.compare import Tolerance, compare
+from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject
+from pygl_lighting.oracle import reference_image
+from pygl_lighting.scene_file import load_scene
+
+from .scenes import LAMP, SUN, primitives_scene, sphere_scene, with_material
+
+SIZE = (96, 72)
+
+
+def assert_matches_oracle(renderer, scene, size=SIZE):
+    frame = renderer.render(scene, size, "f4", ids=True)
+    frame8 = renderer.render(scene, size, "f1")
+    report = compare(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background, frame8.color)
+    assert report.covered_pixels > 0.05 * size[0] * size[1], "the scene should cover part of the image"
+    assert report.passed(Tolerance()), report.format()
+    return report
+
+
+CASES = {
+    "default scene": lambda: load_scene(),
+    "blinn-phong": lambda: sphere_scene(),
+    "phong": lambda: sphere_scene(specular_model="phong"),
+    "unclamped attenuation": lambda: sphere_scene(attenuation="unclamped",
+                                                  lights=(replace(LAMP, attenuation=(0.2, 0.05, 0.0)),)),
+    "directional only": lambda: sphere_scene(lights=(SUN,)),
+    "positional only": lambda: sphere_scene(lights=(LAMP,)),
+    "no lights": lambda: sphere_scene(lights=()),
+    "emission only": lambda: with_material(sphere_scene(), ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1),
+                                           specular=(0, 0, 0, 1), emission=(0.3, 0.6, 0.9, 1.0)),
+    "shininess 0": lambda: with_material(sphere_scene(), shininess=0.0),
+    "shininess 128": lambda: with_material(sphere_scene(), shininess=128.0),
+    "eight lights": lambda: sphere_scene(lights=tuple(
+        Light("positional" if i % 2 else "directional", (np.cos(i) * 2, 1.0 + 0.1 * i, np.sin(i) * 2 + 1),
+              diffuse=(0.2, 0.15, 0.1, 1.0), specular=(0.2, 0.2, 0.2, 1.0), attenuation=(0.5, 0.1, 0.05))
+        for i in range(8))),
+    "primitives with non-uniform scale": primitives_scene,
+    "camera inside the light's clamp radius": lambda: sphere_scene(
+        camera=Camera(eye=(0.0, 0.0, 1.6), fov_y_deg=80.0, near=0.1, far=10.0),
+        lights=(Light("positional", (0.0, 0.0, 1.4), attenuation=(0.1, 0.0, 1.0)),)),
+    "alpha from diffuse": lambda: with_material(sphere_scene(), diffuse=(0.5, 0.5, 0.5, 0.4)),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_render_matches_oracle(renderer, name):
+    assert_matches_oracle(renderer, CASES[name]())
+
+
+def test_mesh_file_matches_oracle(renderer, tmp_path):
+    path = tmp_path / "capsule.ply"
+    trimesh.creation.capsule(height=1.0, radius=0.5, count=[24, 24]).export(path)
+    scene = sphere_scene(objects=(SceneObject("capsule", FileMesh(path), material=sphere_scene().objects[0].material),))
+    assert_matches_oracle(renderer, scene)
+
+
+def test_background_is_exact_and_coverage_ids_are_consistent(renderer):
+    scene = primitives_scene()
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    background = frame.ids[..., 0] == 0
+    assert background.any() and not background.all()
+    assert (frame.color[background] == np.float32(scene.background)).all()
+    assert set(np.unique(frame.ids[..., 0])) <= set(range(len(scene.objects) + 1))
+    for index, obj in enumerate(scene.objects, start=1):
+        from pygl_lighting.geometry import build_mesh
+
+        triangles = frame.ids[..., 1][frame.ids[..., 0] == index]
+        assert triangles.size and triangles.max() < len(build_mesh(obj.mesh).indices)
+
+
+def test_a_wrong_equation_is_caught(renderer):
+    """The comparison must be able to fail: shade the oracle with a different shininess."""
+    scene = sphere_scene()
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    wrong = reference_image(with_material(scene, shininess=41.0), frame.ids)
+    report = compare(frame.color, wrong, frame.ids, scene.background)
+    assert not report.passed(Tolerance())
+    assert report.max_abs_error > 1e-3
+
+
+def test_rgba8_render_rounds_like_the_oracle(renderer):
+    scene = sphere_scene()
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    frame8 = renderer.render(scene, SIZE, "f1")
+    assert frame8.color.dtype == np.uint8
+    report = compare(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background, frame8.color)
+    assert report.rgba8_max_lsb <= 1

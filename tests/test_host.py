@@ -1,0 +1,131 @@
+"""The GL host: caching, variants, uniform layout, compile errors, contexts."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from pygl_lighting.errors import ShaderError
+from pygl_lighting.gl.programs import ProgramCache, compile_program
+from pygl_lighting.gl.renderer import LIGHT_BLOCK, Renderer
+from pygl_lighting.model import Light
+from pygl_lighting.shaders import FRAGMENT_SHADER, VERTEX_SHADER, read_shader, with_defines
+from pygl_lighting.uniforms import LIGHT_DTYPE
+from pygl_lighting.variant import ShaderVariant, active_lights, variant_for
+
+from .scenes import LAMP, SUN, sphere_scene, with_material
+
+
+def test_programs_and_meshes_are_made_once(ctx):
+    renderer = Renderer(ctx)
+    scene = sphere_scene()
+    renderer.render(scene, (32, 32))
+    compiled, uploaded = renderer.programs.compilations, renderer.uploads
+    assert (compiled, uploaded) == (1, 1)
+    for _ in range(3):
+        renderer.render(scene, (32, 32))
+        renderer.render(with_material(scene, diffuse=(0.1, 0.2, 0.3, 1.0)), (32, 32))  # same variant
+    assert (renderer.programs.compilations, renderer.uploads) == (compiled, uploaded)
+    renderer.render(scene, (32, 32), ids=True)  # the ID output is another variant, same mesh
+    assert (renderer.programs.compilations, renderer.uploads) == (compiled + 1, uploaded)
+
+
+def test_variant_leaves_out_zero_terms_and_unused_lights():
+    scene = sphere_scene(lights=(SUN, LAMP, Light("positional", (0.0, 5.0, 0.0), diffuse=(0, 0, 0, 1),
+                                                 specular=(0, 0, 0, 1))))
+    full = variant_for(scene, scene.objects[0].material)
+    assert (full.num_directional, full.num_positional) == (1, 1)  # the black light is dropped
+    matte = variant_for(scene, with_material(scene, specular=(0, 0, 0, 1), emission=(0, 0, 0, 1)).objects[0].material)
+    assert not matte.use_specular and not matte.use_emission and matte.specular_model is None
+    emissive = with_material(scene, ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0, 0, 0, 1))
+    flat = variant_for(emissive, emissive.objects[0].material)
+    assert flat == ShaderVariant(0, 0, True, False, False, False, None, None, False)
+    assert not flat.needs_normal and not flat.needs_position
+    assert active_lights(emissive, emissive.objects[0].material) == ()
+
+
+def test_light_order_is_directional_first():
+    scene = sphere_scene(lights=(LAMP, SUN, LAMP))
+    assert [l.type for l in active_lights(scene, scene.objects[0].material)] == ["directional", "positional", "positional"]
+
+
+def test_compiled_program_holds_only_what_the_variant_uses(ctx):
+    cache = ProgramCache(ctx)
+    flat = cache.get(ShaderVariant(0, 0, True, False, False, False, None, None, False))
+    assert "u_material.emission" in flat and "u_material.diffuse" in flat  # diffuse alpha is the alpha
+    # (u_material is one struct passed whole, so all of its fields stay active.)
+    for absent in ("u_light_model_ambient", "u_normal_matrix", LIGHT_BLOCK, "a_normal"):
+        assert absent not in flat
+    lit = cache.get(ShaderVariant())
+    for present in ("u_light_model_ambient", "u_normal_matrix", LIGHT_BLOCK, "a_normal"):
+        assert present in lit
+
+
+@pytest.mark.parametrize("count", [1, 3, 8])
+def test_light_block_layout_matches_numpy_dtype(ctx, count):
+    assert LIGHT_DTYPE.itemsize == 80
+    program = ProgramCache(ctx).get(ShaderVariant(num_directional=count, num_positional=0))
+    assert program[LIGHT_BLOCK].size == count * LIGHT_DTYPE.itemsize
+
+
+def test_compile_errors_name_the_file_and_line(ctx):
+    fragment = read_shader(FRAGMENT_SHADER).replace("return color;\n}", "return colour;\n}", 1)
+    line = next(i for i, text in enumerate(fragment.splitlines(), start=1) if "return colour;" in text)
+    with pytest.raises(ShaderError) as err:
+        compile_program(ctx, with_defines(read_shader(VERTEX_SHADER), {}), with_defines(fragment, {"PGL_USE_AMBIENT": 0}))
+    assert f"{FRAGMENT_SHADER}:{line}:" in str(err.value)
+
+
+def test_shader_without_version_line_is_rejected():
+    with pytest.raises(ShaderError, match="#version"):
+        with_defines("void main() {}\n", {"X": 1}, "x.frag")
+
+
+def test_osmesa_backend_renders_the_same_image(ctx, tmp_path):
+    """OSMesa runs in its own process: moderngl keeps one default context per process."""
+    script = textwrap.dedent(
+        """
+        import numpy as np, sys
+        from pygl_lighting.gl import Renderer, create_context
+        from pygl_lighting.scene_file import load_scene
+        ctx = create_context("osmesa")
+        assert ctx.extra["backend"] == "osmesa", ctx.extra
+        np.save(sys.argv[1], Renderer(ctx).render(load_scene(), (80, 60), "f4").color)
+        """
+    )
+    out = tmp_path / "osmesa.npy"
+    subprocess.run([sys.executable, "-c", script, str(out)], check=True, timeout=120)
+    from pygl_lighting.scene_file import load_scene
+
+    egl = Renderer(ctx).render(load_scene(), (80, 60), "f4").color
+    assert np.array_equal(np.load(out), egl)
+
+
+def test_unknown_backend_is_a_clear_error():
+    from pygl_lighting.errors import ContextError
+    from pygl_lighting.gl import create_context
+
+    with pytest.raises(ContextError, match="unknown OpenGL backend 'vulkan'"):
+        create_context("vulkan")
+
+
+def test_missing_libraries_name_what_to_install():
+    script = textwrap.dedent(
+        """
+        import ctypes.util, moderngl
+        from pygl_lighting.gl import context
+        def fail(*a, **k): raise OSError("libEGL.so.1: cannot open shared object file")
+        moderngl.create_context = fail
+        ctypes.CDLL = fail
+        try:
+            context.create_context("auto")
+        except context.ContextError as exc:
+            print(exc)
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60).stdout
+    assert "egl:" in out and "osmesa:" in out and "apt-get install libosmesa6" in out

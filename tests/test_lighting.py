@@ -1,0 +1,158 @@
+"""The equation in float64 against values computed by hand: each term alone, the gates, attenuation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pygl_lighting.lighting import SpaceLight, attenuation, power, safe_normalize, shade
+from pygl_lighting.model import Light, Material
+
+BLACK = (0.0, 0.0, 0.0, 1.0)
+WHITE = (1.0, 1.0, 1.0, 1.0)
+NO_MATERIAL = Material(emission=BLACK, ambient=BLACK, diffuse=(0.0, 0.0, 0.0, 1.0), specular=BLACK, shininess=0.0)
+
+
+def _shade_one(material, lights, point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), eye=(0.0, 0.0, 5.0),
+               global_ambient=BLACK, model="blinn-phong", form="clamped") -> np.ndarray:
+    space_lights = [SpaceLight(l, np.asarray(l.vector, np.float64)) for l in lights]
+    return shade(np.array([point], np.float64), np.array([normal], np.float64), np.asarray(eye, np.float64),
+                 material, space_lights, global_ambient, model, form)[0]
+
+
+def _directional(theta_deg: float, **colors) -> Light:
+    t = math.radians(theta_deg)
+    return Light("directional", (math.sin(t), 0.0, math.cos(t)), **({"ambient": BLACK, "diffuse": BLACK,
+                                                                      "specular": BLACK} | colors))
+
+
+def test_emission_alone():
+    m = Material(emission=(0.1, 0.2, 0.3, 1.0), ambient=BLACK, diffuse=(0, 0, 0, 1), specular=BLACK)
+    np.testing.assert_allclose(_shade_one(m, []), [0.1, 0.2, 0.3, 1.0])
+
+
+def test_global_ambient_times_material_ambient():
+    m = Material(ambient=(0.5, 0.25, 1.0, 1.0), diffuse=(0, 0, 0, 1), specular=BLACK)
+    np.testing.assert_allclose(_shade_one(m, [], global_ambient=(0.2, 0.4, 0.6, 1.0)), [0.1, 0.1, 0.6, 1.0])
+
+
+def test_light_ambient_does_not_depend_on_the_normal():
+    m = Material(ambient=(0.5, 0.5, 0.5, 1.0), diffuse=(0, 0, 0, 1), specular=BLACK)
+    light = _directional(150.0, ambient=(0.4, 0.2, 0.0, 1.0))  # behind the surface
+    np.testing.assert_allclose(_shade_one(m, [light]), [0.2, 0.1, 0.0, 1.0])
+
+
+@pytest.mark.parametrize("theta, expected", [(0, 1.0), (35, math.cos(math.radians(35))),
+                                             (70, math.cos(math.radians(70))), (90, 0.0), (120, 0.0), (180, 0.0)])
+def test_diffuse_is_lambert_cosine_clamped_at_zero(theta, expected):
+    m = replace_diffuse((0.8, 0.5, 0.2, 1.0))
+    light = _directional(theta, diffuse=(1.0, 0.5, 1.0, 1.0))
+    np.testing.assert_allclose(_shade_one(m, [light])[:3], np.array([0.8, 0.25, 0.2]) * expected, atol=1e-15)
+
+
+def replace_diffuse(diffuse) -> Material:
+    return Material(emission=BLACK, ambient=BLACK, diffuse=diffuse, specular=BLACK)
+
+
+def _specular_material(n: float) -> Material:
+    return Material(emission=BLACK, ambient=BLACK, diffuse=(0, 0, 0, 1), specular=(1.0, 0.5, 0.25, 1.0), shininess=n)
+
+
+@pytest.mark.parametrize("n", [1.0, 5.0, 10.0, 100.0])
+def test_phong_is_r_dot_v_to_the_n(n):
+    # L at 30 deg from N in the XZ plane, so R is at -30 deg; V at -10 deg: angle(R, V) = 20 deg.
+    light = _directional(30.0, specular=WHITE)
+    v = math.radians(-10.0)
+    eye = (5 * math.sin(v), 0.0, 5 * math.cos(v))
+    got = _shade_one(_specular_material(n), [light], eye=eye, model="phong")
+    np.testing.assert_allclose(got[:3], np.array([1.0, 0.5, 0.25]) * math.cos(math.radians(20.0)) ** n, rtol=1e-12)
+
+
+@pytest.mark.parametrize("n", [1.0, 5.0, 10.0, 100.0])
+def test_blinn_phong_is_n_dot_h_to_the_n(n):
+    # L at 30 deg, V at 10 deg: H bisects them at 20 deg from N.
+    light = _directional(30.0, specular=WHITE)
+    v = math.radians(10.0)
+    eye = (5 * math.sin(v), 0.0, 5 * math.cos(v))
+    got = _shade_one(_specular_material(n), [light], eye=eye, model="blinn-phong")
+    np.testing.assert_allclose(got[:3], np.array([1.0, 0.5, 0.25]) * math.cos(math.radians(20.0)) ** n, rtol=1e-12)
+
+
+def test_specular_is_gated_by_n_dot_l():
+    # L just below the surface; V mirrors it so that R.V = 1 and N.H > 0, yet no highlight.
+    light = _directional(95.0, specular=WHITE)
+    eye = (-5 * math.sin(math.radians(85.0)), 0.0, 5 * math.cos(math.radians(85.0)))
+    for model in ("phong", "blinn-phong"):
+        assert _shade_one(_specular_material(10.0), [light], eye=eye, model=model)[:3].tolist() == [0, 0, 0]
+
+
+def test_shininess_zero_gives_full_specular_where_lit():
+    light = _directional(80.0, specular=WHITE)
+    got = _shade_one(_specular_material(0.0), [light], eye=(-5.0, 0.0, 0.1))  # R.V < 0, N.H small
+    np.testing.assert_allclose(got[:3], [1.0, 0.5, 0.25])
+
+
+def test_directional_light_is_not_attenuated():
+    light = Light("directional", (0.0, 0.0, 1.0), ambient=BLACK, diffuse=WHITE, specular=BLACK, attenuation=(9.0, 9.0, 9.0))
+    near = _shade_one(replace_diffuse(WHITE), [light], point=(0.0, 0.0, 0.0))
+    far = _shade_one(replace_diffuse(WHITE), [light], point=(0.0, 0.0, -1000.0), eye=(0, 0, -995.0))
+    np.testing.assert_allclose(near, far)
+    np.testing.assert_allclose(near[:3], [1.0, 1.0, 1.0])
+
+
+@pytest.mark.parametrize("c, d, clamped, unclamped", [
+    ((1.0, 1.0, 1.0), 2.0, 1 / 7, 1 / 7),
+    ((0.5, 0.0, 0.0), 3.0, 1.0, 2.0),
+    ((0.0, 0.0, 1.0), 0.5, 1.0, 4.0),
+    ((0.0, 0.0, 1.0), 4.0, 1 / 16, 1 / 16),
+])
+def test_attenuation_clamp_on_and_off(c, d, clamped, unclamped):
+    assert attenuation(c, np.array([d]), "clamped")[0] == pytest.approx(clamped, rel=1e-15)
+    assert attenuation(c, np.array([d]), "unclamped")[0] == pytest.approx(unclamped, rel=1e-15)
+
+
+def test_positional_light_attenuates_every_term_with_distance():
+    m = Material(emission=BLACK, ambient=(1.0, 1.0, 1.0, 1.0), diffuse=WHITE, specular=BLACK)
+    light = Light("positional", (0.0, 0.0, 3.0), ambient=(0.1, 0.1, 0.1, 1.0), diffuse=(0.5, 0.5, 0.5, 1.0),
+                  specular=BLACK, attenuation=(1.0, 0.5, 0.25))
+    expected = (0.1 + 0.5) / (1.0 + 0.5 * 3.0 + 0.25 * 9.0)
+    np.testing.assert_allclose(_shade_one(m, [light])[:3], [expected] * 3, rtol=1e-14)
+
+
+def test_light_at_the_surface_point_lights_only_ambient():
+    m = Material(emission=BLACK, ambient=WHITE, diffuse=WHITE, specular=WHITE, shininess=0.0)
+    light = Light("positional", (0.0, 0.0, 0.0), ambient=(0.25, 0.25, 0.25, 1.0), diffuse=WHITE, specular=WHITE,
+                  attenuation=(2.0, 0.0, 0.0))
+    np.testing.assert_allclose(_shade_one(m, [light])[:3], [0.125] * 3)
+
+
+def test_half_vector_of_zero_length_gives_no_blinn_highlight():
+    # V = -L: H = normalize(0) = 0, so N.H = 0 and (N.H)^n = 0 for n > 0, 1 for n = 0.
+    light = _directional(0.0, specular=WHITE)
+    eye = (0.0, 0.0, -5.0)
+    assert _shade_one(_specular_material(8.0), [light], eye=eye)[:3].tolist() == [0, 0, 0]
+    np.testing.assert_allclose(_shade_one(_specular_material(0.0), [light], eye=eye)[:3], [1.0, 0.5, 0.25])
+
+
+def test_zero_normal_gets_no_diffuse_or_specular():
+    m = Material(emission=BLACK, ambient=(0.5, 0.5, 0.5, 1.0), diffuse=WHITE, specular=WHITE, shininess=0.0)
+    light = _directional(0.0, ambient=(0.2, 0.2, 0.2, 1.0), diffuse=WHITE, specular=WHITE)
+    np.testing.assert_allclose(_shade_one(m, [light], normal=(0.0, 0.0, 0.0))[:3], [0.1] * 3)
+
+
+def test_result_is_clamped_and_alpha_is_diffuse_alpha():
+    m = Material(emission=(2.0, 0.5, 0.0, 1.0), ambient=BLACK, diffuse=(0.0, 0.0, 0.0, 0.25), specular=BLACK)
+    np.testing.assert_allclose(_shade_one(m, []), [1.0, 0.5, 0.0, 0.25])
+
+
+def test_unnormalised_inputs_are_normalised():
+    light = Light("directional", (0.0, 0.0, 7.0), ambient=BLACK, diffuse=WHITE, specular=BLACK)
+    np.testing.assert_allclose(_shade_one(replace_diffuse(WHITE), [light], normal=(0.0, 0.0, 3.0))[:3], [1.0] * 3)
+
+
+def test_helpers_define_the_undefined_cases():
+    assert power(np.array([0.0]), 0.0)[0] == 1.0
+    assert power(np.array([0.0]), 3.0)[0] == 0.0
+    assert safe_normalize(np.zeros((1, 3))).tolist() == [[0.0, 0.0, 0.0]]
