@@ -83,26 +83,21 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from .compare import Tolerance, compare
     from .gl import Renderer, create_context
-    from .oracle import reference_image
     from .scene_file import load_scene
+    from .verify import check_scene
 
     scene = load_scene(args.scene)
     ctx = create_context(args.backend)
-    renderer = Renderer(ctx)
-    frame = renderer.render(scene, args.size, "f4", ids=True)
-    frame8 = renderer.render(scene, args.size, "f1")
     start = time.perf_counter()
-    reference = reference_image(scene, frame.ids)
-    oracle_seconds = time.perf_counter() - start
-    report = compare(frame.color, reference, frame.ids, scene.background, frame8.color)
+    result = check_scene(Renderer(ctx), scene, args.size)
+    seconds = time.perf_counter() - start
     width, height = args.size
     print(f"scene      {scene.source}")
     print(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
-    print(f"oracle     {oracle_seconds * 1000:.0f} ms")
-    print(report.format(Tolerance()))
-    return 0 if report.passed(Tolerance()) else 1
+    print(f"time       {seconds:.2f} s (render, oracle, comparison)")
+    print(result.report.format())
+    return 0 if result.report.passed else 1
 
 
 def main(argv: list[str] | None = None) -> int:

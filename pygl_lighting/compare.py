@@ -22,14 +22,13 @@ def to_rgba8(image: np.ndarray) -> np.ndarray:
 class Tolerance:
     """What a render may differ from the oracle by.
 
-    On a float target: the max abs error over all covered pixels, and its 99.9th percentile. The
-    two differ because at grazing silhouettes (N.V near 0) a float32 rasteriser's barycentrics are
-    ill-conditioned: llvmpipe is off by up to ~1e-4 there however finely the mesh is tessellated,
-    while the bulk of pixels stays below 1e-5. On RGBA8: LSBs from the oracle's rounded value.
+    Float target: ``max_abs`` per covered pixel, plus, where given, that pixel's sample-position
+    allowance (``oracle.sample_position_allowance``: the error a float32 rasteriser makes by
+    sampling a few ulps off the exact centre, which only matters at grazing silhouettes).
+    RGBA8 target: ``max_lsb_rgba8`` from the oracle's rounded value, on every pixel.
     """
 
-    max_abs: float = 2.5e-4
-    p999_abs: float = 2e-5
+    max_abs: float = 2e-5
     max_lsb_rgba8: int = 1
 
 
@@ -37,10 +36,13 @@ class Tolerance:
 class Report:
     """The comparison of a float render (and, when given, an RGBA8 render) with the reference."""
 
+    tolerance: Tolerance
     covered_pixels: int
     max_abs_error: float
     p999_abs_error: float
     pixels_over_1lsb: int
+    pixels_over_tolerance: int  # error > tolerance.max_abs
+    pixels_beyond_allowance: int  # error > tolerance.max_abs + the pixel's allowance
     worst_pixel: tuple[int, int]  # (x, y), y = 0 at the top
     worst_actual: tuple[float, ...]
     worst_expected: tuple[float, ...]
@@ -48,24 +50,27 @@ class Report:
     inf_count: int
     background_mismatches: int
     rgba8_max_lsb: int | None = None
-    rgba8_pixels_over_1lsb: int | None = None
+    rgba8_pixels_over_tolerance: int | None = None
 
-    def passed(self, tolerance: Tolerance = Tolerance()) -> bool:
+    @property
+    def passed(self) -> bool:
         return (
             self.nan_count == 0
             and self.inf_count == 0
             and self.background_mismatches == 0
-            and self.max_abs_error <= tolerance.max_abs
-            and self.p999_abs_error <= tolerance.p999_abs
-            and (self.rgba8_max_lsb is None or self.rgba8_max_lsb <= tolerance.max_lsb_rgba8)
+            and self.pixels_beyond_allowance == 0
+            and (self.rgba8_max_lsb is None or self.rgba8_max_lsb <= self.tolerance.max_lsb_rgba8)
         )
 
-    def format(self, tolerance: Tolerance = Tolerance()) -> str:
+    def format(self) -> str:
         fmt = lambda values: "(" + ", ".join(f"{v:.6f}" for v in values) + ")"  # noqa: E731
+        tol = self.tolerance
         lines = [
             f"covered pixels          {self.covered_pixels}",
-            f"max abs error           {self.max_abs_error:.3e}   (tolerance {tolerance.max_abs:.1e})",
-            f"99.9th percentile       {self.p999_abs_error:.3e}   (tolerance {tolerance.p999_abs:.1e})",
+            f"max abs error           {self.max_abs_error:.3e}",
+            f"99.9th percentile       {self.p999_abs_error:.3e}",
+            f"{'pixels > ' + format(tol.max_abs, '.0e'):<24}{self.pixels_over_tolerance}, of which beyond their "
+            f"float32 sample-position allowance: {self.pixels_beyond_allowance}",
             f"pixels > 1 LSB (float)  {self.pixels_over_1lsb}",
             f"worst pixel             x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
             f"gpu {fmt(self.worst_actual)}  oracle {fmt(self.worst_expected)}",
@@ -74,11 +79,17 @@ class Report:
         ]
         if self.rgba8_max_lsb is not None:
             lines.append(
-                f"RGBA8 max error         {self.rgba8_max_lsb} LSB, {self.rgba8_pixels_over_1lsb} pixels > 1 LSB"
-                f"   (tolerance {tolerance.max_lsb_rgba8} LSB)"
+                f"RGBA8                   max {self.rgba8_max_lsb} LSB, {self.rgba8_pixels_over_tolerance} pixels "
+                f"> {tol.max_lsb_rgba8} LSB"
             )
-        lines.append("PASS" if self.passed(tolerance) else "FAIL")
+        lines.append("PASS" if self.passed else "FAIL")
         return "\n".join(lines)
+
+
+def abs_error(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """Per-pixel max abs error over the channels, (H, W); NaN counts as infinitely wrong."""
+    error = np.abs(actual.astype(np.float64) - expected).max(axis=-1)
+    return np.where(np.isnan(error), np.inf, error)
 
 
 def compare(
@@ -87,35 +98,38 @@ def compare(
     ids: np.ndarray,
     background: tuple[float, ...],
     actual_rgba8: np.ndarray | None = None,
+    allowance: np.ndarray | None = None,
+    tolerance: Tolerance = Tolerance(),
 ) -> Report:
     """Compare a float render ``actual`` with the reference ``expected`` (both (H, W, 4)) over the
-    pixels the coverage ``ids`` marks; uncovered pixels must equal ``background`` exactly."""
+    pixels the coverage ``ids`` marks; uncovered pixels must equal ``background`` exactly.
+    ``allowance`` (H, W) is each pixel's extra tolerance, zero when not given."""
     covered = ids[..., 0] > 0
-    nan_count = int(np.isnan(actual).sum())
-    inf_count = int(np.isinf(actual).sum())
-    error = np.abs(actual.astype(np.float64) - expected).max(axis=-1)
-    error = np.where(np.isnan(error), np.inf, error)  # a NaN is the worst error there is
+    error = abs_error(actual, expected)
     covered_error = np.where(covered, error, 0.0)
     worst_y, worst_x = np.unravel_index(np.argmax(covered_error), covered_error.shape)
+    extra = np.zeros(error.shape) if allowance is None else allowance
     background_f32 = np.asarray(background, np.float32)
-    background_mismatches = int((~covered & (actual != background_f32).any(axis=-1)).sum())
     rgba8_max = rgba8_over = None
     if actual_rgba8 is not None:
         # Over every pixel: the background must round the same way too.
         lsb = np.abs(actual_rgba8.astype(np.int16) - to_rgba8(expected).astype(np.int16)).max(axis=-1)
-        rgba8_max, rgba8_over = int(lsb.max()), int((lsb > 1).sum())
+        rgba8_max, rgba8_over = int(lsb.max()), int((lsb > tolerance.max_lsb_rgba8).sum())
     values = error[covered]
     return Report(
+        tolerance=tolerance,
         covered_pixels=int(covered.sum()),
         max_abs_error=float(values.max()) if values.size else 0.0,
         p999_abs_error=float(np.percentile(values, 99.9)) if values.size else 0.0,
         pixels_over_1lsb=int((values > LSB).sum()),
+        pixels_over_tolerance=int((values > tolerance.max_abs).sum()),
+        pixels_beyond_allowance=int((covered & (error > tolerance.max_abs + extra)).sum()),
         worst_pixel=(int(worst_x), int(worst_y)),
         worst_actual=tuple(float(v) for v in actual[worst_y, worst_x]),
         worst_expected=tuple(float(v) for v in expected[worst_y, worst_x]),
-        nan_count=nan_count,
-        inf_count=inf_count,
-        background_mismatches=background_mismatches,
+        nan_count=int(np.isnan(actual).sum()),
+        inf_count=int(np.isinf(actual).sum()),
+        background_mismatches=int((~covered & (actual != background_f32).any(axis=-1)).sum()),
         rgba8_max_lsb=rgba8_max,
-        rgba8_pixels_over_1lsb=rgba8_over,
+        rgba8_pixels_over_tolerance=rgba8_over,
     )

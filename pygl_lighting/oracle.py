@@ -20,9 +20,21 @@ from .transforms import light_vector, model_matrix, normal_matrix, projection_ma
 LightingSpace = Literal["eye", "world"]
 
 
-def pixel_centres_ndc(rows: np.ndarray, cols: np.ndarray, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
-    """NDC coordinates of pixel centres; row 0 is the top of the image."""
-    return (cols + 0.5) * (2.0 / width) - 1.0, 1.0 - (rows + 0.5) * (2.0 / height)
+# A float32 rasteriser evaluates varyings from plane equations anchored at the window origin, so
+# its effective sample position is off by a few ulps of the window coordinate. This many:
+SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, see README)
+_GRADIENT_STEP = 1e-3  # pixels, for the central differences of sample_position_allowance
+
+
+def pixel_centres_ndc(
+    rows: np.ndarray, cols: np.ndarray, width: int, height: int, offset: tuple[float, float] = (0.0, 0.0)
+) -> tuple[np.ndarray, np.ndarray]:
+    """NDC coordinates of pixel centres moved by ``offset`` (x right, y up, in pixels); row 0 is
+    the top of the image."""
+    return (
+        (cols + 0.5 + offset[0]) * (2.0 / width) - 1.0,
+        1.0 - (rows + 0.5 - offset[1]) * (2.0 / height),
+    )
 
 
 def perspective_barycentrics(clip: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -38,9 +50,12 @@ def perspective_barycentrics(clip: np.ndarray, x: np.ndarray, y: np.ndarray) -> 
     return b / b.sum(axis=1, keepdims=True)
 
 
-def reference_image(scene: Scene, ids: np.ndarray, space: LightingSpace = "eye") -> np.ndarray:
+def reference_image(
+    scene: Scene, ids: np.ndarray, space: LightingSpace = "eye", sample_offset: tuple[float, float] = (0.0, 0.0)
+) -> np.ndarray:
     """The float64 RGBA image (H, W, 4) the equation gives for ``scene`` with the GPU's coverage
-    ``ids`` (H, W, 2). ``space`` is where the lighting is computed; any space gives the same image."""
+    ``ids`` (H, W, 2), sampled at the pixel centres (moved by ``sample_offset`` pixels, x right,
+    y up). ``space`` is where the lighting is computed; any space gives the same image."""
     height, width = ids.shape[:2]
     image = np.empty((height, width, 4))
     image[:] = scene.background
@@ -57,7 +72,7 @@ def reference_image(scene: Scene, ids: np.ndarray, space: LightingSpace = "eye")
         model = model_matrix(obj.transform)
         faces = mesh.indices[ids[rows, cols, 1]]
         clip = np.concatenate([mesh.positions, np.ones((len(mesh.positions), 1))], axis=1) @ (clip_from_world @ model).T
-        b = perspective_barycentrics(clip[faces], *pixel_centres_ndc(rows, cols, width, height))
+        b = perspective_barycentrics(clip[faces], *pixel_centres_ndc(rows, cols, width, height, sample_offset))
         space_model = to_space @ model
         positions = transform_points(space_model, mesh.positions)
         normals = mesh.normals @ normal_matrix(space_model).T
@@ -66,3 +81,28 @@ def reference_image(scene: Scene, ids: np.ndarray, space: LightingSpace = "eye")
         image[rows, cols] = shade(P, N, eye, obj.material, lights, scene.global_ambient,
                                   scene.specular_model, scene.attenuation)
     return image
+
+
+def sample_position_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """How much each of ``pixels`` (an (H, W) mask) may differ from the reference because a float32
+    rasteriser samples it a few ulps away from the exact centre:
+
+        allowance = SAMPLE_POSITION_EPSILON * (|dI/dx| x_w + |dI/dy| y_w)
+
+    with x_w, y_w the window coordinates (origin bottom left) and the colour gradient taken by
+    central differences of the oracle. It matters only where shading changes fast across the
+    screen: grazing silhouettes, where a triangle is seen edge-on. Zero outside ``pixels``.
+    """
+    height, width = ids.shape[:2]
+    masked = np.where(pixels[..., None], ids, 0)
+    h = _GRADIENT_STEP
+
+    def slope(dx: float, dy: float) -> np.ndarray:
+        ahead = reference_image(scene, masked, sample_offset=(dx, dy))
+        behind = reference_image(scene, masked, sample_offset=(-dx, -dy))
+        return np.abs(ahead - behind).max(axis=-1) / (2.0 * h)
+
+    rows, cols = np.mgrid[0:height, 0:width]
+    x_window, y_window = cols + 0.5, height - rows - 0.5
+    allowance = SAMPLE_POSITION_EPSILON * (slope(h, 0.0) * x_window + slope(0.0, h) * y_window)
+    return np.where(pixels, allowance, 0.0)

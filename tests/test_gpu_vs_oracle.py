@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import trimesh
 
-from pygl_lighting.compare import Tolerance, compare
+from pygl_lighting.compare import compare
 from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene
+from pygl_lighting.verify import check_scene
 
 from .scenes import LAMP, SUN, primitives_scene, sphere_scene, with_material
 
@@ -19,11 +20,9 @@ SIZE = (96, 72)
 
 
 def assert_matches_oracle(renderer, scene, size=SIZE):
-    frame = renderer.render(scene, size, "f4", ids=True)
-    frame8 = renderer.render(scene, size, "f1")
-    report = compare(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background, frame8.color)
+    report = check_scene(renderer, scene, size).report
     assert report.covered_pixels > 0.05 * size[0] * size[1], "the scene should cover part of the image"
-    assert report.passed(Tolerance()), report.format()
+    assert report.passed, report.format()
     return report
 
 
@@ -84,8 +83,8 @@ def test_a_wrong_equation_is_caught(renderer):
     frame = renderer.render(scene, SIZE, "f4", ids=True)
     wrong = reference_image(with_material(scene, shininess=41.0), frame.ids)
     report = compare(frame.color, wrong, frame.ids, scene.background)
-    assert not report.passed(Tolerance())
-    assert report.max_abs_error > 1e-3
+    assert not report.passed
+    assert report.max_abs_error > 1e-3 and report.pixels_beyond_allowance > 100
 
 
 def test_rgba8_render_rounds_like_the_oracle(renderer):
@@ -95,3 +94,34 @@ def test_rgba8_render_rounds_like_the_oracle(renderer):
     assert frame8.color.dtype == np.uint8
     report = compare(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background, frame8.color)
     assert report.rgba8_max_lsb <= 1
+
+
+def test_default_scene_at_the_cli_size(renderer):
+    report = assert_matches_oracle(renderer, load_scene(), (960, 540))
+    assert report.p999_abs_error < 1e-5 and report.pixels_over_1lsb == 0
+
+
+def test_sample_position_allowance_is_tiny_except_at_grazing_silhouettes(renderer):
+    from pygl_lighting.oracle import sample_position_allowance
+
+    scene = load_scene()
+    frame = renderer.render(scene, (480, 270), "f4", ids=True)
+    covered = frame.ids[..., 0] > 0
+    allowance = sample_position_allowance(scene, frame.ids, covered)
+    assert np.median(allowance[covered]) < 1e-6
+    assert (allowance[covered] > 2e-5).mean() < 0.01
+    assert (allowance[~covered] == 0).all()
+
+
+def test_an_error_at_one_interior_pixel_is_caught(renderer):
+    scene = sphere_scene()
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    reference = reference_image(scene, frame.ids)
+    color = frame.color.copy()
+    color[SIZE[1] // 2, SIZE[0] // 2, 1] += 1e-4  # the sphere's centre faces the camera
+    from pygl_lighting.oracle import sample_position_allowance
+
+    covered = frame.ids[..., 0] > 0
+    report = compare(color, reference, frame.ids, scene.background,
+                     allowance=sample_position_allowance(scene, frame.ids, covered))
+    assert report.pixels_beyond_allowance == 1 and report.worst_pixel == (SIZE[0] // 2, SIZE[1] // 2)

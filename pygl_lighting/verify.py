@@ -1,0 +1,31 @@
+"""Render a scene and check every pixel against the oracle: what ``pygl-lighting check`` runs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .compare import Report, Tolerance, abs_error, compare
+from .gl import Frame, Renderer
+from .model import Scene
+from .oracle import reference_image, sample_position_allowance
+
+
+@dataclass(frozen=True)
+class Check:
+    report: Report
+    frame: Frame  # the float32 render, with coverage ids
+    reference: np.ndarray  # the oracle's float64 image
+
+
+def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], tolerance: Tolerance = Tolerance()) -> Check:
+    """Render ``scene`` to float32 (with coverage) and RGBA8, recompute it with the oracle, and
+    compare. The sample-position allowance is computed only where the error exceeds the tolerance."""
+    frame = renderer.render(scene, size, "f4", ids=True)
+    frame8 = renderer.render(scene, size, "f1")
+    reference = reference_image(scene, frame.ids)
+    suspects = (frame.ids[..., 0] > 0) & (abs_error(frame.color, reference) > tolerance.max_abs)
+    allowance = sample_position_allowance(scene, frame.ids, suspects) if suspects.any() else None
+    report = compare(frame.color, reference, frame.ids, scene.background, frame8.color, allowance, tolerance)
+    return Check(report, frame, reference)
