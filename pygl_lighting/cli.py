@@ -53,11 +53,17 @@ def _output(path: Path, suffix: str, option: str) -> Path:
         raise UsageError(f"{option}: {path}: the file name must end in {suffix}")
     if path.is_dir():
         raise UsageError(f"{option}: {path}: is a directory")
-    path.parent.mkdir(parents=True, exist_ok=True)
     return path
 
 
-def _wrote(path: Path, existed: bool) -> None:
+def _write(path: Path, option: str, save) -> None:
+    """Create the folders and call ``save(path)``; say so, and whether a file was replaced."""
+    existed = path.exists()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        save(path)
+    except OSError as exc:
+        raise UsageError(f"{option}: {path}: cannot write ({exc.strerror or exc})") from None
     print(f"wrote {path}" + (" (replaced the existing file)" if existed else ""))
 
 
@@ -71,14 +77,11 @@ def _render(args: argparse.Namespace) -> int:
     npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
     scene = load_scene(args.scene)
     renderer = Renderer(create_context(args.backend))
-    frame = renderer.render(scene, args.size, "f1")
-    existed = png.exists()
-    Image.fromarray(frame.color, "RGBA").save(png)
-    _wrote(png, existed)
+    color8 = renderer.render(scene, args.size, "f1").color
+    _write(png, "-o", lambda path: Image.fromarray(color8, "RGBA").save(path))
     if npy is not None:
-        existed = npy.exists()
-        np.save(npy, renderer.render(scene, args.size, "f4").color)
-        _wrote(npy, existed)
+        color = renderer.render(scene, args.size, "f4").color
+        _write(npy, "--float", lambda path: np.save(path, color))
     return 0
 
 

@@ -33,7 +33,8 @@ from .model import (
 
 FORMAT = "pygl_lighting/scene"
 VERSION = 1
-MAX_SHININESS = 10_000.0  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
+MAX_SHININESS = 10_000.0
+MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
 
 T = TypeVar("T")
 _MISSING = object()
@@ -57,6 +58,8 @@ def load_scene(path: str | Path | None = None) -> Scene:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise SceneError("", f"line {exc.lineno}, column {exc.colno}: invalid JSON: {exc.msg}", str(path)) from None
+    except ValueError as exc:  # e.g. an integer literal over Python's digit limit
+        raise SceneError("", f"invalid JSON: {exc}", str(path)) from None
     return parse_scene(data, base_dir=path.parent, source=str(path))
 
 
@@ -101,9 +104,13 @@ def _json_type(value: Any) -> str:
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"must be a number, not {_json_type(value)}")
-    if not math.isfinite(value):
+    try:
+        number = float(value)  # an integer too large for a float overflows here
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
         raise SceneError(where, "must be finite (NaN and Infinity are not allowed)")
-    return float(value)
+    return number
 
 
 def _numbers(value: Any, where: str, sizes: tuple[int, ...]) -> tuple[float, ...]:
@@ -274,7 +281,10 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     if "file" in f.data:
         path = f.take("file", _name)
         f.finish(["file"])
-        resolved = (base_dir / path).resolve()
+        try:
+            resolved = (base_dir / path).resolve()
+        except (OSError, ValueError) as exc:  # e.g. a NUL character in the name
+            raise SceneError(f"{where}.file", f"not a usable file name ({exc})") from None
         if not resolved.is_file():
             raise SceneError(f"{where}.file", f"mesh file not found: {resolved}")
         return FileMesh(resolved)
@@ -286,8 +296,8 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
             continue
         if minimum is None and value <= 0.0:
             raise SceneError(f"{where}.{name}", "must be > 0")
-        if minimum is not None and (value != int(value) or value < minimum):
-            raise SceneError(f"{where}.{name}", f"must be an integer >= {minimum}")
+        if minimum is not None and (value != int(value) or not minimum <= value <= MAX_DIVISIONS):
+            raise SceneError(f"{where}.{name}", f"must be an integer in [{minimum}, {MAX_DIVISIONS}]")
         params.append((name, value))
     f.finish(["primitive", *PRIMITIVE_PARAMS[kind]])
     return PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]

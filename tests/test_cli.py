@@ -215,8 +215,6 @@ def test_no_command_is_an_argparse_error(capsys):
     assert "usage: pygl-lighting" in capsys.readouterr().err
 
 
-@pytest.mark.xfail(reason="cli.py:56 _output: path.parent.mkdir() raises FileExistsError when a parent of -o "
-                          "is an existing file; main() does not catch it: traceback and exit status 1", strict=True)
 def test_output_under_a_file_is_a_clear_error(tmp_path):
     (tmp_path / "afile").write_text("not a folder\n", encoding="utf-8")
     result = run_cli("render", "-o", "afile/out.png", "--size", "8x8", cwd=tmp_path)

@@ -327,22 +327,24 @@ CASES = [
                  "must be > 0", id="size-torus-major-0"),
     pytest.param(put("objects", 1, "mesh", {"primitive": "torus", "minor_radius": -0.1}),
                  "objects[1].mesh.minor_radius", "must be > 0", id="size-torus-minor-negative"),
-    pytest.param(put("objects", 0, "mesh", "segments", 16.5), "objects[0].mesh.segments", "must be an integer >= 3",
+    pytest.param(put("objects", 0, "mesh", "segments", 16.5), "objects[0].mesh.segments", "must be an integer in [3, 4096]",
                  id="segments-non-integer"),
-    pytest.param(put("objects", 0, "mesh", "segments", 2), "objects[0].mesh.segments", "must be an integer >= 3",
+    pytest.param(put("objects", 0, "mesh", "segments", 2), "objects[0].mesh.segments", "must be an integer in [3, 4096]",
                  id="segments-sphere-too-few"),
-    pytest.param(put("objects", 0, "mesh", "rings", 1), "objects[0].mesh.rings", "must be an integer >= 2",
+    pytest.param(put("objects", 0, "mesh", "segments", 1e300), "objects[0].mesh.segments",
+                 "must be an integer in [3, 4096]", id="segments-too-many"),
+    pytest.param(put("objects", 0, "mesh", "rings", 1), "objects[0].mesh.rings", "must be an integer in [2, 4096]",
                  id="rings-sphere-too-few"),
-    pytest.param(put("objects", 0, "mesh", "rings", 7.25), "objects[0].mesh.rings", "must be an integer >= 2",
+    pytest.param(put("objects", 0, "mesh", "rings", 7.25), "objects[0].mesh.rings", "must be an integer in [2, 4096]",
                  id="rings-non-integer"),
     pytest.param(put("objects", 1, "mesh", {"primitive": "torus", "segments": 2}), "objects[1].mesh.segments",
-                 "must be an integer >= 3", id="segments-torus-too-few"),
+                 "must be an integer in [3, 4096]", id="segments-torus-too-few"),
     pytest.param(put("objects", 1, "mesh", {"primitive": "torus", "sides": 2}), "objects[1].mesh.sides",
-                 "must be an integer >= 3", id="sides-torus-too-few"),
+                 "must be an integer in [3, 4096]", id="sides-torus-too-few"),
     pytest.param(put("objects", 1, "mesh", {"primitive": "plane", "divisions": 0}), "objects[1].mesh.divisions",
-                 "must be an integer >= 1", id="divisions-plane-0"),
+                 "must be an integer in [1, 4096]", id="divisions-plane-0"),
     pytest.param(put("objects", 1, "mesh", {"primitive": "plane", "divisions": 1.5}), "objects[1].mesh.divisions",
-                 "must be an integer >= 1", id="divisions-plane-non-integer"),
+                 "must be an integer in [1, 4096]", id="divisions-plane-non-integer"),
     # transforms
     pytest.param(put("objects", 0, "transform", "scale", [1, 0, 1]), "objects[0].transform.scale", SCALE_RULE,
                  id="scale-zero-y"),
@@ -710,11 +712,9 @@ def test_parse_scene_does_not_modify_its_input():
 
 
 # --------------------------------------------------------------------------------------------
-# Bugs found while writing these tests: the library raises something other than SceneError.
+# Inputs that once raised something other than SceneError.
 
 
-@pytest.mark.xfail(reason="scene_file.py:104 _number: math.isfinite() on a JSON integer too large for a "
-                          "float raises OverflowError (a traceback) instead of a SceneError", strict=True)
 def test_huge_json_integer_is_a_scene_error(tmp_path):
     path = write_scene(tmp_path / "scene.json", broken(put("camera", "fov_y_deg", "@X@")), {"X": "1" + "0" * 400})
     with pytest.raises(SceneError) as info:
@@ -723,8 +723,6 @@ def test_huge_json_integer_is_a_scene_error(tmp_path):
     assert str(info.value).startswith(f"{path}: camera.fov_y_deg: ")
 
 
-@pytest.mark.xfail(reason="scene_file.py:57-59 load_scene catches only JSONDecodeError: json.loads raises a "
-                          "plain ValueError for an integer over 4300 digits (a traceback)", strict=True)
 def test_integer_over_the_digit_limit_is_a_scene_error(tmp_path):
     path = write_scene(tmp_path / "scene.json", broken(put("camera", "far", "@X@")), {"X": "9" * 5000})
     with pytest.raises(SceneError) as info:
@@ -732,8 +730,6 @@ def test_integer_over_the_digit_limit_is_a_scene_error(tmp_path):
     assert str(info.value).startswith(f"{path}: ")
 
 
-@pytest.mark.xfail(reason="scene_file.py:277 _mesh: Path.resolve() raises ValueError ('embedded null byte') "
-                          "for a mesh file name with a NUL character, instead of a SceneError", strict=True)
 def test_mesh_file_name_with_nul_is_a_scene_error(tmp_path):
     with pytest.raises(SceneError) as info:
         parse_scene(_file_mesh_scene("mesh\x00.obj"), tmp_path, SOURCE)
