@@ -1,0 +1,46 @@
+"""A non-editable install (a built wheel) carries the shader pack and the default scene."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("wheel")
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(out), str(ROOT)],
+                   check=True, timeout=300)
+    (path,) = out.glob("pygl_lighting-*.whl")
+    return path
+
+
+def test_wheel_contains_the_shaders_and_default_scene(wheel):
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for shader in (ROOT / "shaders").iterdir():
+        assert f"pygl_lighting/shaders/{shader.name}" in names
+    assert "pygl_lighting/data/default_scene.json" in names
+
+
+def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
+    target = tmp_path / "site"
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+                   check=True, timeout=300)
+    probe = (
+        "import pygl_lighting, pygl_lighting.shaders as s, sys;"
+        "print(pygl_lighting.__file__); print(s.shader_dir());"
+        "from pygl_lighting.cli import main; sys.exit(main(['check', '--size', '64x48']))"
+    )
+    # Run outside the source tree, with the installed copy first on the path.
+    result = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True,
+                            env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"}, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    package_file, shader_dir = result.stdout.splitlines()[:2]
+    assert Path(package_file).is_relative_to(target) and Path(shader_dir).is_relative_to(target)
+    assert "PASS" in result.stdout
