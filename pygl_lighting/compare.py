@@ -22,10 +22,11 @@ def to_rgba8(image: np.ndarray) -> np.ndarray:
 class Tolerance:
     """What a render may differ from the oracle by.
 
-    Float target: ``max_abs`` per covered pixel, plus, where given, that pixel's sample-position
-    allowance (``oracle.sample_position_allowance``: the error a float32 rasteriser makes by
-    sampling a few ulps off the exact centre, which only matters at grazing silhouettes).
-    RGBA8 target: ``max_lsb_rgba8`` from the oracle's rounded value, on every pixel.
+    Float target: ``max_abs`` per covered pixel, plus, where given, that pixel's float32 allowance
+    (``oracle.float32_allowance``: what float32 arithmetic may change where the image is nearly
+    discontinuous: grazing silhouettes, highlights cut off at the terminator).
+    RGBA8 target: ``max_lsb_rgba8`` from the oracle's rounded value on every pixel, plus the
+    allowance in LSBs, rounded up.
     """
 
     max_abs: float = 2e-5
@@ -50,7 +51,7 @@ class Report:
     inf_count: int
     background_mismatches: int
     rgba8_max_lsb: int | None = None
-    rgba8_pixels_over_tolerance: int | None = None
+    rgba8_pixels_beyond_allowance: int | None = None  # off by > max_lsb_rgba8 + the pixel's allowance
 
     @property
     def passed(self) -> bool:
@@ -59,7 +60,7 @@ class Report:
             and self.inf_count == 0
             and self.background_mismatches == 0
             and self.pixels_beyond_allowance == 0
-            and (self.rgba8_max_lsb is None or self.rgba8_max_lsb <= self.tolerance.max_lsb_rgba8)
+            and not self.rgba8_pixels_beyond_allowance
         )
 
     def format(self) -> str:
@@ -70,7 +71,7 @@ class Report:
             f"max abs error           {self.max_abs_error:.3e}",
             f"99.9th percentile       {self.p999_abs_error:.3e}",
             f"{'pixels > ' + format(tol.max_abs, '.0e'):<24}{self.pixels_over_tolerance}, of which beyond their "
-            f"float32 sample-position allowance: {self.pixels_beyond_allowance}",
+            f"float32 allowance: {self.pixels_beyond_allowance}",
             f"pixels > 1 LSB (float)  {self.pixels_over_1lsb}",
             f"worst pixel             x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
             f"gpu {fmt(self.worst_actual)}  oracle {fmt(self.worst_expected)}",
@@ -79,8 +80,8 @@ class Report:
         ]
         if self.rgba8_max_lsb is not None:
             lines.append(
-                f"RGBA8                   max {self.rgba8_max_lsb} LSB, {self.rgba8_pixels_over_tolerance} pixels "
-                f"> {tol.max_lsb_rgba8} LSB"
+                f"RGBA8                   max {self.rgba8_max_lsb} LSB; pixels > {tol.max_lsb_rgba8} LSB beyond "
+                f"their float32 allowance: {self.rgba8_pixels_beyond_allowance}"
             )
         lines.append("PASS" if self.passed else "FAIL")
         return "\n".join(lines)
@@ -114,7 +115,8 @@ def compare(
     if actual_rgba8 is not None:
         # Over every pixel: the background must round the same way too.
         lsb = np.abs(actual_rgba8.astype(np.int16) - to_rgba8(expected).astype(np.int16)).max(axis=-1)
-        rgba8_max, rgba8_over = int(lsb.max()), int((lsb > tolerance.max_lsb_rgba8).sum())
+        rgba8_max = int(lsb.max())
+        rgba8_over = int((lsb > tolerance.max_lsb_rgba8 + np.ceil(extra * 255.0)).sum())
     values = error[covered]
     return Report(
         tolerance=tolerance,
@@ -131,5 +133,5 @@ def compare(
         inf_count=int(np.isinf(actual).sum()),
         background_mismatches=int((~covered & (actual != background_f32).any(axis=-1)).sum()),
         rgba8_max_lsb=rgba8_max,
-        rgba8_pixels_over_tolerance=rgba8_over,
+        rgba8_pixels_beyond_allowance=rgba8_over,
     )

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import AttenuationForm, Light, Material, SpecularModel
+from .uniforms import gpu_float
 
 
 @dataclass(frozen=True)
@@ -30,10 +31,20 @@ class SpaceLight:
     vector: np.ndarray
 
 
+# Vectors below are component-first, (3, k): each component a contiguous row, which keeps the
+# element-wise arithmetic fast.
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per-column dot product of (3, k) vectors (either may be (3, 1))."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def safe_normalize(v: np.ndarray) -> np.ndarray:
-    """v / |v| along the last axis, and 0 where |v| = 0."""
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.divide(v, length, out=np.zeros_like(v), where=length > 0.0)
+    """v / |v| for (3, k) vectors, and 0 where |v| = 0."""
+    length = np.sqrt(dot(v, v))
+    inverse = np.divide(1.0, length, out=np.zeros_like(length), where=length > 0.0)
+    return v * inverse
 
 
 def power(base: np.ndarray, exponent: float) -> np.ndarray:
@@ -49,21 +60,18 @@ def attenuation(c: tuple[float, float, float], d: np.ndarray, form: AttenuationF
 
 
 def specular_factor(N: np.ndarray, L: np.ndarray, V: np.ndarray, shininess: float, model: SpecularModel) -> np.ndarray:
-    """S = max(R.V, 0)^n (Phong) or max(N.H, 0)^n (Blinn-Phong); (k, 3) unit vectors in, (k,) out."""
+    """S = max(R.V, 0)^n (Phong, R = 2(L.N)N - L) or max(N.H, 0)^n (Blinn-Phong, H = (L+V)/|L+V|);
+    (3, k) unit vectors in, (k,) out."""
     if model == "phong":
-        R = 2.0 * _dot(L, N)[:, None] * N - L
-        cosine = np.maximum(_dot(R, V), 0.0)
+        R = 2.0 * dot(L, N) * N - L
+        cosine = np.maximum(dot(R, V), 0.0)
     else:
-        cosine = np.maximum(_dot(N, safe_normalize(L + V)), 0.0)
+        cosine = np.maximum(dot(N, safe_normalize(L + V)), 0.0)
     return power(cosine, shininess)
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.einsum("ij,ij->i", a, b)
-
-
 def _rgb(color: tuple[float, ...]) -> np.ndarray:
-    return np.asarray(color[:3], np.float64)
+    return np.asarray(color[:3], np.float64)[:, None]
 
 
 def shade(
@@ -75,29 +83,31 @@ def shade(
     global_ambient: tuple[float, ...],
     specular_model: SpecularModel,
     attenuation_form: AttenuationForm,
+    specular_gate: float = 0.0,
 ) -> np.ndarray:
-    """RGBA colour (k, 4) at surface points ``P`` (k, 3) with (not necessarily unit) ``normals``,
-    seen from ``eye``; all in one space."""
+    """RGBA colour (4, k) at surface points ``P`` (3, k) with (not necessarily unit) ``normals``
+    (3, k), seen from ``eye`` (3,); all in one space. The specular term is on where
+    N.L > ``specular_gate`` (0 in the equation; moved only to measure how much the gate matters)."""
     N = safe_normalize(normals)
-    V = safe_normalize(eye - P)
+    V = safe_normalize(np.asarray(eye, np.float64)[:, None] - P)
     k_a, k_d, k_s = _rgb(material.ambient), _rgb(material.diffuse), _rgb(material.specular)
-    color = np.broadcast_to(_rgb(material.emission) + _rgb(global_ambient) * k_a, P.shape).copy()
+    # The exponent as the shader receives it: x^n jumps at n = 0, where a tiny n may end up.
+    shininess = gpu_float(material.shininess)
+    color = np.repeat(_rgb(material.emission) + _rgb(global_ambient) * k_a, P.shape[1], axis=1)
     for space_light in lights:
         light = space_light.light
         if light.type == "directional":
-            L = np.broadcast_to(safe_normalize(space_light.vector), P.shape)
-            att = np.ones(len(P))
+            L = safe_normalize(np.asarray(space_light.vector, np.float64)[:, None])
+            att = 1.0
         else:
-            to_light = space_light.vector - P
-            d = np.linalg.norm(to_light, axis=-1)
+            to_light = np.asarray(space_light.vector, np.float64)[:, None] - P
+            d = np.sqrt(dot(to_light, to_light))
             L = safe_normalize(to_light)
             att = attenuation(light.attenuation, d, attenuation_form)
-        n_dot_l = _dot(N, L)
-        term = _rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0)[:, None]
-        lit = n_dot_l > 0.0
-        if lit.any():
-            s = specular_factor(N[lit], L[lit], V[lit], material.shininess, specular_model)
-            term[lit] += _rgb(light.specular) * k_s * s[:, None]
-        color += att[:, None] * term
-    alpha = np.full((len(P), 1), material.diffuse[3])
-    return np.concatenate([np.clip(color, 0.0, 1.0), alpha], axis=1)
+        n_dot_l = dot(N, L)
+        s = np.where(n_dot_l > specular_gate, specular_factor(N, L, V, shininess, specular_model), 0.0)
+        term = _rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0)
+        term += _rgb(light.specular) * k_s * s
+        color += att * term
+    alpha = np.full((1, P.shape[1]), material.diffuse[3])
+    return np.concatenate([np.clip(color, 0.0, 1.0), alpha])

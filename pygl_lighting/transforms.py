@@ -45,8 +45,11 @@ def normal_matrix(model_view: np.ndarray) -> np.ndarray:
     return np.linalg.inv(model_view[:3, :3]).T
 
 
-def transform_points(m: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Apply a 4x4 affine matrix to (n, 3) points."""
+def transform_points(m: np.ndarray, points: np.ndarray, homogeneous: bool = False) -> np.ndarray:
+    """Apply a 4x4 matrix to (n, 3) points (w = 1): (n, 3) for an affine ``m``, or all four
+    homogeneous coordinates (n, 4) with ``homogeneous`` (for a projection)."""
+    if homogeneous:
+        return points @ m[:, :3].T + m[:, 3]
     return points @ m[:3, :3].T + m[:3, 3]
 
 

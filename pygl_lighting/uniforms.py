@@ -25,6 +25,13 @@ LIGHT_DTYPE = np.dtype(
 )
 
 
+def gpu_float(value: float) -> float:
+    """``value`` as a shader receives it: rounded to float32, with subnormals flushed to zero as
+    many GPUs do (llvmpipe among them); the host sends this, and the oracle computes with it."""
+    single = np.float32(value)
+    return 0.0 if abs(single) < np.finfo(np.float32).tiny else float(single)
+
+
 def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
     """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix."""
     block = np.zeros(len(lights), LIGHT_DTYPE)

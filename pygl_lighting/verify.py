@@ -9,7 +9,7 @@ import numpy as np
 from .compare import Report, Tolerance, abs_error, compare
 from .gl import Frame, Renderer
 from .model import Scene
-from .oracle import reference_image, sample_position_allowance
+from .oracle import reference_image, float32_allowance
 
 
 @dataclass(frozen=True)
@@ -21,11 +21,11 @@ class Check:
 
 def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], tolerance: Tolerance = Tolerance()) -> Check:
     """Render ``scene`` to float32 (with coverage) and RGBA8, recompute it with the oracle, and
-    compare. The sample-position allowance is computed only where the error exceeds the tolerance."""
+    compare. The float32 allowance is computed only where the error exceeds the tolerance."""
     frame = renderer.render(scene, size, "f4", ids=True)
     frame8 = renderer.render(scene, size, "f1")
     reference = reference_image(scene, frame.ids)
     suspects = (frame.ids[..., 0] > 0) & (abs_error(frame.color, reference) > tolerance.max_abs)
-    allowance = sample_position_allowance(scene, frame.ids, suspects) if suspects.any() else None
+    allowance = float32_allowance(scene, frame.ids, suspects) if suspects.any() else None
     report = compare(frame.color, reference, frame.ids, scene.background, frame8.color, allowance, tolerance)
     return Check(report, frame, reference)

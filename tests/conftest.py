@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import moderngl
 import pytest
+from hypothesis import settings
+
+settings.register_profile("default", max_examples=20)
+settings.register_profile("thorough", max_examples=400)
+settings.load_profile("default")
 
 from pygl_lighting.gl import Renderer, create_context
 

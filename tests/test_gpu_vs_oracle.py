@@ -101,13 +101,13 @@ def test_default_scene_at_the_cli_size(renderer):
     assert report.p999_abs_error < 1e-5 and report.pixels_over_1lsb == 0
 
 
-def test_sample_position_allowance_is_tiny_except_at_grazing_silhouettes(renderer):
-    from pygl_lighting.oracle import sample_position_allowance
+def test_float32_allowance_is_tiny_except_at_grazing_silhouettes(renderer):
+    from pygl_lighting.oracle import float32_allowance
 
     scene = load_scene()
     frame = renderer.render(scene, (480, 270), "f4", ids=True)
     covered = frame.ids[..., 0] > 0
-    allowance = sample_position_allowance(scene, frame.ids, covered)
+    allowance = float32_allowance(scene, frame.ids, covered)
     assert np.median(allowance[covered]) < 1e-6
     assert (allowance[covered] > 2e-5).mean() < 0.01
     assert (allowance[~covered] == 0).all()
@@ -119,9 +119,9 @@ def test_an_error_at_one_interior_pixel_is_caught(renderer):
     reference = reference_image(scene, frame.ids)
     color = frame.color.copy()
     color[SIZE[1] // 2, SIZE[0] // 2, 1] += 1e-4  # the sphere's centre faces the camera
-    from pygl_lighting.oracle import sample_position_allowance
+    from pygl_lighting.oracle import float32_allowance
 
     covered = frame.ids[..., 0] > 0
     report = compare(color, reference, frame.ids, scene.background,
-                     allowance=sample_position_allowance(scene, frame.ids, covered))
+                     allowance=float32_allowance(scene, frame.ids, covered))
     assert report.pixels_beyond_allowance == 1 and report.worst_pixel == (SIZE[0] // 2, SIZE[1] // 2)

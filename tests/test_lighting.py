@@ -18,8 +18,8 @@ NO_MATERIAL = Material(emission=BLACK, ambient=BLACK, diffuse=(0.0, 0.0, 0.0, 1.
 def _shade_one(material, lights, point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), eye=(0.0, 0.0, 5.0),
                global_ambient=BLACK, model="blinn-phong", form="clamped") -> np.ndarray:
     space_lights = [SpaceLight(l, np.asarray(l.vector, np.float64)) for l in lights]
-    return shade(np.array([point], np.float64), np.array([normal], np.float64), np.asarray(eye, np.float64),
-                 material, space_lights, global_ambient, model, form)[0]
+    return shade(np.array([point], np.float64).T, np.array([normal], np.float64).T, np.asarray(eye, np.float64),
+                 material, space_lights, global_ambient, model, form)[:, 0]
 
 
 def _directional(theta_deg: float, **colors) -> Light:
@@ -155,4 +155,4 @@ def test_unnormalised_inputs_are_normalised():
 def test_helpers_define_the_undefined_cases():
     assert power(np.array([0.0]), 0.0)[0] == 1.0
     assert power(np.array([0.0]), 3.0)[0] == 0.0
-    assert safe_normalize(np.zeros((1, 3))).tolist() == [[0.0, 0.0, 0.0]]
+    assert safe_normalize(np.zeros((3, 1))).tolist() == [[0.0], [0.0], [0.0]]

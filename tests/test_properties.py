@@ -14,7 +14,9 @@ from pygl_lighting.oracle import reference_image
 from pygl_lighting.verify import check_scene
 
 SIZE = (48, 40)
-PROPERTY_SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+# The number of examples comes from the hypothesis profile (tests/conftest.py): 20 by default,
+# more with --hypothesis-profile=thorough.
+PROPERTY_SETTINGS = settings(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 unit = st.floats(0.0, 1.0)
 color = st.tuples(unit, unit, unit, st.just(1.0))
@@ -62,7 +64,9 @@ def test_lighting_in_world_space_equals_eye_space(renderer, scene):
     ids = renderer.render(scene, SIZE, "f4", ids=True).ids
     eye = reference_image(scene, ids, space="eye")
     world = reference_image(scene, ids, space="world")
-    assert np.abs(eye - world).max() < 1e-9
+    # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ.
+    gate = np.abs(reference_image(scene, ids, specular_gate=-1e-12) - reference_image(scene, ids, specular_gate=1e-12))
+    assert (np.abs(eye - world) <= 1e-9 + gate).all()
 
 
 def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, float, float]:
@@ -95,8 +99,11 @@ def test_rigid_motion_of_the_whole_scene_leaves_the_image_unchanged(renderer, sc
     # Rasterisation may flip a few edge pixels to the neighbouring triangle, never many.
     same = (before.frame.ids == after.frame.ids).all(axis=-1)
     assert same.mean() > 0.97
-    # The oracle sees the same scene in eye space: its images agree wherever coverage does.
-    assert np.abs(before.reference - after.reference)[same].max() < 1e-9
+    # The oracle sees the same scene in eye space: its images agree wherever coverage does (up to
+    # the specular gate, where N.L rounds to 0 in one and not in the other).
+    ids = before.frame.ids
+    gate = np.abs(reference_image(scene, ids, specular_gate=-1e-12) - reference_image(scene, ids, specular_gate=1e-12))
+    assert (np.abs(before.reference - after.reference) <= 1e-9 + gate)[same].all()
     # And so does the GPU, within what each may differ from the oracle.
     assert np.abs(before.frame.color - after.frame.color)[same].max() < 2 * 2e-5 + max(
         before.report.max_abs_error, after.report.max_abs_error)

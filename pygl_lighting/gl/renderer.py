@@ -10,7 +10,7 @@ import numpy as np
 from ..geometry import build_mesh
 from ..model import MAX_LIGHTS, MeshSource, Scene
 from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
-from ..uniforms import LIGHT_DTYPE, pack_lights
+from ..uniforms import LIGHT_DTYPE, gpu_float, pack_lights
 from ..variant import ShaderVariant, active_lights, variant_for
 from .programs import ProgramCache
 
@@ -99,7 +99,7 @@ class Renderer:
                 "u_material.ambient": obj.material.ambient,
                 "u_material.diffuse": obj.material.diffuse,
                 "u_material.specular": obj.material.specular,
-                "u_material.shininess": obj.material.shininess,
+                "u_material.shininess": gpu_float(obj.material.shininess),
             }
             for name, value in uniforms.items():
                 if name in program:  # a variant leaves out the uniforms its terms do not use
