@@ -43,6 +43,13 @@ class _Target:
     ids_only: moderngl.Framebuffer | None  # for clearing the ids to integer 0
 
 
+def _front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
+    """Object indices, nearest origin first (eye-space depth): the depth test then rejects hidden
+    fragments before they are shaded. Only the speed depends on the order."""
+    depth = [-(view @ model_matrix(o.transform))[2, 3] for o in scene.objects]
+    return sorted(range(len(scene.objects)), key=depth.__getitem__)
+
+
 def _mat_bytes(m: np.ndarray) -> bytes:
     return np.ascontiguousarray(m.T, dtype=np.float32).tobytes()  # GLSL matrices are column-major
 
@@ -85,7 +92,8 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, size[0] / size[1])
-        for index, obj in enumerate(scene.objects):
+        for index in _front_to_back(scene, view):
+            obj = scene.objects[index]
             variant = variant_for(scene, obj.material, output_id=ids)
             program = self.programs.get(variant)
             model_view = view @ model_matrix(obj.transform)
