@@ -30,7 +30,7 @@ SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, s
 # specular gate [N.L > 0] may fall either way this close to the terminator:
 SPECULAR_GATE_EPSILON = 1e-5
 # GLSL computes pow(x, n) as exp2(n log2 x) and lets log2 be off by 2^-21 (absolute) on [0.5, 2],
-# so x^n may be off by a relative n ln2 2^-21: 1.8e-5 at n = 60 (llvmpipe: 1.35e-5 at n = 128).
+# so x^n may be off by a relative n ln2 2^-21: 2.0e-5 at n = 60 (llvmpipe: 1.35e-5 at n = 128).
 POW_LOG2_EPSILON = 2.0**-21
 _GRADIENT_STEP = 1e-3  # pixels, for the central differences
 
