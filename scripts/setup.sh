@@ -1,12 +1,12 @@
 #!/bin/sh
-# Everything pygl_lighting needs on a Debian machine, idempotent: the system libraries (Mesa EGL,
-# OSMesa, glslangValidator) through apt where missing, then a virtual environment in .venv with
-# the package and its test and window extras.
+# Everything pygl_lighting needs on a Debian machine, idempotent: the system packages (Mesa EGL,
+# OSMesa, glslangValidator, and Xvfb for the windowed demo's test) through apt where missing, then
+# a virtual environment in .venv with the package and its test and window extras.
 set -eu
 cd "$(dirname "$0")/.."
 
 need=""
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools; do
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need="$need $pkg"
 done
 # Debian's own python3 needs python3-venv for `python3 -m venv` to bring pip.

@@ -1,4 +1,4 @@
-"""The one place OpenGL contexts are created: headless EGL, headless OSMesa, or a glfw window."""
+"""The one place OpenGL contexts are created: headless EGL or OSMesa, or one a window made current."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import moderngl
 
 from ..errors import ContextError
 
-BACKENDS = ("auto", "egl", "osmesa")
+BACKENDS = ("auto", "egl", "osmesa", "current")
 REQUIRED_GL = 330
 
 # OSMesa constants (GL/osmesa.h).
@@ -28,11 +28,13 @@ _INSTALL_HINT = (
 
 
 def create_context(backend: str | None = None) -> moderngl.Context:
-    """A headless OpenGL >= 3.3 core context.
+    """An OpenGL >= 3.3 core context.
 
-    ``backend`` is ``"egl"``, ``"osmesa"`` or ``"auto"`` (EGL, then OSMesa if EGL cannot start);
-    ``None`` reads the ``PGL_BACKEND`` environment variable, default ``auto``. The backend used is
-    recorded in ``ctx.extra["backend"]``. Raises ContextError, saying what to install, on failure.
+    ``backend`` is ``"egl"`` or ``"osmesa"`` (headless), ``"auto"`` (EGL, then OSMesa if EGL cannot
+    start), or ``"current"``: the context a window toolkit (glfw, Qt, ...) has made current, for
+    interactive use. ``None`` reads the ``PGL_BACKEND`` environment variable, default ``auto``. The
+    backend used is recorded in ``ctx.extra["backend"]``. Raises ContextError, saying what to
+    install, on failure.
     """
     backend = backend or os.environ.get("PGL_BACKEND", "auto")
     if backend not in BACKENDS:
@@ -40,7 +42,7 @@ def create_context(backend: str | None = None) -> moderngl.Context:
     failures = []
     for name in ("egl", "osmesa") if backend == "auto" else (backend,):
         try:
-            ctx = _EGL() if name == "egl" else _osmesa()
+            ctx = {"egl": _egl, "osmesa": _osmesa, "current": _current}[name]()
         except Exception as exc:  # each backend fails in its own way; report them all
             failures.append(f"{name}: {exc}")
             continue
@@ -52,8 +54,12 @@ def create_context(backend: str | None = None) -> moderngl.Context:
     raise ContextError("cannot create an OpenGL context (" + "; ".join(failures) + "); " + _INSTALL_HINT)
 
 
-def _EGL() -> moderngl.Context:
+def _egl() -> moderngl.Context:
     return moderngl.create_context(standalone=True, backend="egl", require=REQUIRED_GL)
+
+
+def _current() -> moderngl.Context:
+    return moderngl.create_context(require=REQUIRED_GL)
 
 
 class _OSMesaLoader:

@@ -78,8 +78,9 @@ class Renderer:
             id_image = np.frombuffer(target.ids.read(), np.int32).reshape(height, width, 2)[::-1].copy()
         return Frame(color.reshape(height, width, 4)[::-1].copy(), id_image)
 
-    def draw(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> None:
-        """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back."""
+    def draw(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> moderngl.Framebuffer:
+        """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back;
+        returns that framebuffer (e.g. to blit it to a window)."""
         target = self._target(size, dtype, ids)
         ctx = self.ctx
         target.color_only.use()
@@ -121,6 +122,7 @@ class Renderer:
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
             self._vao(variant, program, obj.mesh).render(moderngl.TRIANGLES)
+        return target.draw
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
         gpu = self._meshes.get(source)
