@@ -179,18 +179,18 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     return scene
 
 
-def _camera(data: Any, where: str) -> Camera:
+def _record(data: Any, where: str, cls: type[T], parsers: dict[str, Callable[[Any, str], Any]]) -> T:
+    """A dataclass read field by field; a field not given keeps the dataclass's default."""
     f = _Fields(data, where)
-    d = Camera()
-    camera = Camera(
-        eye=f.take("eye", _vec3, d.eye),
-        target=f.take("target", _vec3, d.target),
-        up=f.take("up", _nonzero_vec3, d.up),
-        fov_y_deg=f.take("fov_y_deg", _number, d.fov_y_deg),
-        near=f.take("near", _number, d.near),
-        far=f.take("far", _number, d.far),
-    )
-    f.finish(["eye", "target", "up", "fov_y_deg", "near", "far"])
+    defaults = cls()
+    values = {name: f.take(name, parse, getattr(defaults, name)) for name, parse in parsers.items()}
+    f.finish(list(parsers))
+    return cls(**values)
+
+
+def _camera(data: Any, where: str) -> Camera:
+    camera = _record(data, where, Camera, {"eye": _vec3, "target": _vec3, "up": _nonzero_vec3,
+                                           "fov_y_deg": _number, "near": _number, "far": _number})
     forward = [t - e for t, e in zip(camera.target, camera.eye)]
     if not any(forward):
         raise SceneError(f"{where}.target", "must differ from camera.eye")
@@ -311,15 +311,7 @@ def _scale(value: Any, where: str) -> Vec3:
 
 
 def _transform(data: Any, where: str) -> Transform:
-    f = _Fields(data, where)
-    d = Transform()
-    transform = Transform(
-        translate=f.take("translate", _vec3, d.translate),
-        rotate_deg=f.take("rotate_deg", _vec3, d.rotate_deg),
-        scale=f.take("scale", _scale, d.scale),
-    )
-    f.finish(["translate", "rotate_deg", "scale"])
-    return transform
+    return _record(data, where, Transform, {"translate": _vec3, "rotate_deg": _vec3, "scale": _scale})
 
 
 def _shininess(value: Any, where: str) -> float:
@@ -330,14 +322,5 @@ def _shininess(value: Any, where: str) -> float:
 
 
 def _material(data: Any, where: str) -> Material:
-    f = _Fields(data, where)
-    d = Material()
-    material = Material(
-        emission=f.take("emission", _color, d.emission),
-        ambient=f.take("ambient", _color, d.ambient),
-        diffuse=f.take("diffuse", _unit_color, d.diffuse),
-        specular=f.take("specular", _color, d.specular),
-        shininess=f.take("shininess", _shininess, d.shininess),
-    )
-    f.finish(["emission", "ambient", "diffuse", "specular", "shininess"])
-    return material
+    return _record(data, where, Material, {"emission": _color, "ambient": _color, "diffuse": _unit_color,
+                                           "specular": _color, "shininess": _shininess})
