@@ -67,8 +67,8 @@ class Renderer:
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
 
     def render(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> Frame:
-        """Render ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target ("f4": float32, "f1": 8-bit unorm);
-        with ``ids``, also the coverage target the oracle needs."""
+        """Render ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target ("f4":
+        float32, "f1": 8-bit unorm) and read it back; with ``ids``, also the coverage the oracle needs."""
         self.draw(scene, size, dtype, ids)
         target = self._target(size, dtype, ids)
         width, height = size
