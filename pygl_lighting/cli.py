@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,7 @@ import numpy as np
 from .errors import PglError
 
 DEFAULT_SIZE = (960, 540)
+MAX_SIZE = 8192  # the oracle holds a few float64 images of this size: 2 GB each at 8192x8192
 
 
 class UsageError(PglError):
@@ -23,8 +25,8 @@ def _size(text: str) -> tuple[int, int]:
         width, height = (int(part) for part in text.lower().split("x"))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, e.g. 960x540, not {text!r}") from None
-    if not (1 <= width <= 16384 and 1 <= height <= 16384):
-        raise argparse.ArgumentTypeError(f"width and height must be in [1, 16384], not {text!r}")
+    if not (1 <= width <= MAX_SIZE and 1 <= height <= MAX_SIZE):
+        raise argparse.ArgumentTypeError(f"width and height must be in [1, {MAX_SIZE}], not {text!r}")
     return width, height
 
 
@@ -56,7 +58,7 @@ def _output(path: Path, suffix: str, option: str) -> Path:
     return path
 
 
-def _write(path: Path, option: str, save) -> None:
+def _write(path: Path, option: str, save: Callable[[Path], object]) -> None:
     """Create the folders and call ``save(path)``; say so, and whether a file was replaced."""
     existed = path.exists()
     try:
@@ -109,6 +111,10 @@ def main(argv: list[str] | None = None) -> int:
         return _render(args) if args.command == "render" else _check(args)
     except PglError as exc:
         print(f"pygl-lighting: error: {exc}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"pygl-lighting: error: --size {args.size[0]}x{args.size[1]}: out of memory; try a smaller size",
+              file=sys.stderr)
         return 2
 
 

@@ -49,21 +49,25 @@ class Report:
     worst_expected: tuple[float, ...]
     nan_count: int
     inf_count: int
+    reference_nonfinite: int  # NaN/Inf values in the oracle's image: the equation left undefined
     background_mismatches: int
     rgba8_max_lsb: int | None = None
     rgba8_pixels_beyond_allowance: int | None = None  # off by > max_lsb_rgba8 + the pixel's allowance
 
     @property
     def passed(self) -> bool:
+        """No NaN/Inf, exact background, and no pixel beyond its tolerance plus allowance."""
         return (
             self.nan_count == 0
             and self.inf_count == 0
+            and self.reference_nonfinite == 0
             and self.background_mismatches == 0
             and self.pixels_beyond_allowance == 0
             and not self.rgba8_pixels_beyond_allowance
         )
 
     def format(self) -> str:
+        """The report as aligned lines of text, ending in PASS or FAIL."""
         fmt = lambda values: "(" + ", ".join(f"{v:.6f}" for v in values) + ")"  # noqa: E731
         tol = self.tolerance
         lines = [
@@ -75,7 +79,7 @@ class Report:
             f"pixels > 1 LSB (float)  {self.pixels_over_1lsb}",
             f"worst pixel             x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
             f"gpu {fmt(self.worst_actual)}  oracle {fmt(self.worst_expected)}",
-            f"NaN / Inf               {self.nan_count} / {self.inf_count}",
+            f"NaN / Inf               {self.nan_count} / {self.inf_count} (oracle: {self.reference_nonfinite})",
             f"background mismatches   {self.background_mismatches}",
         ]
         if self.rgba8_max_lsb is not None:
@@ -83,6 +87,8 @@ class Report:
                 f"RGBA8                   max {self.rgba8_max_lsb} LSB; pixels > {tol.max_lsb_rgba8} LSB beyond "
                 f"their float32 allowance: {self.rgba8_pixels_beyond_allowance}"
             )
+        if self.covered_pixels == 0:
+            lines.append("warning: no object covers any pixel, so only the background was compared")
         lines.append("PASS" if self.passed else "FAIL")
         return "\n".join(lines)
 
@@ -109,7 +115,8 @@ def compare(
     error = abs_error(actual, expected)
     covered_error = np.where(covered, error, 0.0)
     worst_y, worst_x = np.unravel_index(np.argmax(covered_error), covered_error.shape)
-    extra = np.zeros(error.shape) if allowance is None else allowance
+    # A NaN allowance (where the reference is NaN) allows nothing.
+    extra = np.zeros(error.shape) if allowance is None else np.nan_to_num(allowance, nan=0.0)
     background_f32 = np.asarray(background, np.float32)
     rgba8_max = rgba8_over = None
     if actual_rgba8 is not None:
@@ -131,6 +138,7 @@ def compare(
         worst_expected=tuple(float(v) for v in expected[worst_y, worst_x]),
         nan_count=int(np.isnan(actual).sum()),
         inf_count=int(np.isinf(actual).sum()),
+        reference_nonfinite=int((~np.isfinite(expected)).sum()),
         background_mismatches=int((~covered & (actual != background_f32).any(axis=-1)).sum()),
         rgba8_max_lsb=rgba8_max,
         rgba8_pixels_beyond_allowance=rgba8_over,

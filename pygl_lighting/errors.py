@@ -32,3 +32,7 @@ class ShaderError(PglError):
 
 class ContextError(PglError):
     """No OpenGL context could be created; the message says what to install."""
+
+
+class RenderError(PglError):
+    """The OpenGL driver refused a render target (e.g. too large for its memory)."""

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -91,7 +92,7 @@ def _cube(size: float) -> Mesh:
     return Mesh(np.array(positions), np.array(normals), np.array(indices, np.uint32))
 
 
-def _load_file(path) -> Mesh:
+def _load_file(path: Path) -> Mesh:
     import trimesh  # imported here: loading it takes a while and only mesh files need it
 
     if not path.is_file():

@@ -53,10 +53,12 @@ def power(base: np.ndarray, exponent: float) -> np.ndarray:
 
 
 def attenuation(c: tuple[float, float, float], d: np.ndarray, form: AttenuationForm) -> np.ndarray:
-    """f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 in the ``clamped`` form."""
-    with np.errstate(divide="ignore"):
-        att = 1.0 / (c[0] + c[1] * d + c[2] * d * d)
-    return np.minimum(att, 1.0) if form == "clamped" else att
+    """f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 in the ``clamped`` form. Where the
+    denominator is 0 (c0 = 0 at d = 0): 1 clamped, 0 unclamped."""
+    denominator = c[0] + c[1] * d + c[2] * d * d
+    if form == "clamped":
+        return 1.0 / np.maximum(denominator, 1.0)
+    return np.divide(1.0, denominator, out=np.zeros_like(denominator), where=denominator > 0.0)
 
 
 def specular_factor(N: np.ndarray, L: np.ndarray, V: np.ndarray, shininess: float, model: SpecularModel) -> np.ndarray:

@@ -77,9 +77,6 @@ class PrimitiveMesh:
     kind: Literal["sphere", "torus", "plane", "cube"]
     params: tuple[tuple[str, float], ...] = ()
 
-    def param(self, name: str) -> float:
-        return dict(self.params)[name]
-
 
 @dataclass(frozen=True)
 class FileMesh:
@@ -93,6 +90,8 @@ MeshSource = PrimitiveMesh | FileMesh
 
 @dataclass(frozen=True)
 class SceneObject:
+    """One drawn object: a mesh placed by a transform, with a material."""
+
     name: str
     mesh: MeshSource
     transform: Transform = Transform()

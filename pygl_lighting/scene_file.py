@@ -33,8 +33,12 @@ from .model import (
 
 FORMAT = "pygl_lighting/scene"
 VERSION = 1
-MAX_SHININESS = 10_000.0
-MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
+MAX_SHININESS = 10_000.0  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
+MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles
+# Magnitudes the shader's float32 arithmetic handles without overflow, underflow or flushing:
+MAX_MAGNITUDE = 1e6  # coordinates, colours, scales, attenuation coefficients
+MIN_MAGNITUDE = 1e-6  # the smallest non-zero scale or attenuation coefficient
+MAX_DEPTH_RATIO = 1e6  # far / near
 
 T = TypeVar("T")
 _MISSING = object()
@@ -60,6 +64,8 @@ def load_scene(path: str | Path | None = None) -> Scene:
         raise SceneError("", f"line {exc.lineno}, column {exc.colno}: invalid JSON: {exc.msg}", str(path)) from None
     except ValueError as exc:  # e.g. an integer literal over Python's digit limit
         raise SceneError("", f"invalid JSON: {exc}", str(path)) from None
+    except RecursionError:
+        raise SceneError("", "invalid JSON: nested too deeply", str(path)) from None
     return parse_scene(data, base_dir=path.parent, source=str(path))
 
 
@@ -110,6 +116,8 @@ def _number(value: Any, where: str) -> float:
         number = math.inf
     if not math.isfinite(number):
         raise SceneError(where, "must be finite (NaN and Infinity are not allowed)")
+    if abs(number) > MAX_MAGNITUDE:
+        raise SceneError(where, f"must be at most {MAX_MAGNITUDE:g} in magnitude (the shader computes in float32)")
     return number
 
 
@@ -161,7 +169,7 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     if fmt != FORMAT:
         raise SceneError("format", f"must be {FORMAT!r}, not {fmt!r}")
     version = f.take("version", lambda v, w: v)
-    if version != VERSION or isinstance(version, bool):
+    if type(version) is not int or version != VERSION:
         raise SceneError("version", f"unsupported version {version!r}: this build reads version {VERSION}")
     defaults = Scene()
     scene = Scene(
@@ -194,22 +202,35 @@ def _camera(data: Any, where: str) -> Camera:
     forward = [t - e for t, e in zip(camera.target, camera.eye)]
     if not any(forward):
         raise SceneError(f"{where}.target", "must differ from camera.eye")
-    cross = [forward[1] * camera.up[2] - forward[2] * camera.up[1],
-             forward[2] * camera.up[0] - forward[0] * camera.up[2],
-             forward[0] * camera.up[1] - forward[1] * camera.up[0]]
-    if math.hypot(*cross) <= 1e-9 * math.hypot(*forward) * math.hypot(*camera.up):
+    # Compare directions, not magnitudes, so that tiny vectors do not underflow the test.
+    f_unit, u_unit = _unit(forward), _unit(camera.up)
+    cross = [f_unit[1] * u_unit[2] - f_unit[2] * u_unit[1],
+             f_unit[2] * u_unit[0] - f_unit[0] * u_unit[2],
+             f_unit[0] * u_unit[1] - f_unit[1] * u_unit[0]]
+    if math.hypot(*cross) <= 1e-6:
         raise SceneError(f"{where}.up", "must not be parallel to the viewing direction (target - eye)")
     if not 0.0 < camera.fov_y_deg < 180.0:
         raise SceneError(f"{where}.fov_y_deg", "must be in (0, 180) degrees")
     if not 0.0 < camera.near < camera.far:
         raise SceneError(f"{where}.near", "must satisfy 0 < near < far")
+    if camera.far / camera.near > MAX_DEPTH_RATIO:
+        raise SceneError(f"{where}.far", f"far / near must be at most {MAX_DEPTH_RATIO:g} (float32 depth)")
     return camera
+
+
+def _unit(v: list[float] | tuple[float, ...]) -> list[float]:
+    biggest = max(abs(c) for c in v)
+    scaled = [c / biggest for c in v]
+    length = math.hypot(*scaled)
+    return [c / length for c in scaled]
 
 
 def _attenuation(value: Any, where: str) -> Vec3:
     c = _numbers(value, where, (3,))
     if min(c) < 0.0 or not any(c):
         raise SceneError(where, "coefficients must be finite and >= 0, not all zero")
+    if any(0.0 < v < MIN_MAGNITUDE for v in c):
+        raise SceneError(where, f"each coefficient must be 0 or at least {MIN_MAGNITUDE:g} (float32 would lose it)")
     return c  # type: ignore[return-value]
 
 
@@ -283,7 +304,7 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
         f.finish(["file"])
         try:
             resolved = (base_dir / path).resolve()
-        except (OSError, ValueError) as exc:  # e.g. a NUL character in the name
+        except (OSError, ValueError, RuntimeError) as exc:  # a NUL in the name; a symlink loop
             raise SceneError(f"{where}.file", f"not a usable file name ({exc})") from None
         if not resolved.is_file():
             raise SceneError(f"{where}.file", f"mesh file not found: {resolved}")
@@ -307,6 +328,8 @@ def _scale(value: Any, where: str) -> Vec3:
     s = (_number(value, where),) * 3 if not isinstance(value, list) else _vec3(value, where)
     if not all(s):
         raise SceneError(where, "scale must be non-zero on every axis (a zero scale leaves normals undefined)")
+    if min(abs(v) for v in s) < MIN_MAGNITUDE:
+        raise SceneError(where, f"scale must be at least {MIN_MAGNITUDE:g} in magnitude on every axis")
     return s  # type: ignore[return-value]
 
 

@@ -27,6 +27,7 @@ def shader_dir() -> Path:
 
 @lru_cache(maxsize=None)
 def read_shader(name: str) -> str:
+    """The text of shader file ``name`` from the shader pack, read once."""
     path = shader_dir() / name
     try:
         return path.read_text(encoding="utf-8")

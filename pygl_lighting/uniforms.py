@@ -36,7 +36,10 @@ def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
     """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix."""
     block = np.zeros(len(lights), LIGHT_DTYPE)
     for i, light in enumerate(lights):
-        block[i]["position"] = (*light_vector(view, light), float(light.type == "positional"))
+        vector = light_vector(view, light)
+        if light.type == "directional":
+            vector = vector / np.linalg.norm(vector)  # in float64, so no float32 underflow
+        block[i]["position"] = (*vector, float(light.type == "positional"))
         block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
         c0, c1, c2 = light.attenuation
         block[i]["constantAttenuation"], block[i]["linearAttenuation"], block[i]["quadraticAttenuation"] = c0, c1, c2

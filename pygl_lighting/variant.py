@@ -35,16 +35,20 @@ class ShaderVariant:
 
     @property
     def needs_normal(self) -> bool:
+        """Whether the fragment stage reads v_normal (and the vertex stage a_normal)."""
         return self.use_diffuse or self.use_specular
 
     @property
     def needs_position(self) -> bool:
+        """Whether the fragment stage reads v_position."""
         return self.use_specular or self.num_positional > 0
 
     def vertex_defines(self) -> dict[str, int]:
+        """The #defines for pgl_lighting.vert."""
         return {"PGL_VARYING_POSITION": int(self.needs_position), "PGL_VARYING_NORMAL": int(self.needs_normal)}
 
     def fragment_defines(self) -> dict[str, int | str]:
+        """The #defines for pgl_lighting.frag (every knob, explicitly)."""
         return {
             "PGL_NUM_DIRECTIONAL_LIGHTS": self.num_directional,
             "PGL_NUM_POSITIONAL_LIGHTS": self.num_positional,

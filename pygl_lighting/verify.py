@@ -14,6 +14,8 @@ from .oracle import reference_image, float32_allowance
 
 @dataclass(frozen=True)
 class Check:
+    """The outcome of ``check_scene``: the report, and the images it was computed from."""
+
     report: Report
     frame: Frame  # the float32 render, with coverage ids
     reference: np.ndarray  # the oracle's float64 image

@@ -18,7 +18,9 @@
 // Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
 //   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
 //   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
-//     or L = -V (half vector of zero length) make the dot products that use it 0.
+//     or L = -V (half vector of zero length) make the dot products that use it 0;
+//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
+//     0 unclamped (instead of 1/0).
 //
 // Inputs (varyings from pgl_lighting.vert)
 //   vec3 v_position   eye-space position (declared only when positional lights or specular are on)
@@ -140,16 +142,18 @@ float pgl_power(float base, float exponent)
 }
 
 /// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
-/// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1.
+/// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
+/// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
 float pgl_attenuation(pgl_LightSourceParameters light, float d)
 {
-    float att = 1.0 / (light.constantAttenuation
-                       + light.linearAttenuation * d
-                       + light.quadraticAttenuation * d * d);
+    float denominator = light.constantAttenuation
+                      + light.linearAttenuation * d
+                      + light.quadraticAttenuation * d * d;
 #if PGL_ATTENUATION_CLAMP
-    att = min(att, 1.0);
+    return denominator > 1.0 ? 1.0 / denominator : 1.0;
+#else
+    return denominator > 0.0 ? 1.0 / denominator : 0.0;
 #endif
-    return att;
 }
 
 /// Specular factor S: (R.V)^n (Phong) or (N.H)^n (Blinn-Phong); N, L, V unit vectors.

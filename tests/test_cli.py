@@ -147,13 +147,13 @@ def test_unreadable_mesh_file(tmp_path):
 @pytest.mark.parametrize(
     ("size", "message"),
     [
-        pytest.param("0x10", "width and height must be in [1, 16384], not '0x10'", id="zero-width"),
-        pytest.param("10x0", "width and height must be in [1, 16384], not '10x0'", id="zero-height"),
-        pytest.param("16385x10", "width and height must be in [1, 16384], not '16385x10'", id="too-wide"),
+        pytest.param("0x10", "width and height must be in [1, 8192], not '0x10'", id="zero-width"),
+        pytest.param("10x0", "width and height must be in [1, 8192], not '10x0'", id="zero-height"),
+        pytest.param("8193x10", "width and height must be in [1, 8192], not '8193x10'", id="too-wide"),
         pytest.param("abc", "expected WIDTHxHEIGHT, e.g. 960x540, not 'abc'", id="abc"),
         pytest.param("64", "expected WIDTHxHEIGHT, e.g. 960x540, not '64'", id="one-number"),
         pytest.param("64x48x2", "expected WIDTHxHEIGHT, e.g. 960x540, not '64x48x2'", id="three-numbers"),
-        pytest.param("-4x4", "width and height must be in [1, 16384], not '-4x4'", id="negative"),
+        pytest.param("-4x4", "width and height must be in [1, 8192], not '-4x4'", id="negative"),
     ],
 )
 @pytest.mark.parametrize("command", ["render", "check"])
@@ -306,3 +306,13 @@ def test_check_a_scene_file(tmp_path):
     assert lines[0].split() == ["scene", "scene.json"]
     assert lines[-1] == "PASS"
     assert any(line.startswith("max abs error") for line in lines)
+
+
+def test_check_exits_1_when_the_render_is_off(monkeypatch, capsys):
+    import pygl_lighting.verify as verify
+
+    exact = verify.reference_image
+    monkeypatch.setattr(verify, "reference_image", lambda scene, ids: exact(scene, ids) + 0.01)
+    assert main(["check", "--size", "48x32"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out and "max abs error" in out

@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from pygl_lighting.compare import compare
-from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject
+from pygl_lighting.model import Camera, FileMesh, Light, PrimitiveMesh, SceneObject, Transform
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.verify import check_scene
@@ -48,6 +48,13 @@ CASES = {
         camera=Camera(eye=(0.0, 0.0, 1.6), fov_y_deg=80.0, near=0.1, far=10.0),
         lights=(Light("positional", (0.0, 0.0, 1.4), attenuation=(0.1, 0.0, 1.0)),)),
     "alpha from diffuse": lambda: with_material(sphere_scene(), diffuse=(0.5, 0.5, 0.5, 0.4)),
+    "mirrored by a negative scale": lambda: sphere_scene(objects=(replace(
+        sphere_scene().objects[0], transform=Transform(rotate_deg=(0.0, 30.0, 0.0), scale=(-1.0, 0.8, 1.0))),)),
+    "light on the surface, c0 = 0, unclamped": lambda: sphere_scene(
+        camera=Camera(eye=(0.0, 5.0, 0.0), up=(0.0, 0.0, -1.0)), attenuation="unclamped",
+        lights=(Light("positional", (0.0, 0.0, 0.0), ambient=(0.0, 0.0, 0.0, 1.0), diffuse=(1.0, 0.0, 1.0, 1.0),
+                      attenuation=(0.0, 1.0, 0.0)),),
+        objects=(SceneObject("floor", PrimitiveMesh("plane", (("divisions", 2.0), ("size", 4.0)))),)),
 }
 
 
@@ -125,3 +132,29 @@ def test_an_error_at_one_interior_pixel_is_caught(renderer):
     report = compare(color, reference, frame.ids, scene.background,
                      allowance=float32_allowance(scene, frame.ids, covered))
     assert report.pixels_beyond_allowance == 1 and report.worst_pixel == (SIZE[0] // 2, SIZE[1] // 2)
+
+
+def test_an_undefined_reference_fails_the_comparison(renderer):
+    """A NaN in the oracle's image (the equation undefined somewhere) must never pass."""
+    scene = sphere_scene()
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    reference = reference_image(scene, frame.ids)
+    reference[SIZE[1] // 2, SIZE[0] // 2] = np.nan
+    from pygl_lighting.oracle import float32_allowance
+
+    allowance = float32_allowance(scene, frame.ids, frame.ids[..., 0] > 0)
+    allowance[SIZE[1] // 2, SIZE[0] // 2] = np.nan
+    report = compare(frame.color, reference, frame.ids, scene.background, allowance=allowance)
+    assert not report.passed and report.reference_nonfinite == 4 and report.pixels_beyond_allowance == 1
+
+
+def test_mesh_file_without_normals_gets_normals_from_its_faces(renderer, tmp_path, caplog):
+    from pygl_lighting.geometry import build_mesh
+
+    path = tmp_path / "tetrahedron.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    mesh = build_mesh(FileMesh(path))
+    np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0)
+    assert not [r for r in caplog.records if r.levelname in ("WARNING", "ERROR")]
+    obj = SceneObject("tetrahedron", FileMesh(path), Transform(rotate_deg=(20.0, 30.0, 0.0)), sphere_scene().objects[0].material)
+    assert_matches_oracle(renderer, sphere_scene(objects=(obj,)))

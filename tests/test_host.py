@@ -97,6 +97,7 @@ def test_osmesa_backend_renders_the_same_image(ctx, tmp_path):
         np.save(sys.argv[1], Renderer(ctx).render(load_scene(), (80, 60), "f4").color)
         """
     )
+    assert ctx.extra["backend"] == "egl", "the session context should be EGL, or this compares OSMesa with itself"
     out = tmp_path / "osmesa.npy"
     subprocess.run([sys.executable, "-c", script, str(out)], check=True, timeout=120)
     from pygl_lighting.scene_file import load_scene

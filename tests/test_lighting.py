@@ -156,3 +156,13 @@ def test_helpers_define_the_undefined_cases():
     assert power(np.array([0.0]), 0.0)[0] == 1.0
     assert power(np.array([0.0]), 3.0)[0] == 0.0
     assert safe_normalize(np.zeros((3, 1))).tolist() == [[0.0], [0.0], [0.0]]
+
+
+def test_zero_attenuation_denominator_is_defined():
+    # c0 = 0 and the light exactly at the point: 1 clamped, 0 unclamped (never 1/0).
+    assert attenuation((0.0, 0.0, 1.0), np.array([0.0]), "clamped")[0] == 1.0
+    assert attenuation((0.0, 0.0, 1.0), np.array([0.0]), "unclamped")[0] == 0.0
+    m = Material(emission=BLACK, ambient=WHITE, diffuse=WHITE, specular=WHITE)
+    light = Light("positional", (0.0, 0.0, 0.0), ambient=(0.5, 0.5, 0.5, 1.0), attenuation=(0.0, 1.0, 0.0))
+    np.testing.assert_allclose(_shade_one(m, [light], form="clamped")[:3], [0.5] * 3)
+    np.testing.assert_allclose(_shade_one(m, [light], form="unclamped")[:3], [0.0] * 3)

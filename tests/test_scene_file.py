@@ -331,7 +331,7 @@ CASES = [
                  id="segments-non-integer"),
     pytest.param(put("objects", 0, "mesh", "segments", 2), "objects[0].mesh.segments", "must be an integer in [3, 4096]",
                  id="segments-sphere-too-few"),
-    pytest.param(put("objects", 0, "mesh", "segments", 1e300), "objects[0].mesh.segments",
+    pytest.param(put("objects", 0, "mesh", "segments", 5000), "objects[0].mesh.segments",
                  "must be an integer in [3, 4096]", id="segments-too-many"),
     pytest.param(put("objects", 0, "mesh", "rings", 1), "objects[0].mesh.rings", "must be an integer in [2, 4096]",
                  id="rings-sphere-too-few"),
@@ -734,3 +734,46 @@ def test_mesh_file_name_with_nul_is_a_scene_error(tmp_path):
     with pytest.raises(SceneError) as info:
         parse_scene(_file_mesh_scene("mesh\x00.obj"), tmp_path, SOURCE)
     assert info.value.where == "objects[0].mesh.file"
+
+
+# --------------------------------------------------------------------------------------------
+# Magnitudes the shader's float32 arithmetic cannot carry.
+
+MAGNITUDE = "must be at most 1e+06 in magnitude (the shader computes in float32)"
+
+
+@pytest.mark.parametrize("mutate, where, rule", [
+    pytest.param(put("lights", 0, "diffuse", [1e39, 0, 1]), "lights[0].diffuse[0]", MAGNITUDE, id="huge-colour"),
+    pytest.param(put("camera", "eye", [0, 0, 2e6]), "camera.eye[2]", MAGNITUDE, id="huge-coordinate"),
+    pytest.param(put("lights", 1, "attenuation", [1e-45, 0, 0]), "lights[1].attenuation",
+                 "each coefficient must be 0 or at least 1e-06 (float32 would lose it)", id="tiny-attenuation"),
+    pytest.param(put("objects", 0, "transform", "scale", [1, 1, 1e-20]), "objects[0].transform.scale",
+                 "scale must be at least 1e-06 in magnitude on every axis", id="tiny-scale"),
+    pytest.param(put("camera", "near", 1e-5), "camera.far", "far / near must be at most 1e+06 (float32 depth)",
+                 id="depth-ratio"),
+    pytest.param(put("camera", "up", [0, 0, 1e-320]), "camera.up",
+                 "must not be parallel to the viewing direction (target - eye)", id="tiny-parallel-up"),
+    pytest.param(put("version", 1.0), "version", "unsupported version 1.0: this build reads version 1",
+                 id="version-float"),
+])
+def test_float32_range_rules(mutate, where, rule):
+    assert_error(scene_error(broken(mutate)), where, rule)
+
+
+def test_tiny_but_valid_up_vector_is_accepted():
+    scene = parse_scene(broken(put("camera", "up", [0, 1e-300, 0])), Path("."), SOURCE)
+    assert scene.camera.up == (0.0, 1e-300, 0.0)
+
+
+def test_mesh_file_symlink_loop_is_a_scene_error(tmp_path):
+    (tmp_path / "loop.obj").symlink_to(tmp_path / "loop.obj")
+    with pytest.raises(SceneError) as info:
+        parse_scene(_file_mesh_scene("loop.obj"), tmp_path, SOURCE)
+    assert info.value.where == "objects[0].mesh.file"
+
+
+def test_deeply_nested_json_is_a_scene_error(tmp_path):
+    path = tmp_path / "deep.json"
+    path.write_text("[" * 200_000 + "]" * 200_000, encoding="utf-8")
+    with pytest.raises(SceneError, match="nested too deeply"):
+        load_scene(path)

@@ -51,7 +51,7 @@ def test_bad_knob_values_stop_compilation_with_a_message():
 def test_every_host_variant_compiles_and_links(tmp_path):
     vertex, fragment = read_shader(VERTEX_SHADER), read_shader(FRAGMENT_SHADER)
     variants = list(all_variants())
-    assert len(variants) > 1000
+    assert len(variants) == 3528  # the README quotes this count
 
     def check(indexed: tuple[int, ShaderVariant]) -> str:
         i, variant = indexed

@@ -37,6 +37,7 @@ class ProgramCache:
         self.compilations = 0  # how many programs were compiled (the tests check caching with it)
 
     def get(self, variant: ShaderVariant) -> moderngl.Program:
+        """The linked program for ``variant``, compiled the first time it is asked for."""
         program = self._programs.get(variant)
         if program is None:
             program = compile_program(

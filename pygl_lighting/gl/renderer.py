@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from ..errors import RenderError
 from ..geometry import build_mesh
 from ..model import MAX_LIGHTS, MeshSource, Scene
 from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
@@ -154,16 +155,19 @@ class Renderer:
         target = self._targets.get(key)
         if target is None:
             ctx = self.ctx
-            color = ctx.texture(size, 4, dtype=dtype)
-            depth = ctx.depth_renderbuffer(size)
-            id_texture = ctx.texture(size, 2, dtype="i4") if ids else None
-            attachments = [color] + ([id_texture] if id_texture else [])
-            target = _Target(
-                color=color,
-                ids=id_texture,
-                draw=ctx.framebuffer(attachments, depth),
-                color_only=ctx.framebuffer([color], depth),
-                ids_only=ctx.framebuffer([id_texture]) if id_texture else None,
-            )
+            try:
+                color = ctx.texture(size, 4, dtype=dtype)
+                depth = ctx.depth_renderbuffer(size)
+                id_texture = ctx.texture(size, 2, dtype="i4") if ids else None
+                attachments = [color] + ([id_texture] if id_texture else [])
+                target = _Target(
+                    color=color,
+                    ids=id_texture,
+                    draw=ctx.framebuffer(attachments, depth),
+                    color_only=ctx.framebuffer([color], depth),
+                    ids_only=ctx.framebuffer([id_texture]) if id_texture else None,
+                )
+            except moderngl.Error as exc:
+                raise RenderError(f"cannot create a {size[0]}x{size[1]} render target: {exc}") from None
             self._targets[key] = target
         return target
