@@ -86,9 +86,10 @@ def reference_image(
     any space gives the same image. ``sample_offset`` (pixels, x right, y up) and
     ``specular_gate`` (see ``lighting.shade``) move the sample and the gate, for ``float32_allowance``."""
     height, width = ids.shape[:2]
+    flat_ids = ids.reshape(-1, 2)
+    objects, triangles = flat_ids[:, 0], flat_ids[:, 1]
     image = np.empty((height * width, 4))
     image[:] = scene.background
-    objects, triangles = ids[..., 0].ravel(), ids[..., 1].ravel()
     view = view_matrix(scene.camera)
     clip_from_world = projection_matrix(scene.camera, width / height) @ view
     to_space = view if space == "eye" else np.eye(4)
@@ -105,7 +106,9 @@ def reference_image(
         varyings = np.concatenate(  # what the vertex shader outputs: position and normal
             [transform_points(space_model, mesh.positions), mesh.normals @ normal_matrix(space_model).T], axis=1
         )
-        used = np.unique(triangles[pixels])  # set up only the triangles that cover a pixel
+        covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
+        covering[triangles[pixels]] = True
+        used = np.flatnonzero(covering)
         slot = np.zeros(len(mesh.indices), np.intp)
         slot[used] = np.arange(len(used))
         faces = mesh.indices[used]
