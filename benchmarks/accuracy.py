@@ -8,6 +8,7 @@ many of those exceed their float32 allowance (must be 0), and the RGBA8 max erro
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -22,12 +23,15 @@ def main() -> None:
     ctx = create_context()
     renderer = Renderer(ctx)
     print(f"{ctx.info['GL_RENDERER']} via {ctx.extra['backend']}")
-    rows = [("default scene", load_scene(), size) for size in ((960, 540), (1920, 1080))]
-    rows += [(name, make(), (256, 192)) for name, make in CASES.items()]
-    print(f"{'scene':40s} {'size':>9s} {'max abs':>9s} {'p99.9':>9s} {'>2e-5':>6s} {'beyond':>6s} {'RGBA8':>5s}")
+    rows = []
+    for shading in ("fragment", "vertex"):
+        default = replace(load_scene(), shading=shading)
+        rows += [(f"default scene, per {shading}", default, size) for size in ((960, 540), (1920, 1080))]
+        rows += [(f"{name}, per {shading}", replace(make(), shading=shading), (256, 192)) for name, make in CASES.items()]
+    print(f"{'scene':54s} {'size':>9s} {'max abs':>9s} {'p99.9':>9s} {'>2e-5':>6s} {'beyond':>6s} {'RGBA8':>5s}")
     for name, scene, (width, height) in rows:
         r = check_scene(renderer, scene, (width, height)).report
-        print(f"{name:40s} {width:>4d}x{height:<4d} {r.max_abs_error:9.2e} {r.p999_abs_error:9.2e} "
+        print(f"{name:54s} {width:>4d}x{height:<4d} {r.max_abs_error:9.2e} {r.p999_abs_error:9.2e} "
               f"{r.pixels_over_tolerance:6d} {r.pixels_beyond_allowance:6d} {r.rgba8_max_lsb:5d}"
               f"  {'PASS' if r.passed else 'FAIL'}")
 

@@ -66,13 +66,13 @@ def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
     """Print each object's fragment defines; for a flat scene, assert it really is the flat variant."""
     for obj in scene.objects:
         variant = variant_for(scene, obj.material)
-        defines = variant.fragment_defines()
-        print(f"  {label:8s} {obj.name:7s} {defines} varyings={variant.vertex_defines()}")
+        defines = variant.defines()
+        print(f"  {label:8s} {obj.name:7s} {defines} normal={variant.needs_normal} position={variant.needs_position}")
         if flat:
             for name in ("PGL_USE_AMBIENT", "PGL_USE_DIFFUSE", "PGL_USE_SPECULAR",
                          "PGL_NUM_DIRECTIONAL_LIGHTS", "PGL_NUM_POSITIONAL_LIGHTS"):
                 assert defines[name] == 0, (obj.name, name, defines[name])
-            assert defines["PGL_USE_EMISSION"] == 1 and not any(variant.vertex_defines().values())
+            assert defines["PGL_USE_EMISSION"] == 1 and not (variant.needs_normal or variant.needs_position)
 
 
 def timed_ms(action: Callable[[], object]) -> float:

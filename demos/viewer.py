@@ -3,8 +3,8 @@
     .venv/bin/python demos/viewer.py [SCENE] [--size 960x540]
 
 Drag with the mouse or use the arrow keys to orbit, +/- (or the wheel) to zoom, P to switch between
-Phong and Blinn-Phong, A between clamped and unclamped attenuation, S to save a screenshot, Esc to
-quit. With --frames N --screenshot OUT.png it draws N frames, saves the window and exits (the tests
+Phong and Blinn-Phong, G between per-fragment and per-vertex (Gouraud) shading, A between clamped
+and unclamped attenuation, S to save a screenshot, Esc to quit. With --frames N --screenshot OUT.png it draws N frames, saves the window and exits (the tests
 run it that way under Xvfb). Needs the `window` extra (glfw) and a display.
 """
 
@@ -88,6 +88,10 @@ def run(scene: Scene, size: tuple[int, int], frames: int | None, shot: Path | No
                 s = state["scene"]
                 state["scene"] = replace(s, specular_model="phong" if s.specular_model == "blinn-phong" else "blinn-phong")
                 print(f"specular model: {state['scene'].specular_model}")
+            elif key == glfw.KEY_G:
+                s = state["scene"]
+                state["scene"] = replace(s, shading="vertex" if s.shading == "fragment" else "fragment")
+                print(f"shading: per {state['scene'].shading}")
             elif key == glfw.KEY_A:
                 s = state["scene"]
                 state["scene"] = replace(s, attenuation="unclamped" if s.attenuation == "clamped" else "clamped")

@@ -7,7 +7,8 @@ with S = (R.V)^n (Phong, R = 2(N.L)N - L) or (N.H)^n (Blinn-Phong, H = (L+V)/|L+
 f_att = min(1, 1/(c0 + c1 d + c2 d^2)) (clamped, the lecture) or unclamped (OpenGL 2.1) for
 positional lights, 1 for directional ones. The result is clamped to [0, 1]; alpha = k_d alpha.
 
-Undefined cases get the same answers as pgl_lighting.frag: x^0 = 1 and normalize(0) = 0.
+Undefined cases get the same answers as shaders/src/pgl_lighting.glsl: x^0 = 1, normalize(0) = 0,
+and f_att where its denominator is 0.
 Every light and every term is evaluated, whatever the shader variant leaves out, so comparing
 against the GPU also checks that leaving things out changed nothing.
 """

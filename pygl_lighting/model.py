@@ -16,6 +16,7 @@ Color = tuple[float, float, float, float]
 LightType = Literal["directional", "positional"]
 SpecularModel = Literal["phong", "blinn-phong"]
 AttenuationForm = Literal["clamped", "unclamped"]
+Shading = Literal["fragment", "vertex"]  # where the equation is evaluated: Phong or Gouraud shading
 
 MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
 
@@ -108,5 +109,6 @@ class Scene:
     global_ambient: Color = (0.2, 0.2, 0.2, 1.0)
     specular_model: SpecularModel = "blinn-phong"
     attenuation: AttenuationForm = "clamped"
+    shading: Shading = "fragment"
     background: Color = (0.0, 0.0, 0.0, 1.0)
     source: str = field(default="<memory>", compare=False)

@@ -2,8 +2,9 @@
 
 The GPU is trusted for coverage alone (the ID target: object index + 1 and triangle index per
 pixel). For every covered pixel centre the oracle redoes, in float64: the vertex transforms,
-perspective-correct barycentrics, interpolation of the varyings, and the lighting. No OpenGL here,
-and no Python loop over pixels or triangles (only over objects and lights).
+perspective-correct interpolation of the varyings, and the lighting, after interpolation (per
+fragment) or at the vertices with the colour clamped, then interpolated (per vertex). No OpenGL
+here, and no Python loop over pixels or triangles (only over objects and lights).
 """
 
 from __future__ import annotations
@@ -103,9 +104,17 @@ def reference_image(
         model = model_matrix(obj.transform)
         space_model = to_space @ model
         clip = transform_points(clip_from_world @ model, mesh.positions, homogeneous=True)
-        varyings = np.concatenate(  # what the vertex shader outputs: position and normal
-            [transform_points(space_model, mesh.positions), mesh.normals @ normal_matrix(space_model).T], axis=1
-        )
+        positions = transform_points(space_model, mesh.positions)
+        normals = mesh.normals @ normal_matrix(space_model).T
+
+        def lit(P: np.ndarray, N: np.ndarray) -> np.ndarray:
+            return shade(P, N, eye, obj.material, lights, scene.global_ambient, scene.specular_model,
+                         scene.attenuation, specular_gate)
+
+        # What the vertex stage outputs: per fragment, position and normal (lit after
+        # interpolation); per vertex, the clamped colour (lit before, as fixed-function GL did).
+        per_vertex = scene.shading == "vertex"
+        varyings = lit(positions.T, normals.T).T if per_vertex else np.concatenate([positions, normals], axis=1)
         covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
         covering[triangles[pixels]] = True
         used = np.flatnonzero(covering)
@@ -120,9 +129,8 @@ def reference_image(
             x, y = pixel_centres_ndc(rows, cols, width, height, sample_offset)
             a, b, c = planes[:, :, slot[triangles[chunk]]]
             plane = a + x * b + y * c
-            interpolated = plane[:-1] / plane[-1]  # (6, k): position, then normal
-            image[chunk] = shade(interpolated[:3], interpolated[3:], eye, obj.material, lights,
-                                 scene.global_ambient, scene.specular_model, scene.attenuation, specular_gate).T
+            interpolated = plane[:-1] / plane[-1]  # (m, k): the varyings at the pixels
+            image[chunk] = (interpolated if per_vertex else lit(interpolated[:3], interpolated[3:])).T
     return image.reshape(height, width, 4)
 
 

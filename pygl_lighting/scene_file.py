@@ -177,13 +177,14 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
         specular_model=f.take("specular_model", _choice(("blinn-phong", "phong")), defaults.specular_model),
         attenuation=f.take("attenuation", _choice(("clamped", "unclamped")), defaults.attenuation),
+        shading=f.take("shading", _choice(("fragment", "vertex")), defaults.shading),
         background=f.take("background", _unit_color, defaults.background),
         lights=f.take("lights", _lights, ()),
         objects=f.take("objects", lambda v, w: _objects(v, w, base_dir)),
         source=source,
     )
     f.finish(["format", "version", "camera", "global_ambient", "specular_model", "attenuation",
-              "background", "lights", "objects"])
+              "shading", "background", "lights", "objects"])
     return scene
 
 

@@ -13,8 +13,13 @@ from pathlib import Path
 
 from .errors import ShaderError
 
-VERTEX_SHADER = "pgl_lighting.vert"
-FRAGMENT_SHADER = "pgl_lighting.frag"
+# The shipped pairs, by shading frequency: (vertex stage, fragment stage).
+SHADER_PAIRS = {
+    "fragment": ("pgl_per_fragment.vert", "pgl_per_fragment.frag"),  # Phong shading
+    "vertex": ("pgl_per_vertex.vert", "pgl_per_vertex.frag"),  # Gouraud shading
+}
+SOURCE_DIR = "src"  # the sources the shipped files are flattened from (they #include parts)
+_INCLUDE = '#include "'
 
 
 def shader_dir() -> Path:
@@ -58,3 +63,35 @@ def format_compile_log(log: str, name: str) -> str:
         m = _LOG_LINE.match(raw)
         out.append(f"{name}:{m.group(1)}: {m.group(2)}" if m else raw)
     return "\n".join(out)
+
+
+def flatten(name: str) -> str:
+    """The standalone text of shipped shader ``name``: its source in ``shaders/src`` with every
+    ``#include "part"`` line replaced by that part, and a line saying so after ``#version``."""
+    source = shader_dir() / SOURCE_DIR / name
+
+    def expand(path: Path) -> list[str]:
+        lines = []
+        for line in path.read_text(encoding="utf-8").splitlines():
+            stripped = line.strip()
+            if stripped.startswith(_INCLUDE) and stripped.endswith('"'):
+                lines += expand(path.parent / stripped[len(_INCLUDE):-1])
+            else:
+                lines.append(line)
+        return lines
+
+    first, *rest = expand(source)
+    note = f"// Generated from shaders/{SOURCE_DIR}/{name} by `python -m pygl_lighting.shaders`: edit that source."
+    return "\n".join([first, note, *rest]) + "\n"
+
+
+def main() -> None:
+    """Rewrite every shipped shader from its sources."""
+    for pair in SHADER_PAIRS.values():
+        for name in pair:
+            (shader_dir() / name).write_text(flatten(name), encoding="utf-8")
+            print(f"wrote shaders/{name}")
+
+
+if __name__ == "__main__":
+    main()

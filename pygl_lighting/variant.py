@@ -11,7 +11,7 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .model import MAX_LIGHTS, Color, Light, Material, Scene, SpecularModel
+from .model import MAX_LIGHTS, Color, Light, Material, Scene, Shading, SpecularModel
 
 
 def _nonzero(color: Color) -> bool:
@@ -20,9 +20,10 @@ def _nonzero(color: Color) -> bool:
 
 @dataclass(frozen=True)
 class ShaderVariant:
-    """The compile-time configuration of pgl_lighting.vert/.frag. Fields a variant does not use are
-    None, so equal programs have equal keys."""
+    """The compile-time configuration of a shader pair: which pair (``shading``) and its knobs.
+    Fields a variant does not use are None, so equal programs have equal keys."""
 
+    shading: Shading = "fragment"
     num_directional: int = 1
     num_positional: int = 1
     use_emission: bool = True
@@ -43,12 +44,8 @@ class ShaderVariant:
         """Whether the fragment stage reads v_position."""
         return self.use_specular or self.num_positional > 0
 
-    def vertex_defines(self) -> dict[str, int]:
-        """The #defines for pgl_lighting.vert."""
-        return {"PGL_VARYING_POSITION": int(self.needs_position), "PGL_VARYING_NORMAL": int(self.needs_normal)}
-
-    def fragment_defines(self) -> dict[str, int | str]:
-        """The #defines for pgl_lighting.frag (every knob, explicitly)."""
+    def defines(self) -> dict[str, int | str]:
+        """The #defines for both stages of the pair (every knob, explicitly)."""
         return {
             "PGL_NUM_DIRECTIONAL_LIGHTS": self.num_directional,
             "PGL_NUM_POSITIONAL_LIGHTS": self.num_positional,
@@ -94,6 +91,7 @@ def variant_for(scene: Scene, material: Material, output_id: bool = False) -> Sh
     lights = active_lights(scene, material)
     num_positional = sum(l.type == "positional" for l in lights)
     return ShaderVariant(
+        shading=scene.shading,
         num_directional=len(lights) - num_positional,
         num_positional=num_positional,
         use_emission=_nonzero(material.emission),
@@ -108,7 +106,7 @@ def variant_for(scene: Scene, material: Material, output_id: bool = False) -> Sh
 
 def all_variants() -> Iterator[ShaderVariant]:
     """Every variant ``variant_for`` can return (the shader validation test compiles each)."""
-    for nd, np_ in itertools.product(range(MAX_LIGHTS + 1), repeat=2):
+    for shading, nd, np_ in itertools.product(("fragment", "vertex"), range(MAX_LIGHTS + 1), range(MAX_LIGHTS + 1)):
         if nd + np_ > MAX_LIGHTS:
             continue
         for emission, ambient, diffuse, specular, output_id in itertools.product((False, True), repeat=5):
@@ -119,4 +117,4 @@ def all_variants() -> Iterator[ShaderVariant]:
                 continue  # these terms need a light
             for model in ("phong", "blinn-phong") if specular else (None,):
                 for clamp in (True, False) if np_ else (None,):
-                    yield ShaderVariant(nd, np_, emission, ambient, diffuse, specular, model, clamp, output_id)
+                    yield ShaderVariant(shading, nd, np_, emission, ambient, diffuse, specular, model, clamp, output_id)

@@ -58,9 +58,25 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
 @pytest.mark.parametrize("name", CASES)
-def test_render_matches_oracle(renderer, name):
-    assert_matches_oracle(renderer, CASES[name]())
+def test_render_matches_oracle(renderer, name, shading):
+    assert_matches_oracle(renderer, replace(CASES[name](), shading=shading))
+
+
+def test_per_vertex_converges_to_per_fragment_as_tessellation_grows(renderer):
+    """Gouraud's error is in the interpolation, so it shrinks as the triangles do."""
+    differences = []
+    for rings in (6, 12, 24, 48, 96):
+        mesh = PrimitiveMesh("sphere", (("rings", float(rings)), ("segments", 2.0 * rings)))
+        scene = sphere_scene(objects=(replace(sphere_scene().objects[0], mesh=mesh),))
+        ids = renderer.render(scene, (128, 96), "f4", ids=True).ids
+        covered = ids[..., 0] > 0
+        per_fragment = reference_image(scene, ids)
+        per_vertex = reference_image(replace(scene, shading="vertex"), ids)
+        differences.append(np.abs(per_vertex - per_fragment)[covered].mean())
+    assert all(b < 0.6 * a for a, b in zip(differences, differences[1:])), differences
+    assert differences[-1] < 2e-3
 
 
 def test_mesh_file_matches_oracle(renderer, tmp_path):

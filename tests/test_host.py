@@ -13,7 +13,7 @@ from pygl_lighting.errors import ShaderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import LIGHT_BLOCK, Renderer
 from pygl_lighting.model import Light
-from pygl_lighting.shaders import FRAGMENT_SHADER, VERTEX_SHADER, read_shader, with_defines
+from pygl_lighting.shaders import SHADER_PAIRS, read_shader, with_defines
 from pygl_lighting.uniforms import LIGHT_DTYPE
 from pygl_lighting.variant import ShaderVariant, active_lights, variant_for
 
@@ -43,7 +43,7 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
     assert not matte.use_specular and not matte.use_emission and matte.specular_model is None
     emissive = with_material(scene, ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0, 0, 0, 1))
     flat = variant_for(emissive, emissive.objects[0].material)
-    assert flat == ShaderVariant(0, 0, True, False, False, False, None, None, False)
+    assert flat == ShaderVariant("fragment", 0, 0, True, False, False, False, None, None, False)
     assert not flat.needs_normal and not flat.needs_position
     assert active_lights(emissive, emissive.objects[0].material) == ()
 
@@ -55,7 +55,7 @@ def test_light_order_is_directional_first():
 
 def test_compiled_program_holds_only_what_the_variant_uses(ctx):
     cache = ProgramCache(ctx)
-    flat = cache.get(ShaderVariant(0, 0, True, False, False, False, None, None, False))
+    flat = cache.get(ShaderVariant("fragment", 0, 0, True, False, False, False, None, None, False))
     assert "u_material.emission" in flat and "u_material.diffuse" in flat  # diffuse alpha is the alpha
     # (u_material is one struct passed whole, so all of its fields stay active.)
     for absent in ("u_light_model_ambient", "u_normal_matrix", LIGHT_BLOCK, "a_normal"):
@@ -73,11 +73,12 @@ def test_light_block_layout_matches_numpy_dtype(ctx, count):
 
 
 def test_compile_errors_name_the_file_and_line(ctx):
-    fragment = read_shader(FRAGMENT_SHADER).replace("return color;\n}", "return colour;\n}", 1)
-    line = next(i for i, text in enumerate(fragment.splitlines(), start=1) if "return colour;" in text)
+    vertex_name, fragment_name = SHADER_PAIRS["fragment"]
+    fragment = read_shader(fragment_name).replace("o_color = pgl_shade(", "o_colour = pgl_shade(", 1)
+    line = next(i for i, text in enumerate(fragment.splitlines(), start=1) if "o_colour" in text)
     with pytest.raises(ShaderError) as err:
-        compile_program(ctx, with_defines(read_shader(VERTEX_SHADER), {}), with_defines(fragment, {"PGL_USE_AMBIENT": 0}))
-    assert f"{FRAGMENT_SHADER}:{line}:" in str(err.value)
+        compile_program(ctx, with_defines(read_shader(vertex_name), {}), with_defines(fragment, {"PGL_USE_AMBIENT": 0}))
+    assert f"{fragment_name}:{line}:" in str(err.value)
 
 
 def test_shader_without_version_line_is_rejected():

@@ -23,8 +23,10 @@ def wheel(tmp_path_factory) -> Path:
 
 def test_wheel_contains_the_shaders_and_default_scene(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    for shader in (ROOT / "shaders").iterdir():
-        assert f"pygl_lighting/shaders/{shader.name}" in names
+    shaders = [p for p in (ROOT / "shaders").rglob("*") if p.is_file()]
+    assert any(p.parent.name == "src" for p in shaders)
+    for shader in shaders:
+        assert f"pygl_lighting/shaders/{shader.relative_to(ROOT / 'shaders').as_posix()}" in names
     assert "pygl_lighting/data/default_scene.json" in names
 
 

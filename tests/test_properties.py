@@ -54,6 +54,7 @@ def scenes(draw) -> Scene:
         global_ambient=draw(color),
         specular_model=draw(st.sampled_from(["phong", "blinn-phong"])),
         attenuation=draw(st.sampled_from(["clamped", "unclamped"])),
+        shading=draw(st.sampled_from(["fragment", "vertex"])),
     )
 
 

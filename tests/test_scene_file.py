@@ -41,7 +41,7 @@ BASE: dict = {
     ],
 }
 
-ROOT_FIELDS = ("format, version, camera, global_ambient, specular_model, attenuation, background, "
+ROOT_FIELDS = ("format, version, camera, global_ambient, specular_model, attenuation, shading, background, "
                "lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
@@ -777,3 +777,10 @@ def test_deeply_nested_json_is_a_scene_error(tmp_path):
     path.write_text("[" * 200_000 + "]" * 200_000, encoding="utf-8")
     with pytest.raises(SceneError, match="nested too deeply"):
         load_scene(path)
+
+
+def test_shading_frequency():
+    assert parse_scene(base(), Path("."), SOURCE).shading == "fragment"
+    assert parse_scene(broken(put("shading", "vertex")), Path("."), SOURCE).shading == "vertex"
+    assert_error(scene_error(broken(put("shading", "gouraud"))), "shading",
+                 "must be one of 'fragment', 'vertex', not 'gouraud'")

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from pygl_lighting.gl.programs import ProgramCache
-from pygl_lighting.shaders import FRAGMENT_SHADER, VERTEX_SHADER, read_shader, shader_dir, with_defines
+from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, flatten, read_shader, shader_dir, with_defines
 from pygl_lighting.variant import ShaderVariant, all_variants
 
 GLSLANG = shutil.which("glslangValidator")
@@ -23,42 +23,58 @@ def _validate(*files: Path, defines: tuple[str, ...] = ()) -> str:
     return "" if result.returncode == 0 else result.stdout + result.stderr
 
 
+PAIRS = list(SHADER_PAIRS.values())
+SHIPPED = [name for pair in PAIRS for name in pair]
+
+
 def test_every_shipped_file_compiles_on_its_own():
     files = sorted(shader_dir().glob("*.vert")) + sorted(shader_dir().glob("*.frag"))
-    assert {f.name for f in files} >= {VERTEX_SHADER, FRAGMENT_SHADER}
+    assert sorted(f.name for f in files) == sorted(SHIPPED)
     for f in files:
         assert _validate(f) == "", f.name
 
 
-def test_shipped_pair_links_with_defaults():
-    assert _validate(shader_dir() / VERTEX_SHADER, shader_dir() / FRAGMENT_SHADER) == ""
+@pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
+def test_shipped_pair_links_with_defaults(pair):
+    assert _validate(*(shader_dir() / name for name in pair)) == ""
 
 
-def test_define_flags_as_a_foreign_app_would_pass_them():
+@pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
+def test_define_flags_as_a_foreign_app_would_pass_them(pair):
     d = ("-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POSITIONAL_LIGHTS=3", "-DPGL_SPECULAR_MODEL=PGL_PHONG",
          "-DPGL_ATTENUATION_CLAMP=0")
-    assert _validate(shader_dir() / VERTEX_SHADER, shader_dir() / FRAGMENT_SHADER, defines=d) == ""
+    assert _validate(*(shader_dir() / name for name in pair), defines=d) == ""
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_files_are_flattened_from_the_current_sources(name):
+    """The standalone files must be what `python -m pygl_lighting.shaders` makes of shaders/src."""
+    assert read_shader(name) == flatten(name), f"run: python -m pygl_lighting.shaders ({name} is stale)"
+    assert "#include" not in read_shader(name)
+    assert (shader_dir() / SOURCE_DIR / name).is_file()
 
 
 def test_bad_knob_values_stop_compilation_with_a_message():
-    out = _validate(shader_dir() / FRAGMENT_SHADER, defines=("-DPGL_NUM_POSITIONAL_LIGHTS=8",))
-    assert "at most 8 lights" in out
-    out = _validate(shader_dir() / FRAGMENT_SHADER, defines=("-DPGL_SPECULAR_MODEL=3",))
+    for name in SHIPPED:
+        out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POSITIONAL_LIGHTS=8",))
+        assert "at most 8 lights" in out, name
+    out = _validate(shader_dir() / "pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
     assert "PGL_SPECULAR_MODEL must be" in out
 
 
 @pytest.mark.slow
 def test_every_host_variant_compiles_and_links(tmp_path):
-    vertex, fragment = read_shader(VERTEX_SHADER), read_shader(FRAGMENT_SHADER)
     variants = list(all_variants())
-    assert len(variants) == 3528  # the README quotes this count
+    assert len(variants) == 7056  # the README quotes this count
 
     def check(indexed: tuple[int, ShaderVariant]) -> str:
         i, variant = indexed
-        vs, fs = tmp_path / f"{i}.vert", tmp_path / f"{i}.frag"
-        vs.write_text(with_defines(vertex, variant.vertex_defines()))
-        fs.write_text(with_defines(fragment, variant.fragment_defines()))
-        problem = _validate(vs, fs)
+        files = []
+        for name in SHADER_PAIRS[variant.shading]:
+            path = tmp_path / f"{i}{Path(name).suffix}"
+            path.write_text(with_defines(read_shader(name), variant.defines()))
+            files.append(path)
+        problem = _validate(*files)
         return f"{variant}: {problem}" if problem else ""
 
     with ThreadPoolExecutor(max_workers=4) as pool:

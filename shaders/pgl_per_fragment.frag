@@ -1,42 +1,18 @@
 #version 330 core
-// pgl_lighting.frag - the historical OpenGL lighting equation, per fragment (pygl_lighting).
+// Generated from shaders/src/pgl_per_fragment.frag by `python -m pygl_lighting.shaders`: edit that source.
+// pgl_per_fragment.frag - the historical OpenGL lighting equation per fragment (Phong shading),
+// pygl_lighting. Standalone: compiles as-is in any GL 3.3 core app. The equation, its defined
+// answers, the uniforms and the knobs are documented in the included sections below.
 //
-//   colour = k_emission
-//          + a_global * k_ambient
-//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
-//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
-//                                            + [N.L > 0] * I_specular,i * k_specular * S )
-//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
-//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
-//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamp: the lecture's form);
-//           1                                 directional lights
-//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
-//
-// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)).
-// Products of colours are per channel (R, G, B).
-//
-// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
-//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
-//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
-//     or L = -V (half vector of zero length) make the dot products that use it 0;
-//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
-//     0 unclamped (instead of 1/0).
-//
-// Inputs (varyings from pgl_lighting.vert)
-//   vec3 v_position   eye-space position (declared only when positional lights or specular are on)
-//   vec3 v_normal     eye-space normal   (declared only when diffuse or specular is on)
-// Uniforms
-//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
-//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
-//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
-//       field names as GL's gl_LightSourceParameters; the directional lights come first
-//       (position.w = 0, position.xyz points towards the light), then the positional ones
-//       (position.w = 1, eye-space position). 80 bytes per light, no hidden padding.
-//   int u_object_id                     only if PGL_OUTPUT_ID
+// Inputs (varyings from pgl_per_fragment.vert)
+//   vec3 v_position   eye-space position (only if PGL_NEEDS_POSITION: positional lights or specular)
+//   vec3 v_normal     eye-space normal   (only if PGL_NEEDS_NORMAL: diffuse or specular)
 // Outputs
 //   layout(location = 0) out vec4 o_color
 //   layout(location = 1) out ivec2 o_id   (u_object_id, gl_PrimitiveID), only if PGL_OUTPUT_ID
-// Defines (each optional; the default is in brackets)
+
+// ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
+// Every knob is optional; compile both stages of a pair with the same defines.
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8
 //   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8, at most 8 lights in all
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -77,15 +53,47 @@
 
 #define PGL_NUM_LIGHTS (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
-#error "pgl_lighting.frag: light counts must be >= 0 and at most 8 lights in all"
+#error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
-#error "pgl_lighting.frag: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
+#error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
 #endif
 
-// What the enabled terms need from the vertex stage.
+// What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
 #define PGL_NEEDS_POSITION (PGL_USE_SPECULAR || PGL_NUM_POSITIONAL_LIGHTS > 0)
+// ---- end of pgl_config.glsl ----------------------------------------------------------------
+// ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
+//
+//   colour = k_emission
+//          + a_global * k_ambient
+//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
+//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
+//                                            + [N.L > 0] * I_specular,i * k_specular * S )
+//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
+//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
+//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
+//           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
+//           1                                 directional lights
+//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
+//
+// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)).
+// Products of colours are per channel (R, G, B).
+//
+// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
+//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
+//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
+//     or L = -V (half vector of zero length) make the dot products that use it 0;
+//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
+//     0 unclamped (instead of 1/0).
+//
+// Uniforms
+//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
+//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
+//       field names as GL's gl_LightSourceParameters; the directional lights come first
+//       (position.w = 0, position.xyz points towards the light), then the positional ones
+//       (position.w = 1, eye-space position). 80 bytes per light, no hidden padding.
 
 struct pgl_LightSourceParameters {
     vec4 ambient;                // I_ambient  (RGB; A unused)
@@ -113,19 +121,6 @@ uniform vec4 u_light_model_ambient;
 layout(std140) uniform pgl_LightBlock {
     pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
 };
-#endif
-
-#if PGL_NEEDS_POSITION
-in vec3 v_position;
-#endif
-#if PGL_NEEDS_NORMAL
-in vec3 v_normal;
-#endif
-
-layout(location = 0) out vec4 o_color;
-#if PGL_OUTPUT_ID
-uniform int u_object_id;
-layout(location = 1) out ivec2 o_id;
 #endif
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
@@ -217,15 +212,13 @@ vec3 pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
     return color;
 }
 
-void main()
+/// The result colour at a surface point with eye-space position P and (not necessarily unit)
+/// eye-space normal: vec4(clamp(pgl_lighting(...), 0, 1), k_d.a). Only what the enabled terms
+/// need is computed (P and the normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
+vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal)
 {
-#if PGL_NEEDS_POSITION
-    vec3 P = v_position;
-#else
-    vec3 P = vec3(0.0);
-#endif
 #if PGL_NEEDS_NORMAL
-    vec3 N = pgl_safe_normalize(v_normal);
+    vec3 N = pgl_safe_normalize(normal);
 #else
     vec3 N = vec3(0.0);
 #endif
@@ -234,8 +227,45 @@ void main()
 #else
     vec3 V = vec3(0.0);
 #endif
-    o_color = vec4(clamp(pgl_lighting(u_material, P, N, V), 0.0, 1.0), u_material.diffuse.a);
+    return vec4(clamp(pgl_lighting(material, P, N, V), 0.0, 1.0), material.diffuse.a);
+}
+// ---- end of pgl_lighting.glsl --------------------------------------------------------------
+// ---- pgl_coverage.glsl: the coverage output the pygl_lighting oracle reads ------------------
+#if PGL_OUTPUT_ID
+uniform int u_object_id;
+layout(location = 1) out ivec2 o_id;
+#endif
+
+/// Writes (u_object_id, gl_PrimitiveID) to o_id when PGL_OUTPUT_ID; nothing otherwise.
+void pgl_write_coverage()
+{
 #if PGL_OUTPUT_ID
     o_id = ivec2(u_object_id, gl_PrimitiveID);
 #endif
+}
+// ---- end of pgl_coverage.glsl --------------------------------------------------------------
+
+#if PGL_NEEDS_POSITION
+in vec3 v_position;
+#endif
+#if PGL_NEEDS_NORMAL
+in vec3 v_normal;
+#endif
+
+layout(location = 0) out vec4 o_color;
+
+void main()
+{
+#if PGL_NEEDS_POSITION
+    vec3 P = v_position;
+#else
+    vec3 P = vec3(0.0);
+#endif
+#if PGL_NEEDS_NORMAL
+    vec3 normal = v_normal;
+#else
+    vec3 normal = vec3(0.0);
+#endif
+    o_color = pgl_shade(u_material, P, normal);
+    pgl_write_coverage();
 }

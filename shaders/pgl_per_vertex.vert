@@ -1,0 +1,261 @@
+#version 330 core
+// Generated from shaders/src/pgl_per_vertex.vert by `python -m pygl_lighting.shaders`: edit that source.
+// pgl_per_vertex.vert - the historical OpenGL lighting equation per vertex (Gouraud shading),
+// as fixed-function OpenGL did it: each vertex is lit in eye space and its colour clamped to
+// [0, 1]; pgl_per_vertex.frag then shows the interpolated colour. Standalone: compiles as-is in
+// any GL 3.3 core app. The equation, its defined answers, the uniforms and the knobs are
+// documented in the included sections below.
+//
+// Attributes
+//   layout(location = 0) in vec3 a_position   object-space position
+//   layout(location = 1) in vec3 a_normal     object-space normal (only if PGL_NEEDS_NORMAL)
+// Uniforms (besides the lighting ones)
+//   mat4 u_model_view      object -> eye space
+//   mat4 u_projection      eye -> clip space
+//   mat3 u_normal_matrix   inverse transpose of mat3(u_model_view) (only if PGL_NEEDS_NORMAL)
+// Outputs (varyings)
+//   vec4 v_color           the lit, clamped vertex colour
+
+// ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
+// Every knob is optional; compile both stages of a pair with the same defines.
+//   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8
+//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8, at most 8 lights in all
+//   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
+//   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
+//   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
+//                              0 removes the term (for scenes where it is zero)
+//   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
+
+#ifndef PGL_NUM_DIRECTIONAL_LIGHTS
+#define PGL_NUM_DIRECTIONAL_LIGHTS 1
+#endif
+#ifndef PGL_NUM_POSITIONAL_LIGHTS
+#define PGL_NUM_POSITIONAL_LIGHTS 1
+#endif
+#define PGL_PHONG 1
+#define PGL_BLINN_PHONG 2
+#ifndef PGL_SPECULAR_MODEL
+#define PGL_SPECULAR_MODEL PGL_BLINN_PHONG
+#endif
+#ifndef PGL_ATTENUATION_CLAMP
+#define PGL_ATTENUATION_CLAMP 1
+#endif
+#ifndef PGL_USE_EMISSION
+#define PGL_USE_EMISSION 1
+#endif
+#ifndef PGL_USE_AMBIENT
+#define PGL_USE_AMBIENT 1
+#endif
+#ifndef PGL_USE_DIFFUSE
+#define PGL_USE_DIFFUSE 1
+#endif
+#ifndef PGL_USE_SPECULAR
+#define PGL_USE_SPECULAR 1
+#endif
+#ifndef PGL_OUTPUT_ID
+#define PGL_OUTPUT_ID 0
+#endif
+
+#define PGL_NUM_LIGHTS (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
+#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
+#error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
+#endif
+#if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
+#error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
+#endif
+
+// What the enabled terms need: the surface normal, and the surface position.
+#define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
+#define PGL_NEEDS_POSITION (PGL_USE_SPECULAR || PGL_NUM_POSITIONAL_LIGHTS > 0)
+// ---- end of pgl_config.glsl ----------------------------------------------------------------
+// ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
+//
+//   colour = k_emission
+//          + a_global * k_ambient
+//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
+//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
+//                                            + [N.L > 0] * I_specular,i * k_specular * S )
+//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
+//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
+//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
+//           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
+//           1                                 directional lights
+//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
+//
+// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)).
+// Products of colours are per channel (R, G, B).
+//
+// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
+//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
+//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
+//     or L = -V (half vector of zero length) make the dot products that use it 0;
+//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
+//     0 unclamped (instead of 1/0).
+//
+// Uniforms
+//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
+//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
+//       field names as GL's gl_LightSourceParameters; the directional lights come first
+//       (position.w = 0, position.xyz points towards the light), then the positional ones
+//       (position.w = 1, eye-space position). 80 bytes per light, no hidden padding.
+
+struct pgl_LightSourceParameters {
+    vec4 ambient;                // I_ambient  (RGB; A unused)
+    vec4 diffuse;                // I_diffuse
+    vec4 specular;               // I_specular
+    vec4 position;               // w = 0: direction towards the light; w = 1: position
+    float constantAttenuation;   // c0
+    float linearAttenuation;     // c1
+    float quadraticAttenuation;  // c2
+    float padding;               // unused: makes the std140 size explicit (80 bytes)
+};
+
+struct pgl_MaterialParameters {
+    vec4 emission;   // k_emission
+    vec4 ambient;    // k_ambient
+    vec4 diffuse;    // k_diffuse; its alpha is the result's alpha
+    vec4 specular;   // k_specular
+    float shininess; // n
+};
+
+uniform pgl_MaterialParameters u_material;
+uniform vec4 u_light_model_ambient;
+
+#if PGL_NUM_LIGHTS > 0
+layout(std140) uniform pgl_LightBlock {
+    pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
+};
+#endif
+
+/// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
+vec3 pgl_safe_normalize(vec3 v)
+{
+    float len = length(v);
+    return len > 0.0 ? v / len : vec3(0.0);
+}
+
+/// base^exponent for base >= 0, with x^0 = 1 for every x (pow(0, 0) is undefined in GLSL).
+float pgl_power(float base, float exponent)
+{
+    return exponent == 0.0 ? 1.0 : pow(base, exponent);
+}
+
+/// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
+/// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
+/// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
+float pgl_attenuation(pgl_LightSourceParameters light, float d)
+{
+    float denominator = light.constantAttenuation
+                      + light.linearAttenuation * d
+                      + light.quadraticAttenuation * d * d;
+#if PGL_ATTENUATION_CLAMP
+    return denominator > 1.0 ? 1.0 / denominator : 1.0;
+#else
+    return denominator > 0.0 ? 1.0 / denominator : 0.0;
+#endif
+}
+
+/// Specular factor S: (R.V)^n (Phong) or (N.H)^n (Blinn-Phong); N, L, V unit vectors.
+float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
+{
+#if PGL_SPECULAR_MODEL == PGL_PHONG
+    vec3 R = 2.0 * dot(L, N) * N - L;
+    float cosine = max(dot(R, V), 0.0);
+#else
+    vec3 H = pgl_safe_normalize(L + V);
+    float cosine = max(dot(N, H), 0.0);
+#endif
+    return pgl_power(cosine, shininess);
+}
+
+/// One light's term: f_att * (I_a k_a + I_d k_d max(N.L, 0) + [N.L > 0] I_s k_s S).
+vec3 pgl_light_term(pgl_LightSourceParameters light, pgl_MaterialParameters material,
+                    vec3 N, vec3 L, vec3 V, float att)
+{
+    vec3 term = vec3(0.0);
+#if PGL_USE_AMBIENT
+    term += light.ambient.rgb * material.ambient.rgb;
+#endif
+#if PGL_NEEDS_NORMAL
+    float NdotL = dot(N, L);
+#endif
+#if PGL_USE_DIFFUSE
+    term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
+#endif
+#if PGL_USE_SPECULAR
+    if (NdotL > 0.0) {
+        term += light.specular.rgb * material.specular.rgb
+              * pgl_specular_factor(N, L, V, material.shininess);
+    }
+#endif
+    return att * term;
+}
+
+/// The whole equation at one surface point: eye-space position P, unit normal N, unit view V.
+vec3 pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
+{
+    vec3 color = vec3(0.0);
+#if PGL_USE_EMISSION
+    color += material.emission.rgb;
+#endif
+#if PGL_USE_AMBIENT
+    color += u_light_model_ambient.rgb * material.ambient.rgb;
+#endif
+#if PGL_NUM_LIGHTS > 0
+    for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i) {
+        vec3 L = pgl_safe_normalize(u_light[i].position.xyz);
+        color += pgl_light_term(u_light[i], material, N, L, V, 1.0);
+    }
+    for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_NUM_LIGHTS; ++i) {
+        vec3 to_light = u_light[i].position.xyz - P;
+        float d = length(to_light);
+        vec3 L = d > 0.0 ? to_light / d : vec3(0.0);
+        color += pgl_light_term(u_light[i], material, N, L, V, pgl_attenuation(u_light[i], d));
+    }
+#endif
+    return color;
+}
+
+/// The result colour at a surface point with eye-space position P and (not necessarily unit)
+/// eye-space normal: vec4(clamp(pgl_lighting(...), 0, 1), k_d.a). Only what the enabled terms
+/// need is computed (P and the normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
+vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal)
+{
+#if PGL_NEEDS_NORMAL
+    vec3 N = pgl_safe_normalize(normal);
+#else
+    vec3 N = vec3(0.0);
+#endif
+#if PGL_USE_SPECULAR
+    vec3 V = pgl_safe_normalize(-P);
+#else
+    vec3 V = vec3(0.0);
+#endif
+    return vec4(clamp(pgl_lighting(material, P, N, V), 0.0, 1.0), material.diffuse.a);
+}
+// ---- end of pgl_lighting.glsl --------------------------------------------------------------
+
+layout(location = 0) in vec3 a_position;
+
+uniform mat4 u_model_view;
+uniform mat4 u_projection;
+
+#if PGL_NEEDS_NORMAL
+layout(location = 1) in vec3 a_normal;
+uniform mat3 u_normal_matrix;
+#endif
+
+out vec4 v_color;
+
+void main()
+{
+    vec4 position_eye = u_model_view * vec4(a_position, 1.0);
+#if PGL_NEEDS_NORMAL
+    vec3 normal = u_normal_matrix * a_normal;
+#else
+    vec3 normal = vec3(0.0);
+#endif
+    v_color = pgl_shade(u_material, position_eye.xyz, normal);
+    gl_Position = u_projection * position_eye;
+}
