@@ -1,8 +1,9 @@
-"""The ``pygl-lighting`` command: render a scene, or check a render against the oracle."""
+"""The ``pygl-lighting`` command: render a scene, check a render against the oracle, or diff two images."""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -47,7 +48,42 @@ def _parser() -> argparse.ArgumentParser:
 
     check = commands.add_parser("check", help="render, recompute every pixel with the oracle, report the error")
     common(check)
+
+    diff = commands.add_parser(
+        "diff", help="compare two images (PNG or .npy): exit 0 within tolerance, 1 over it",
+        description="Compare image A (the actual image) with image B (the expected one). 8-bit PNGs count "
+                    "as code/255. A pixel is bad when a channel differs by more than the threshold, or is "
+                    "NaN/Inf. The heatmap shows A - B: red where A is greater, blue where it is smaller, "
+                    "half bright at the threshold, full at twice it; green for NaN/Inf.")
+    diff.add_argument("actual", type=Path, metavar="A", help="the image under test (PNG or .npy)")
+    diff.add_argument("expected", type=Path, metavar="B", help="the reference image (PNG or .npy)")
+    diff.add_argument("-o", "--output", type=Path, metavar="DIFF.png", help="write the signed diff heatmap (PNG)")
+    diff.add_argument("--threshold", type=_threshold, default=None, metavar="T",
+                      help="largest allowed difference per channel, in [0, 1] or as N/255 (default 1/255)")
+    diff.add_argument("--allowed-bad-pixels", type=_count, default=None, metavar="N",
+                      help="how many pixels may be over the threshold (default 0)")
     return parser
+
+
+def _threshold(text: str) -> float:
+    try:
+        numerator, _, denominator = text.partition("/")
+        value = float(numerator) / float(denominator) if denominator else float(numerator)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"expected a number such as 0.004 or 2/255, not {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be finite and >= 0, not {text!r}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, not {text!r}")
+    return value
 
 
 def _output(path: Path, suffix: str, option: str) -> Path:
@@ -105,16 +141,41 @@ def _check(args: argparse.Namespace) -> int:
     return 0 if result.report.passed else 1
 
 
+def _diff(args: argparse.Namespace) -> int:
+    from .testing import LSB8, Tolerance, compare_images, write_heatmap
+
+    png = _output(args.output, ".png", "-o") if args.output else None
+    given = []
+    if args.threshold is not None:
+        given.append(f"--threshold {args.threshold:.6g}")
+    if args.allowed_bad_pixels is not None:
+        given.append(f"--allowed-bad-pixels {args.allowed_bad_pixels}")
+    tolerance = Tolerance(
+        threshold=LSB8 if args.threshold is None else args.threshold,
+        allowed_bad_pixels=args.allowed_bad_pixels or 0,
+        reason=f"given on the command line: {', '.join(given)}" if given else "",
+    )
+    report = compare_images(args.actual, args.expected, tolerance)
+    if png is not None:
+        _write(png, "-o", lambda path: write_heatmap(path, args.actual, args.expected, tolerance))
+    print(report.format())
+    return 0 if report.passed else 1
+
+
+COMMANDS = {"render": _render, "check": _check, "diff": _diff}
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return _render(args) if args.command == "render" else _check(args)
+        return COMMANDS[args.command](args)
     except PglError as exc:
         print(f"pygl-lighting: error: {exc}", file=sys.stderr)
         return 2
     except MemoryError:
-        print(f"pygl-lighting: error: --size {args.size[0]}x{args.size[1]}: out of memory; try a smaller size",
-              file=sys.stderr)
+        where = f"--size {args.size[0]}x{args.size[1]}: out of memory; try a smaller size" if hasattr(args, "size") \
+            else f"{args.actual}, {args.expected}: out of memory comparing the images"
+        print(f"pygl-lighting: error: {where}", file=sys.stderr)
         return 2
 
 

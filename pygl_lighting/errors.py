@@ -36,3 +36,11 @@ class ContextError(PglError):
 
 class RenderError(PglError):
     """The OpenGL driver refused a render target (e.g. too large for its memory)."""
+
+
+class ImageError(PglError):
+    """An image file is missing or unreadable, or an array is not an image."""
+
+
+class ImageMismatchError(ImageError):
+    """Two images to compare differ in size or channel count; the message names both."""
