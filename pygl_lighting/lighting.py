@@ -1,11 +1,13 @@
 """The lighting equation in float64 NumPy, vectorised over surface points. No OpenGL here.
 
     I = k_e + a_global k_a
-        + sum_i f_att,i ( I_a,i k_a + I_d,i k_d max(N.L, 0) + [N.L > 0] I_s,i k_s S )
+        + sum_i f_att,i spot_i ( I_a,i k_a + I_d,i k_d max(N.L, 0) + [N.L > 0] I_s,i k_s S )
 
 with S = (R.V)^n (Phong, R = 2(N.L)N - L) or (N.H)^n (Blinn-Phong, H = (L+V)/|L+V|), and
 f_att = min(1, 1/(c0 + c1 d + c2 d^2)) (clamped, the lecture) or unclamped (OpenGL 2.1) for
-positional lights, 1 for directional ones. The result is clamped to [0, 1]; alpha = k_d alpha.
+positional lights, 1 for directional ones; spot_i = max(-L.D, 0)^e inside a spotlight's cone
+(-L.D >= cos(cutoff)), 0 outside, 1 for other lights. V points to the eye, or is the view direction
+for a viewer at infinity. The result is clamped to [0, 1]; alpha = k_d alpha.
 
 Undefined cases get the same answers as shaders/src/pgl_lighting.glsl: x^0 = 1, normalize(0) = 0,
 and f_att where its denominator is 0.
@@ -20,16 +22,33 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import AttenuationForm, Light, Material, SpecularModel
-from .uniforms import gpu_float
+from .uniforms import gpu_float, spot_cos_cutoff
 
 
 @dataclass(frozen=True)
 class SpaceLight:
     """A light expressed in the space the lighting is computed in: ``vector`` is the direction
-    towards the light (directional) or its position (positional)."""
+    towards the light (directional) or its position (positional); ``spot_direction`` the axis of
+    its cone (spotlights)."""
 
     light: Light
     vector: np.ndarray
+    spot_direction: np.ndarray
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Everything but the material that the equation needs, in the space it is computed in."""
+
+    lights: list[SpaceLight]
+    global_ambient: tuple[float, ...]
+    specular_model: SpecularModel
+    attenuation_form: AttenuationForm
+    eye: np.ndarray  # the viewer's position, for a local viewer
+    view_direction: np.ndarray | None = None  # towards a viewer at infinity; None: local viewer
+    # Moves the specular gate (N.L > bias) and the spot cone's edge (-L.D >= cos(cutoff) + bias):
+    # 0 in the equation; float32_allowance moves it to measure how much those edges matter.
+    gate_bias: float = 0.0
 
 
 # Vectors below are component-first, (3, k): each component a contiguous row, which keeps the
@@ -77,27 +96,26 @@ def _rgb(color: tuple[float, ...]) -> np.ndarray:
     return np.asarray(color[:3], np.float64)[:, None]
 
 
-def shade(
-    P: np.ndarray,
-    normals: np.ndarray,
-    eye: np.ndarray,
-    material: Material,
-    lights: list[SpaceLight],
-    global_ambient: tuple[float, ...],
-    specular_model: SpecularModel,
-    attenuation_form: AttenuationForm,
-    specular_gate: float = 0.0,
-) -> np.ndarray:
+def spot_factor(L: np.ndarray, axis: np.ndarray, light: Light, bias: float = 0.0) -> np.ndarray:
+    """max(-L.D, 0)^e where -L.D >= cos(cutoff) (the cone's edge included), else 0; (k,) out."""
+    cosine = -dot(L, safe_normalize(np.asarray(axis, np.float64)[:, None]))
+    inside = cosine >= spot_cos_cutoff(light.spot_cutoff_deg) + bias
+    return np.where(inside, power(np.maximum(cosine, 0.0), gpu_float(light.spot_exponent)), 0.0)
+
+
+def shade(P: np.ndarray, normals: np.ndarray, material: Material, lighting: Lighting) -> np.ndarray:
     """RGBA colour (4, k) at surface points ``P`` (3, k) with (not necessarily unit) ``normals``
-    (3, k), seen from ``eye`` (3,); all in one space. The specular term is on where
-    N.L > ``specular_gate`` (0 in the equation; moved only to measure how much the gate matters)."""
+    (3, k), all in the space of ``lighting``."""
     N = safe_normalize(normals)
-    V = safe_normalize(np.asarray(eye, np.float64)[:, None] - P)
+    if lighting.view_direction is None:
+        V = safe_normalize(np.asarray(lighting.eye, np.float64)[:, None] - P)
+    else:
+        V = safe_normalize(np.asarray(lighting.view_direction, np.float64)[:, None])
     k_a, k_d, k_s = _rgb(material.ambient), _rgb(material.diffuse), _rgb(material.specular)
     # The exponent as the shader receives it: x^n jumps at n = 0, where a tiny n may end up.
     shininess = gpu_float(material.shininess)
-    color = np.repeat(_rgb(material.emission) + _rgb(global_ambient) * k_a, P.shape[1], axis=1)
-    for space_light in lights:
+    color = np.repeat(_rgb(material.emission) + _rgb(lighting.global_ambient) * k_a, P.shape[1], axis=1)
+    for space_light in lighting.lights:
         light = space_light.light
         if light.type == "directional":
             L = safe_normalize(np.asarray(space_light.vector, np.float64)[:, None])
@@ -106,9 +124,12 @@ def shade(
             to_light = np.asarray(space_light.vector, np.float64)[:, None] - P
             d = np.sqrt(dot(to_light, to_light))
             L = safe_normalize(to_light)
-            att = attenuation(light.attenuation, d, attenuation_form)
+            att = attenuation(light.attenuation, d, lighting.attenuation_form)
+            if light.is_spot:
+                att = att * spot_factor(L, space_light.spot_direction, light, lighting.gate_bias)
         n_dot_l = dot(N, L)
-        s = np.where(n_dot_l > specular_gate, specular_factor(N, L, V, shininess, specular_model), 0.0)
+        s = np.where(n_dot_l > lighting.gate_bias,
+                     specular_factor(N, L, V, shininess, lighting.specular_model), 0.0)
         term = _rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0)
         term += _rgb(light.specular) * k_s * s
         color += att * term

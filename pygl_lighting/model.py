@@ -28,6 +28,8 @@ class Light:
     ``vector`` is the direction towards the light for a directional light (OpenGL's position
     with w = 0), or the light's position for a positional one. ``attenuation`` holds
     (c0, c1, c2) of f_att = 1 / (c0 + c1 d + c2 d^2); directional lights are never attenuated.
+    A positional light with ``spot_cutoff_deg`` other than 180 is a spotlight: lit only within
+    that angle of ``spot_direction``, by max(-L.D, 0)^spot_exponent.
     """
 
     type: LightType
@@ -36,6 +38,13 @@ class Light:
     diffuse: Color = (1.0, 1.0, 1.0, 1.0)
     specular: Color = (1.0, 1.0, 1.0, 1.0)
     attenuation: Vec3 = (1.0, 0.0, 0.0)
+    spot_direction: Vec3 = (0.0, 0.0, -1.0)
+    spot_cutoff_deg: float = 180.0
+    spot_exponent: float = 0.0
+
+    @property
+    def is_spot(self) -> bool:
+        return self.type == "positional" and self.spot_cutoff_deg != 180.0
 
 
 @dataclass(frozen=True)
@@ -110,5 +119,6 @@ class Scene:
     specular_model: SpecularModel = "blinn-phong"
     attenuation: AttenuationForm = "clamped"
     shading: Shading = "fragment"
+    local_viewer: bool = True  # False: V = the view direction everywhere (OpenGL's default)
     background: Color = (0.0, 0.0, 0.0, 1.0)
     source: str = field(default="<memory>", compare=False)

@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 
 from .geometry import build_mesh
-from .lighting import SpaceLight, shade
+from .lighting import Lighting, SpaceLight, shade
 from .model import Scene
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -27,9 +27,9 @@ _CHUNK = 8192  # pixels per batch
 # A rasteriser evaluates varyings from plane equations anchored at the window origin, so its
 # effective sample position is off by a few ulps of the window coordinate:
 SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, see README)
-# N.L computed in float32 from interpolated, normalised vectors is off by a few ulps of 1, so the
-# specular gate [N.L > 0] may fall either way this close to the terminator:
-SPECULAR_GATE_EPSILON = 1e-5
+# N.L and -L.D computed in float32 from interpolated, normalised vectors are off by a few ulps of
+# 1, so the specular gate [N.L > 0] and a spotlight's cone edge may fall either way this close:
+GATE_EPSILON = 1e-5
 # GLSL computes pow(x, n) as exp2(n log2 x) and lets log2 be off by 2^-21 (absolute) on [0.5, 2],
 # so x^n may be off by a relative n ln2 2^-21: 2.0e-5 at n = 60 (llvmpipe: 1.35e-5 at n = 128).
 POW_LOG2_EPSILON = 2.0**-21
@@ -80,12 +80,15 @@ def reference_image(
     ids: np.ndarray,
     space: LightingSpace = "eye",
     sample_offset: tuple[float, float] = (0.0, 0.0),
-    specular_gate: float = 0.0,
+    gate_bias: float = 0.0,
+    absolute_weights: bool = False,
 ) -> np.ndarray:
     """The float64 RGBA image (H, W, 4) the equation gives for ``scene`` with the GPU's coverage
     ``ids`` (H, W, 2), sampled at the pixel centres. ``space`` is where the lighting is computed;
     any space gives the same image. ``sample_offset`` (pixels, x right, y up) and
-    ``specular_gate`` (see ``lighting.shade``) move the sample and the gate, for ``float32_allowance``."""
+    ``gate_bias`` (see ``lighting.Lighting``) move the sample and the edges, for ``float32_allowance``.
+    With ``absolute_weights``, per-vertex colours are blended with |b_i| instead of b_i (they differ
+    where a pixel centre lies just outside its triangle): the bound that measuring needs."""
     height, width = ids.shape[:2]
     flat_ids = ids.reshape(-1, 2)
     objects, triangles = flat_ids[:, 0], flat_ids[:, 1]
@@ -95,7 +98,18 @@ def reference_image(
     clip_from_world = projection_matrix(scene.camera, width / height) @ view
     to_space = view if space == "eye" else np.eye(4)
     eye = transform_points(to_space, np.asarray([scene.camera.eye], np.float64))[0]
-    lights = [SpaceLight(l, light_vector(to_space, l)) for l in scene.lights]
+    # Viewer at infinity: eye space's +Z, the direction back towards the camera.
+    view_direction = None if scene.local_viewer else to_space[:3, :3] @ np.linalg.inv(view[:3, :3]) @ [0.0, 0.0, 1.0]
+    lighting = Lighting(
+        lights=[SpaceLight(l, light_vector(to_space, l), to_space[:3, :3] @ np.asarray(l.spot_direction))
+                for l in scene.lights],
+        global_ambient=scene.global_ambient,
+        specular_model=scene.specular_model,
+        attenuation_form=scene.attenuation,
+        eye=eye,
+        view_direction=view_direction,
+        gate_bias=gate_bias,
+    )
     for index, obj in enumerate(scene.objects):
         pixels = np.flatnonzero(objects == index + 1)
         if len(pixels) == 0:
@@ -108,44 +122,56 @@ def reference_image(
         normals = mesh.normals @ normal_matrix(space_model).T
 
         def lit(P: np.ndarray, N: np.ndarray) -> np.ndarray:
-            return shade(P, N, eye, obj.material, lights, scene.global_ambient, scene.specular_model,
-                         scene.attenuation, specular_gate)
+            return shade(P, N, obj.material, lighting)
 
-        # What the vertex stage outputs: per fragment, position and normal (lit after
-        # interpolation); per vertex, the clamped colour (lit before, as fixed-function GL did).
-        per_vertex = scene.shading == "vertex"
-        varyings = lit(positions.T, normals.T).T if per_vertex else np.concatenate([positions, normals], axis=1)
         covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
         covering[triangles[pixels]] = True
         used = np.flatnonzero(covering)
         slot = np.zeros(len(mesh.indices), np.intp)
         slot[used] = np.arange(len(used))
         faces = mesh.indices[used]
-        planes = interpolation_planes(clip[:, [0, 1, 3]][faces], varyings[faces])
+        clip_xyw = clip[:, [0, 1, 3]][faces]
+        per_vertex = scene.shading == "vertex"
+        if per_vertex:  # the vertices lit and clamped, as fixed-function GL did; then blended
+            colors = lit(positions.T, normals.T).T[faces]  # (t, 3 vertices, 4)
+            planes = perspective_planes(clip_xyw)
+        else:  # position and normal interpolated, then lit
+            planes = interpolation_planes(clip_xyw, np.concatenate([positions, normals], axis=1)[faces])
         # In chunks, so that the temporaries stay in the CPU's cache.
         for start in range(0, len(pixels), _CHUNK):
             chunk = pixels[start:start + _CHUNK]
             rows, cols = np.divmod(chunk, width)
             x, y = pixel_centres_ndc(rows, cols, width, height, sample_offset)
-            a, b, c = planes[:, :, slot[triangles[chunk]]]
-            plane = a + x * b + y * c
-            interpolated = plane[:-1] / plane[-1]  # (m, k): the varyings at the pixels
-            image[chunk] = (interpolated if per_vertex else lit(interpolated[:3], interpolated[3:])).T
+            triangle = slot[triangles[chunk]]
+            if per_vertex:
+                p = planes[triangle]  # (k, vertex, coefficient)
+                weights = p[..., 0] + x[:, None] * p[..., 1] + y[:, None] * p[..., 2]
+                weights /= weights.sum(axis=1, keepdims=True)
+                if absolute_weights:
+                    weights = np.abs(weights)
+                image[chunk] = np.einsum("kv,kvc->kc", weights, colors[triangle])
+            else:
+                a, b, c = planes[:, :, triangle]
+                plane = a + x * b + y * c
+                interpolated = plane[:-1] / plane[-1]  # (6, k): position and normal at the pixels
+                image[chunk] = lit(interpolated[:3], interpolated[3:]).T
     return image.reshape(height, width, 4)
 
 
 def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.ndarray:
     """How much each of ``pixels`` (an (H, W) mask) may differ from the exact reference because
-    the GPU computes in float32, zero outside ``pixels``. Two effects, both negligible except where
-    the image is (nearly) discontinuous:
+    the GPU computes in float32, zero outside ``pixels``. These effects, all negligible except where
+    the image is (nearly) discontinuous or steep:
 
     - sample position: SAMPLE_POSITION_EPSILON * (|dI/dx| x_w + |dI/dy| y_w), with x_w, y_w the
       window coordinates (origin bottom left) and the colour gradient from central differences;
       it matters at grazing silhouettes, where a triangle is seen edge-on;
-    - the specular gate: |I(gate at -e) - I(gate at +e)| with e = SPECULAR_GATE_EPSILON; it
-      matters on the terminator (N.L = 0), where a highlight may be cut off;
+    - the edges: |I(edges moved by -e) - I(edges moved by +e)| with e = GATE_EPSILON, for the
+      specular gate on the terminator (N.L = 0), where a highlight may be cut off, and the rim of
+      a spotlight's cone;
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
-      pow; it matters in bright highlights of high shininess n.
+      pow, which matters in bright highlights of high shininess n; and likewise the part of I
+      from spotlights times their largest spot exponent.
     """
     height, width = ids.shape[:2]
     masked = np.where(pixels[..., None], ids, 0)
@@ -158,11 +184,19 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     x_window, y_window = cols + 0.5, height - rows - 0.5
     slope_x = spread({"sample_offset": (h, 0.0)}, {"sample_offset": (-h, 0.0)}) / (2.0 * h)
     slope_y = spread({"sample_offset": (0.0, h)}, {"sample_offset": (0.0, -h)}) / (2.0 * h)
-    gate = spread({"specular_gate": -SPECULAR_GATE_EPSILON}, {"specular_gate": SPECULAR_GATE_EPSILON})
+    # More permissive edges only add light, so this is the bound even where weights are negative.
+    gate = spread({"gate_bias": -GATE_EPSILON, "absolute_weights": True},
+                  {"gate_bias": GATE_EPSILON, "absolute_weights": True})
     matte = replace(scene, objects=tuple(
         replace(o, material=replace(o.material, specular=(0.0, 0.0, 0.0, 1.0))) for o in scene.objects))
     specular = np.abs(reference_image(scene, masked) - reference_image(matte, masked)).max(axis=-1)
     shininess = np.array([0.0] + [o.material.shininess for o in scene.objects])[masked[..., 0]]
+    powered = specular * shininess
+    spots = [l for l in scene.lights if l.is_spot and l.spot_exponent > 0.0]
+    if spots:
+        unspotted = replace(scene, lights=tuple(l for l in scene.lights if l not in spots))
+        spotlit = np.abs(reference_image(scene, masked) - reference_image(unspotted, masked)).max(axis=-1)
+        powered = powered + spotlit * max(l.spot_exponent for l in spots)
     allowance = (SAMPLE_POSITION_EPSILON * (slope_x * x_window + slope_y * y_window) + gate
-                 + specular * shininess * np.log(2.0) * POW_LOG2_EPSILON)
+                 + powered * np.log(2.0) * POW_LOG2_EPSILON)
     return np.where(pixels, allowance, 0.0)

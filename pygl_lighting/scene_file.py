@@ -33,7 +33,7 @@ from .model import (
 
 FORMAT = "pygl_lighting/scene"
 VERSION = 1
-MAX_SHININESS = 10_000.0  # the lecture profile's bound (OpenGL 2.1 allows at most 128)
+MAX_EXPONENT = 10_000.0  # shininess and spot exponent, the lecture's bound (OpenGL 2.1 allows 128)
 MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles
 # Magnitudes the shader's float32 arithmetic handles without overflow, underflow or flushing:
 MAX_MAGNITUDE = 1e6  # coordinates, colours, scales, attenuation coefficients
@@ -147,6 +147,12 @@ def _color(value: Any, where: str) -> Color:
     return (*c, 1.0) if len(c) == 3 else c  # type: ignore[return-value]
 
 
+def _boolean(value: Any, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise SceneError(where, f"must be true or false, not {_json_type(value)}")
+    return value
+
+
 def _unit_color(value: Any, where: str) -> Color:
     c = _color(value, where)
     if max(c) > 1.0:
@@ -178,13 +184,14 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         specular_model=f.take("specular_model", _choice(("blinn-phong", "phong")), defaults.specular_model),
         attenuation=f.take("attenuation", _choice(("clamped", "unclamped")), defaults.attenuation),
         shading=f.take("shading", _choice(("fragment", "vertex")), defaults.shading),
+        local_viewer=f.take("local_viewer", _boolean, defaults.local_viewer),
         background=f.take("background", _unit_color, defaults.background),
         lights=f.take("lights", _lights, ()),
         objects=f.take("objects", lambda v, w: _objects(v, w, base_dir)),
         source=source,
     )
     f.finish(["format", "version", "camera", "global_ambient", "specular_model", "attenuation",
-              "shading", "background", "lights", "objects"])
+              "shading", "local_viewer", "background", "lights", "objects"])
     return scene
 
 
@@ -250,11 +257,17 @@ def _light(data: Any, where: str) -> Light:
     if kind == "directional":
         vector = f.take("to_light", _nonzero_vec3)
         attenuation = d.attenuation
+        spot: dict[str, Any] = {}
         known = ["type", "to_light"]
     else:
         vector = f.take("position", _vec3)
         attenuation = f.take("attenuation", _attenuation, d.attenuation)
-        known = ["type", "position", "attenuation"]
+        spot = {
+            "spot_direction": f.take("spot_direction", _nonzero_vec3, d.spot_direction),
+            "spot_cutoff_deg": f.take("spot_cutoff_deg", _spot_cutoff, d.spot_cutoff_deg),
+            "spot_exponent": f.take("spot_exponent", _exponent, d.spot_exponent),
+        }
+        known = ["type", "position", "attenuation", *spot]
     light = Light(
         type=kind,
         vector=vector,
@@ -262,9 +275,17 @@ def _light(data: Any, where: str) -> Light:
         diffuse=f.take("diffuse", _color, d.diffuse),
         specular=f.take("specular", _color, d.specular),
         attenuation=attenuation,
+        **spot,
     )
     f.finish(known + ["ambient", "diffuse", "specular"])
     return light
+
+
+def _spot_cutoff(value: Any, where: str) -> float:
+    angle = _number(value, where)
+    if not (0.0 <= angle <= 90.0 or angle == 180.0):
+        raise SceneError(where, "must be in [0, 90] degrees, or 180 (no cone)")
+    return angle
 
 
 def _objects(data: Any, where: str, base_dir: Path) -> tuple[SceneObject, ...]:
@@ -338,13 +359,14 @@ def _transform(data: Any, where: str) -> Transform:
     return _record(data, where, Transform, {"translate": _vec3, "rotate_deg": _vec3, "scale": _scale})
 
 
-def _shininess(value: Any, where: str) -> float:
+def _exponent(value: Any, where: str) -> float:
+    """A shininess or spot exponent."""
     n = _number(value, where)
-    if not 0.0 <= n <= MAX_SHININESS:
-        raise SceneError(where, f"must be in [0, {MAX_SHININESS:g}]")
+    if not 0.0 <= n <= MAX_EXPONENT:
+        raise SceneError(where, f"must be in [0, {MAX_EXPONENT:g}]")
     return n
 
 
 def _material(data: Any, where: str) -> Material:
     return _record(data, where, Material, {"emission": _color, "ambient": _color, "diffuse": _unit_color,
-                                           "specular": _color, "shininess": _shininess})
+                                           "specular": _color, "shininess": _exponent})

@@ -33,6 +33,8 @@ class ShaderVariant:
     specular_model: SpecularModel | None = "blinn-phong"
     attenuation_clamp: bool | None = True
     output_id: bool = False
+    num_spot: int = 0
+    local_viewer: bool | None = True
 
     @property
     def needs_normal(self) -> bool:
@@ -42,13 +44,15 @@ class ShaderVariant:
     @property
     def needs_position(self) -> bool:
         """Whether the fragment stage reads v_position."""
-        return self.use_specular or self.num_positional > 0
+        return bool(self.use_specular and self.local_viewer) or self.num_positional > 0 or self.num_spot > 0
 
     def defines(self) -> dict[str, int | str]:
         """The #defines for both stages of the pair (every knob, explicitly)."""
         return {
             "PGL_NUM_DIRECTIONAL_LIGHTS": self.num_directional,
             "PGL_NUM_POSITIONAL_LIGHTS": self.num_positional,
+            "PGL_NUM_SPOT_LIGHTS": self.num_spot,
+            "PGL_LOCAL_VIEWER": int(self.local_viewer is not False),
             "PGL_SPECULAR_MODEL": "PGL_PHONG" if self.specular_model == "phong" else "PGL_BLINN_PHONG",
             "PGL_ATTENUATION_CLAMP": int(self.attenuation_clamp is not False),
             "PGL_USE_EMISSION": int(self.use_emission),
@@ -71,7 +75,7 @@ def _terms(scene: Scene, material: Material) -> tuple[bool, bool, bool]:
 
 
 def active_lights(scene: Scene, material: Material) -> tuple[Light, ...]:
-    """The lights that can light this material, directional ones first (the shader's order)."""
+    """The lights that can light this material in the shader's order: directional, point, spot."""
     ambient, diffuse, specular = _terms(scene, material)
 
     def contributes(light: Light) -> bool:
@@ -82,39 +86,44 @@ def active_lights(scene: Scene, material: Material) -> tuple[Light, ...]:
         )
 
     used = [l for l in scene.lights if contributes(l)]
-    return tuple(l for l in used if l.type == "directional") + tuple(l for l in used if l.type == "positional")
+    return (tuple(l for l in used if l.type == "directional")
+            + tuple(l for l in used if l.type == "positional" and not l.is_spot)
+            + tuple(l for l in used if l.is_spot))
 
 
 def variant_for(scene: Scene, material: Material, output_id: bool = False) -> ShaderVariant:
     """The smallest variant that renders ``material`` under ``scene``'s lights exactly."""
     ambient, diffuse, specular = _terms(scene, material)
     lights = active_lights(scene, material)
-    num_positional = sum(l.type == "positional" for l in lights)
+    num_spot = sum(l.is_spot for l in lights)
+    num_point = sum(l.type == "positional" for l in lights) - num_spot
     return ShaderVariant(
         shading=scene.shading,
-        num_directional=len(lights) - num_positional,
-        num_positional=num_positional,
+        num_directional=len(lights) - num_point - num_spot,
+        num_positional=num_point,
+        num_spot=num_spot,
         use_emission=_nonzero(material.emission),
         use_ambient=ambient,
         use_diffuse=diffuse,
         use_specular=specular,
         specular_model=scene.specular_model if specular else None,
-        attenuation_clamp=(scene.attenuation == "clamped") if num_positional else None,
+        attenuation_clamp=(scene.attenuation == "clamped") if num_point + num_spot else None,
         output_id=output_id,
+        local_viewer=scene.local_viewer if specular else None,
     )
 
 
 def all_variants() -> Iterator[ShaderVariant]:
     """Every variant ``variant_for`` can return (the shader validation test compiles each)."""
-    for shading, nd, np_ in itertools.product(("fragment", "vertex"), range(MAX_LIGHTS + 1), range(MAX_LIGHTS + 1)):
-        if nd + np_ > MAX_LIGHTS:
-            continue
+    counts = [c for c in itertools.product(range(MAX_LIGHTS + 1), repeat=3) if sum(c) <= MAX_LIGHTS]
+    for shading, (nd, np_, ns) in itertools.product(("fragment", "vertex"), counts):
         for emission, ambient, diffuse, specular, output_id in itertools.product((False, True), repeat=5):
-            lights = nd + np_
+            lights = nd + np_ + ns
             if lights and not (ambient or diffuse or specular):
                 continue  # lights that no term uses are dropped
             if not lights and (diffuse or specular):
                 continue  # these terms need a light
-            for model in ("phong", "blinn-phong") if specular else (None,):
-                for clamp in (True, False) if np_ else (None,):
-                    yield ShaderVariant(shading, nd, np_, emission, ambient, diffuse, specular, model, clamp, output_id)
+            for model, local in itertools.product(("phong", "blinn-phong"), (True, False)) if specular else [(None, None)]:
+                for clamp in (True, False) if np_ + ns else (None,):
+                    yield ShaderVariant(shading, nd, np_, emission, ambient, diffuse, specular, model, clamp,
+                                        output_id, ns, local)

@@ -13,7 +13,10 @@
 // ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
 // Every knob is optional; compile both stages of a pair with the same defines.
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8
-//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8, at most 8 lights in all
+//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8 point lights (no cone)
+//   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
+//                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
@@ -25,6 +28,12 @@
 #endif
 #ifndef PGL_NUM_POSITIONAL_LIGHTS
 #define PGL_NUM_POSITIONAL_LIGHTS 1
+#endif
+#ifndef PGL_NUM_SPOT_LIGHTS
+#define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LOCAL_VIEWER
+#define PGL_LOCAL_VIEWER 1
 #endif
 #define PGL_PHONG 1
 #define PGL_BLINN_PHONG 2
@@ -50,8 +59,9 @@
 #define PGL_OUTPUT_ID 0
 #endif
 
-#define PGL_NUM_LIGHTS (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
-#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
+#define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
+#define PGL_NUM_LIGHTS (PGL_FIRST_SPOT_LIGHT + PGL_NUM_SPOT_LIGHTS)
+#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
@@ -60,7 +70,7 @@
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION (PGL_USE_SPECULAR || PGL_NUM_POSITIONAL_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POSITIONAL_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
 // ---- pgl_coverage.glsl: the coverage output the pygl_lighting oracle reads ------------------
 #if PGL_OUTPUT_ID

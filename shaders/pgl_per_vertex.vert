@@ -19,7 +19,10 @@
 // ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
 // Every knob is optional; compile both stages of a pair with the same defines.
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8
-//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8, at most 8 lights in all
+//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8 point lights (no cone)
+//   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
+//                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
@@ -31,6 +34,12 @@
 #endif
 #ifndef PGL_NUM_POSITIONAL_LIGHTS
 #define PGL_NUM_POSITIONAL_LIGHTS 1
+#endif
+#ifndef PGL_NUM_SPOT_LIGHTS
+#define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LOCAL_VIEWER
+#define PGL_LOCAL_VIEWER 1
 #endif
 #define PGL_PHONG 1
 #define PGL_BLINN_PHONG 2
@@ -56,8 +65,9 @@
 #define PGL_OUTPUT_ID 0
 #endif
 
-#define PGL_NUM_LIGHTS (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
-#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
+#define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
+#define PGL_NUM_LIGHTS (PGL_FIRST_SPOT_LIGHT + PGL_NUM_SPOT_LIGHTS)
+#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
@@ -66,7 +76,7 @@
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION (PGL_USE_SPECULAR || PGL_NUM_POSITIONAL_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POSITIONAL_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
 // ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
 //
@@ -80,9 +90,12 @@
 //   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
 //           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
 //           1                                 directional lights
+//         * spot                              spotlights: spot = max(-L.D, 0)^e inside the cone
+//                                             (-L.D >= cos(cutoff), the edge included), else 0
 //   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
 //
-// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)).
+// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
+// at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
 // Products of colours are per channel (R, G, B).
 //
 // Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
@@ -97,18 +110,21 @@
 //   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
 //   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
 //       field names as GL's gl_LightSourceParameters; the directional lights come first
-//       (position.w = 0, position.xyz points towards the light), then the positional ones
-//       (position.w = 1, eye-space position). 80 bytes per light, no hidden padding.
+//       (position.w = 0, position.xyz points towards the light), then the point lights
+//       (position.w = 1, eye-space position), then the spotlights (also spotDirection, eye
+//       space; spotExponent; spotCosCutoff = cos(cutoff)). 96 bytes per light, no hidden padding.
 
 struct pgl_LightSourceParameters {
     vec4 ambient;                // I_ambient  (RGB; A unused)
     vec4 diffuse;                // I_diffuse
     vec4 specular;               // I_specular
     vec4 position;               // w = 0: direction towards the light; w = 1: position
+    vec3 spotDirection;          // D: the cone's axis, from the light (spotlights)
+    float spotExponent;          // e (spotlights)
+    float spotCosCutoff;         // cos(cutoff angle) (spotlights)
     float constantAttenuation;   // c0
     float linearAttenuation;     // c1
     float quadraticAttenuation;  // c2
-    float padding;               // unused: makes the std140 size explicit (80 bytes)
 };
 
 struct pgl_MaterialParameters {
@@ -156,6 +172,14 @@ float pgl_attenuation(pgl_LightSourceParameters light, float d)
 #endif
 }
 
+/// Spotlight factor: max(-L.D, 0)^e where -L.D >= cos(cutoff) (a point on the cone's edge is
+/// lit), 0 outside the cone; L points from the surface to the light.
+float pgl_spot_factor(pgl_LightSourceParameters light, vec3 L)
+{
+    float cosine = dot(-L, pgl_safe_normalize(light.spotDirection));
+    return cosine >= light.spotCosCutoff ? pgl_power(max(cosine, 0.0), light.spotExponent) : 0.0;
+}
+
 /// Specular factor S: (R.V)^n (Phong) or (N.H)^n (Blinn-Phong); N, L, V unit vectors.
 float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
 {
@@ -192,6 +216,21 @@ vec3 pgl_light_term(pgl_LightSourceParameters light, pgl_MaterialParameters mate
     return att * term;
 }
 
+/// A positional light's term at P: L and d from its position, times f_att (and the spot factor
+/// for a spotlight).
+vec3 pgl_positional_term(pgl_LightSourceParameters light, pgl_MaterialParameters material,
+                         vec3 P, vec3 N, vec3 V, bool spot)
+{
+    vec3 to_light = light.position.xyz - P;
+    float d = length(to_light);
+    vec3 L = d > 0.0 ? to_light / d : vec3(0.0);
+    float factor = pgl_attenuation(light, d);
+    if (spot) {
+        factor *= pgl_spot_factor(light, L);
+    }
+    return pgl_light_term(light, material, N, L, V, factor);
+}
+
 /// The whole equation at one surface point: eye-space position P, unit normal N, unit view V.
 vec3 pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
 {
@@ -207,11 +246,11 @@ vec3 pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
         vec3 L = pgl_safe_normalize(u_light[i].position.xyz);
         color += pgl_light_term(u_light[i], material, N, L, V, 1.0);
     }
-    for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_NUM_LIGHTS; ++i) {
-        vec3 to_light = u_light[i].position.xyz - P;
-        float d = length(to_light);
-        vec3 L = d > 0.0 ? to_light / d : vec3(0.0);
-        color += pgl_light_term(u_light[i], material, N, L, V, pgl_attenuation(u_light[i], d));
+    for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i) {
+        color += pgl_positional_term(u_light[i], material, P, N, V, false);
+    }
+    for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
+        color += pgl_positional_term(u_light[i], material, P, N, V, true);
     }
 #endif
     return color;
@@ -227,8 +266,10 @@ vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal)
 #else
     vec3 N = vec3(0.0);
 #endif
-#if PGL_USE_SPECULAR
+#if PGL_USE_SPECULAR && PGL_LOCAL_VIEWER
     vec3 V = pgl_safe_normalize(-P);
+#elif PGL_USE_SPECULAR
+    vec3 V = vec3(0.0, 0.0, 1.0);
 #else
     vec3 V = vec3(0.0);
 #endif

@@ -48,6 +48,13 @@ CASES = {
         camera=Camera(eye=(0.0, 0.0, 1.6), fov_y_deg=80.0, near=0.1, far=10.0),
         lights=(Light("positional", (0.0, 0.0, 1.4), attenuation=(0.1, 0.0, 1.0)),)),
     "alpha from diffuse": lambda: with_material(sphere_scene(), diffuse=(0.5, 0.5, 0.5, 0.4)),
+    "spotlights": lambda: sphere_scene(lights=(
+        replace(LAMP, vector=(0.8, 1.5, 2.0), spot_direction=(-0.4, -0.6, -1.0), spot_cutoff_deg=18.0, spot_exponent=6.0),
+        replace(SUN, diffuse=(0.2, 0.2, 0.2, 1.0)),
+        replace(LAMP, vector=(-1.5, 0.0, 1.5), spot_direction=(1.0, 0.0, -1.0), spot_cutoff_deg=90.0),
+        replace(LAMP, vector=(0.0, 2.5, 0.0), spot_direction=(0.0, -1.0, 0.0), spot_cutoff_deg=40.0, spot_exponent=128.0))),
+    "viewer at infinity": lambda: sphere_scene(local_viewer=False),
+    "viewer at infinity, phong": lambda: sphere_scene(local_viewer=False, specular_model="phong"),
     "mirrored by a negative scale": lambda: sphere_scene(objects=(replace(
         sphere_scene().objects[0], transform=Transform(rotate_deg=(0.0, 30.0, 0.0), scale=(-1.0, 0.8, 1.0))),)),
     "light on the surface, c0 = 0, unclamped": lambda: sphere_scene(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import subprocess
+from dataclasses import replace
 import sys
 import textwrap
 
@@ -43,14 +44,20 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
     assert not matte.use_specular and not matte.use_emission and matte.specular_model is None
     emissive = with_material(scene, ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0, 0, 0, 1))
     flat = variant_for(emissive, emissive.objects[0].material)
-    assert flat == ShaderVariant("fragment", 0, 0, True, False, False, False, None, None, False)
+    assert flat == ShaderVariant(shading="fragment", num_directional=0, num_positional=0, use_emission=True,
+                                 use_ambient=False, use_diffuse=False, use_specular=False, specular_model=None,
+                                 attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None)
     assert not flat.needs_normal and not flat.needs_position
     assert active_lights(emissive, emissive.objects[0].material) == ()
 
 
-def test_light_order_is_directional_first():
-    scene = sphere_scene(lights=(LAMP, SUN, LAMP))
-    assert [l.type for l in active_lights(scene, scene.objects[0].material)] == ["directional", "positional", "positional"]
+def test_light_order_is_directional_then_point_then_spot():
+    spot = replace(LAMP, spot_cutoff_deg=30.0)
+    scene = sphere_scene(lights=(spot, LAMP, SUN, LAMP))
+    ordered = active_lights(scene, scene.objects[0].material)
+    assert ordered == (SUN, LAMP, LAMP, spot)
+    variant = variant_for(scene, scene.objects[0].material)
+    assert (variant.num_directional, variant.num_positional, variant.num_spot) == (1, 2, 1)
 
 
 def test_compiled_program_holds_only_what_the_variant_uses(ctx):
@@ -67,7 +74,7 @@ def test_compiled_program_holds_only_what_the_variant_uses(ctx):
 
 @pytest.mark.parametrize("count", [1, 3, 8])
 def test_light_block_layout_matches_numpy_dtype(ctx, count):
-    assert LIGHT_DTYPE.itemsize == 80
+    assert LIGHT_DTYPE.itemsize == 96
     program = ProgramCache(ctx).get(ShaderVariant(num_directional=count, num_positional=0))
     assert program[LIGHT_BLOCK].size == count * LIGHT_DTYPE.itemsize
 

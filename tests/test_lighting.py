@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pygl_lighting.lighting import SpaceLight, attenuation, power, safe_normalize, shade
+from pygl_lighting.lighting import Lighting, SpaceLight, attenuation, power, safe_normalize, shade
 from pygl_lighting.model import Light, Material
 
 BLACK = (0.0, 0.0, 0.0, 1.0)
@@ -16,10 +16,13 @@ NO_MATERIAL = Material(emission=BLACK, ambient=BLACK, diffuse=(0.0, 0.0, 0.0, 1.
 
 
 def _shade_one(material, lights, point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), eye=(0.0, 0.0, 5.0),
-               global_ambient=BLACK, model="blinn-phong", form="clamped") -> np.ndarray:
-    space_lights = [SpaceLight(l, np.asarray(l.vector, np.float64)) for l in lights]
-    return shade(np.array([point], np.float64).T, np.array([normal], np.float64).T, np.asarray(eye, np.float64),
-                 material, space_lights, global_ambient, model, form)[:, 0]
+               global_ambient=BLACK, model="blinn-phong", form="clamped", view_direction=None) -> np.ndarray:
+    lighting = Lighting(
+        lights=[SpaceLight(l, np.asarray(l.vector, np.float64), np.asarray(l.spot_direction, np.float64))
+                for l in lights],
+        global_ambient=global_ambient, specular_model=model, attenuation_form=form,
+        eye=np.asarray(eye, np.float64), view_direction=None if view_direction is None else np.asarray(view_direction))
+    return shade(np.array([point], np.float64).T, np.array([normal], np.float64).T, material, lighting)[:, 0]
 
 
 def _directional(theta_deg: float, **colors) -> Light:
@@ -166,3 +169,49 @@ def test_zero_attenuation_denominator_is_defined():
     light = Light("positional", (0.0, 0.0, 0.0), ambient=(0.5, 0.5, 0.5, 1.0), attenuation=(0.0, 1.0, 0.0))
     np.testing.assert_allclose(_shade_one(m, [light], form="clamped")[:3], [0.5] * 3)
     np.testing.assert_allclose(_shade_one(m, [light], form="unclamped")[:3], [0.0] * 3)
+
+
+def _spot(cutoff: float, exponent: float = 0.0, axis=(0.0, 0.0, -1.0)) -> Light:
+    """A white spotlight 2 units above the surface point, pointing down along ``axis``."""
+    return Light("positional", (0.0, 0.0, 2.0), ambient=BLACK, diffuse=WHITE, specular=BLACK,
+                 spot_direction=axis, spot_cutoff_deg=cutoff, spot_exponent=exponent)
+
+
+def test_spotlight_inside_its_cone_is_cos_to_the_exponent():
+    t = math.radians(20.0)
+    axis = (math.sin(t), 0.0, -math.cos(t))  # 20 degrees off the line to the point
+    got = _shade_one(replace_diffuse(WHITE), [_spot(30.0, 8.0, axis)])
+    np.testing.assert_allclose(got[:3], [math.cos(t) ** 8] * 3, rtol=1e-12)
+
+
+def test_spotlight_outside_its_cone_lights_nothing_not_even_ambient():
+    t = math.radians(31.0)
+    light = replace_light(_spot(30.0, 0.0, (math.sin(t), 0.0, -math.cos(t))), ambient=(0.5, 0.5, 0.5, 1.0))
+    m = Material(emission=BLACK, ambient=WHITE, diffuse=WHITE, specular=BLACK)
+    assert _shade_one(m, [light])[:3].tolist() == [0.0, 0.0, 0.0]
+
+
+def test_a_point_on_the_cone_edge_is_lit():
+    # Axis along -z: the cone edge at 90 degrees is the plane z = 2 through the light; a point in it.
+    light = _spot(90.0, 0.0)
+    got = _shade_one(replace_diffuse(WHITE), [light], point=(3.0, 0.0, 2.0), normal=(-1.0, 0.0, 0.0))
+    np.testing.assert_allclose(got[:3], [1.0] * 3)
+
+
+def test_spot_cutoff_180_is_an_ordinary_point_light():
+    assert not _spot(180.0).is_spot
+    np.testing.assert_allclose(_shade_one(replace_diffuse(WHITE), [_spot(180.0, 50.0, (1.0, 0.0, 0.0))])[:3], [1.0] * 3)
+
+
+def test_viewer_at_infinity_uses_one_view_direction():
+    # With V = (0, 0, 1) everywhere, the Blinn highlight of a light at 40 degrees is at N.H = cos 20
+    # wherever the eye is.
+    light = _directional(40.0, specular=WHITE)
+    far = _shade_one(_specular_material(10.0), [light], eye=(9.0, 0.0, 0.5), view_direction=(0.0, 0.0, 1.0))
+    np.testing.assert_allclose(far[:3], np.array([1.0, 0.5, 0.25]) * math.cos(math.radians(20.0)) ** 10, rtol=1e-12)
+
+
+def replace_light(light: Light, **changes) -> Light:
+    from dataclasses import replace
+
+    return replace(light, **changes)

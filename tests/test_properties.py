@@ -30,8 +30,15 @@ def lights(draw) -> Light:
     if kind == "positional":
         r = draw(st.floats(1.5, 4.0)) / math.hypot(*vector)
         vector = tuple(r * c for c in vector)
+    spot = {}
+    if kind == "positional" and draw(st.booleans()):
+        axis = tuple(-c for c in vector)  # roughly towards the scene, give or take
+        spot = {"spot_direction": tuple(a + b for a, b in zip(axis, draw(direction))),
+                "spot_cutoff_deg": draw(st.sampled_from([90.0]) | st.floats(5.0, 90.0)),
+                "spot_exponent": draw(st.floats(0.0, 64.0))}
     return Light(kind, vector, ambient=draw(color), diffuse=draw(color), specular=draw(color),
-                 attenuation=draw(st.tuples(st.floats(0.05, 1.0), st.floats(0.0, 0.5), st.floats(0.0, 0.3))))
+                 attenuation=draw(st.tuples(st.floats(0.05, 1.0), st.floats(0.0, 0.5), st.floats(0.0, 0.3))),
+                 **spot)
 
 
 @st.composite
@@ -55,6 +62,7 @@ def scenes(draw) -> Scene:
         specular_model=draw(st.sampled_from(["phong", "blinn-phong"])),
         attenuation=draw(st.sampled_from(["clamped", "unclamped"])),
         shading=draw(st.sampled_from(["fragment", "vertex"])),
+        local_viewer=draw(st.booleans()),
     )
 
 
@@ -66,7 +74,8 @@ def test_lighting_in_world_space_equals_eye_space(renderer, scene):
     eye = reference_image(scene, ids, space="eye")
     world = reference_image(scene, ids, space="world")
     # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ.
-    gate = np.abs(reference_image(scene, ids, specular_gate=-1e-12) - reference_image(scene, ids, specular_gate=1e-12))
+    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, absolute_weights=True)
+                  - reference_image(scene, ids, gate_bias=1e-12, absolute_weights=True))
     assert (np.abs(eye - world) <= 1e-9 + gate).all()
 
 
@@ -80,7 +89,8 @@ def _moved(scene: Scene, degrees: float, shift: tuple[float, float, float]) -> S
     point = lambda p: tuple(a + b for a, b in zip(_rotate_y(p, degrees), shift))  # noqa: E731
     camera = replace(scene.camera, eye=point(scene.camera.eye), target=point(scene.camera.target),
                      up=_rotate_y(scene.camera.up, degrees))
-    lights = tuple(replace(l, vector=_rotate_y(l.vector, degrees) if l.type == "directional" else point(l.vector))
+    lights = tuple(replace(l, vector=_rotate_y(l.vector, degrees) if l.type == "directional" else point(l.vector),
+                           spot_direction=_rotate_y(l.spot_direction, degrees))
                    for l in scene.lights)
     objects = tuple(
         replace(o, transform=replace(o.transform, translate=point(o.transform.translate),
@@ -103,7 +113,8 @@ def test_rigid_motion_of_the_whole_scene_leaves_the_image_unchanged(renderer, sc
     # The oracle sees the same scene in eye space: its images agree wherever coverage does (up to
     # the specular gate, where N.L rounds to 0 in one and not in the other).
     ids = before.frame.ids
-    gate = np.abs(reference_image(scene, ids, specular_gate=-1e-12) - reference_image(scene, ids, specular_gate=1e-12))
+    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, absolute_weights=True)
+                  - reference_image(scene, ids, gate_bias=1e-12, absolute_weights=True))
     assert (np.abs(before.reference - after.reference) <= 1e-9 + gate)[same].all()
     # And so does the GPU, within what each may differ from the oracle.
     assert np.abs(before.frame.color - after.frame.color)[same].max() < 2 * 2e-5 + max(

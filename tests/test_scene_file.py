@@ -41,11 +41,12 @@ BASE: dict = {
     ],
 }
 
-ROOT_FIELDS = ("format, version, camera, global_ambient, specular_model, attenuation, shading, background, "
-               "lights, objects")
+ROOT_FIELDS = ("format, version, camera, global_ambient, specular_model, attenuation, shading, local_viewer, "
+               "background, lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
-POSITIONAL_FIELDS = "type, position, attenuation, ambient, diffuse, specular"
+POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
+                     "diffuse, specular")
 OBJECT_FIELDS = "name, mesh, transform, material"
 TRANSFORM_FIELDS = "translate, rotate_deg, scale"
 MATERIAL_FIELDS = "emission, ambient, diffuse, specular, shininess"
@@ -784,3 +785,34 @@ def test_shading_frequency():
     assert parse_scene(broken(put("shading", "vertex")), Path("."), SOURCE).shading == "vertex"
     assert_error(scene_error(broken(put("shading", "gouraud"))), "shading",
                  "must be one of 'fragment', 'vertex', not 'gouraud'")
+
+
+def test_spotlight_fields():
+    scene = parse_scene(broken(put("lights", 1, {"type": "positional", "position": [0, 3, 0], "spot_direction": [0, -1, 0],
+                                                 "spot_cutoff_deg": 25, "spot_exponent": 12})), Path("."), SOURCE)
+    light = scene.lights[1]
+    assert light.is_spot and light.spot_direction == (0.0, -1.0, 0.0)
+    assert (light.spot_cutoff_deg, light.spot_exponent) == (25.0, 12.0)
+    assert not parse_scene(base(), Path("."), SOURCE).lights[1].is_spot
+
+
+@pytest.mark.parametrize("mutate, where, rule", [
+    pytest.param(put("lights", 1, "spot_cutoff_deg", 95), "lights[1].spot_cutoff_deg",
+                 "must be in [0, 90] degrees, or 180 (no cone)", id="cutoff-95"),
+    pytest.param(put("lights", 1, "spot_cutoff_deg", -1), "lights[1].spot_cutoff_deg",
+                 "must be in [0, 90] degrees, or 180 (no cone)", id="cutoff-negative"),
+    pytest.param(put("lights", 1, "spot_exponent", 10001), "lights[1].spot_exponent", "must be in [0, 10000]",
+                 id="exponent-too-big"),
+    pytest.param(put("lights", 1, "spot_direction", [0, 0, 0]), "lights[1].spot_direction",
+                 "must not be the zero vector", id="direction-zero"),
+    pytest.param(put("lights", 0, "spot_cutoff_deg", 30), "lights[0].spot_cutoff_deg",
+                 f"unknown field (expected one of: {DIRECTIONAL_FIELDS})", id="spot-on-directional"),
+    pytest.param(put("local_viewer", 1), "local_viewer", "must be true or false, not a number", id="local-viewer-number"),
+])
+def test_spotlight_and_viewer_rules(mutate, where, rule):
+    assert_error(scene_error(broken(mutate)), where, rule)
+
+
+def test_local_viewer_defaults_to_the_lecture():
+    assert parse_scene(base(), Path("."), SOURCE).local_viewer is True
+    assert parse_scene(broken(put("local_viewer", False)), Path("."), SOURCE).local_viewer is False

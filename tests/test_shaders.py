@@ -23,6 +23,12 @@ def _validate(*files: Path, defines: tuple[str, ...] = ()) -> str:
     return "" if result.returncode == 0 else result.stdout + result.stderr
 
 
+def _validate_each(*files: Path) -> str:
+    """glslangValidator's complaints; '' when every file compiles on its own."""
+    result = subprocess.run([GLSLANG, *map(str, files)], capture_output=True, text=True)
+    return "" if result.returncode == 0 else result.stdout + result.stderr
+
+
 PAIRS = list(SHADER_PAIRS.values())
 SHIPPED = [name for pair in PAIRS for name in pair]
 
@@ -62,24 +68,47 @@ def test_bad_knob_values_stop_compilation_with_a_message():
     assert "PGL_SPECULAR_MODEL must be" in out
 
 
+def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path]:
+    files = []
+    for name in SHADER_PAIRS[variant.shading]:
+        path = directory / f"{stem}{Path(name).suffix}"
+        path.write_text(with_defines(read_shader(name), variant.defines()))
+        files.append(path)
+    return files
+
+
 @pytest.mark.slow
-def test_every_host_variant_compiles_and_links(tmp_path):
+def test_every_host_variant_compiles(tmp_path):
+    """Each stage of every variant, compiled by glslangValidator in batches (one process compiles
+    many files, each on its own), so that all 48,656 fit in well under a minute."""
     variants = list(all_variants())
-    assert len(variants) == 7056  # the README quotes this count
+    assert len(variants) == 48656  # the README quotes this count
+    batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 
-    def check(indexed: tuple[int, ShaderVariant]) -> str:
-        i, variant = indexed
-        files = []
-        for name in SHADER_PAIRS[variant.shading]:
-            path = tmp_path / f"{i}{Path(name).suffix}"
-            path.write_text(with_defines(read_shader(name), variant.defines()))
-            files.append(path)
-        problem = _validate(*files)
-        return f"{variant}: {problem}" if problem else ""
+    def check(indexed: tuple[int, list[ShaderVariant]]) -> str:
+        number, batch = indexed
+        directory = tmp_path / str(number)
+        directory.mkdir()
+        files = [f for i, variant in enumerate(batch) for f in _write_pair(directory, str(i), variant)]
+        problem = _validate_each(*files)
+        shutil.rmtree(directory)
+        return problem
 
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        failures = [p for p in pool.map(check, enumerate(variants)) if p]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        failures = [p for p in pool.map(check, enumerate(batches)) if p]
     assert failures == []
+
+
+def test_every_stage_interface_links(tmp_path):
+    """The stages of a pair agree when compiled with the same defines: link one variant for each
+    distinct interface between them (which varyings and outputs exist)."""
+    representatives = {}
+    for variant in all_variants():
+        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id)
+        representatives.setdefault(key, variant)
+    assert len(representatives) == 16
+    for i, variant in enumerate(representatives.values()):
+        assert _validate(*_write_pair(tmp_path, str(i), variant)) == "", variant
 
 
 def test_a_spread_of_variants_links_on_the_real_driver(ctx):
