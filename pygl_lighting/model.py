@@ -17,6 +17,7 @@ LightType = Literal["directional", "positional"]
 SpecularModel = Literal["phong", "blinn-phong"]
 AttenuationForm = Literal["clamped", "unclamped"]
 Shading = Literal["fragment", "vertex"]  # where the equation is evaluated: Phong or Gouraud shading
+ProfileName = Literal["lecture", "gl21"]  # whose defaults and ranges a scene file follows
 
 MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
 
@@ -110,8 +111,10 @@ class SceneObject:
 
 @dataclass(frozen=True)
 class Scene:
-    """Everything one render needs. ``lights`` keep the file's order."""
+    """Everything one render needs. ``lights`` keep the file's order. ``profile`` records whose
+    defaults and ranges the scene file was read with (the rendering itself uses the fields)."""
 
+    profile: ProfileName = "lecture"
     camera: Camera = Camera()
     lights: tuple[Light, ...] = ()
     objects: tuple[SceneObject, ...] = ()

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
@@ -18,6 +19,8 @@ from .errors import SceneError
 from .geometry import PRIMITIVE_PARAMS
 from .model import (
     MAX_LIGHTS,
+    AttenuationForm,
+    Shading,
     Camera,
     Color,
     FileMesh,
@@ -33,7 +36,27 @@ from .model import (
 
 FORMAT = "pygl_lighting/scene"
 VERSION = 1
-MAX_EXPONENT = 10_000.0  # shininess and spot exponent, the lecture's bound (OpenGL 2.1 allows 128)
+BLACK: Color = (0.0, 0.0, 0.0, 1.0)
+WHITE: Color = (1.0, 1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Profile:
+    """What a profile changes in a scene file: defaults of fields not given, and ranges."""
+
+    max_exponent: float  # shininess and spot exponent
+    attenuation: AttenuationForm | None  # the default form; None: the lecture's choice of either
+    local_viewer: bool
+    shading: Shading
+    first_light_only: bool  # OpenGL: light 0 is white, lights 1-7 black, unless given
+
+
+PROFILES = {
+    "lecture": Profile(max_exponent=10_000.0, attenuation=None, local_viewer=True, shading="fragment",
+                       first_light_only=False),
+    "gl21": Profile(max_exponent=128.0, attenuation="unclamped", local_viewer=False, shading="vertex",
+                    first_light_only=True),
+}
 MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles
 # Magnitudes the shader's float32 arithmetic handles without overflow, underflow or flushing:
 MAX_MAGNITUDE = 1e6  # coordinates, colours, scales, attenuation coefficients
@@ -177,20 +200,26 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     version = f.take("version", lambda v, w: v)
     if type(version) is not int or version != VERSION:
         raise SceneError("version", f"unsupported version {version!r}: this build reads version {VERSION}")
+    profile_name = f.take("profile", _choice(tuple(PROFILES)), "lecture")
+    profile = PROFILES[profile_name]
     defaults = Scene()
+    attenuation = f.take("attenuation", _choice(("clamped", "unclamped")), profile.attenuation or defaults.attenuation)
+    if profile.attenuation is not None and attenuation != profile.attenuation:
+        raise SceneError("attenuation", f"the {profile_name} profile uses OpenGL's {profile.attenuation} form")
     scene = Scene(
+        profile=profile_name,  # type: ignore[arg-type]
         camera=f.take("camera", _camera, Camera()),
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
         specular_model=f.take("specular_model", _choice(("blinn-phong", "phong")), defaults.specular_model),
-        attenuation=f.take("attenuation", _choice(("clamped", "unclamped")), defaults.attenuation),
-        shading=f.take("shading", _choice(("fragment", "vertex")), defaults.shading),
-        local_viewer=f.take("local_viewer", _boolean, defaults.local_viewer),
+        attenuation=attenuation,  # type: ignore[arg-type]
+        shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
+        local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
         background=f.take("background", _unit_color, defaults.background),
-        lights=f.take("lights", _lights, ()),
-        objects=f.take("objects", lambda v, w: _objects(v, w, base_dir)),
+        lights=f.take("lights", lambda v, w: _lights(v, w, profile), ()),
+        objects=f.take("objects", lambda v, w: _objects(v, w, base_dir, profile)),
         source=source,
     )
-    f.finish(["format", "version", "camera", "global_ambient", "specular_model", "attenuation",
+    f.finish(["format", "version", "profile", "camera", "global_ambient", "specular_model", "attenuation",
               "shading", "local_viewer", "background", "lights", "objects"])
     return scene
 
@@ -242,18 +271,20 @@ def _attenuation(value: Any, where: str) -> Vec3:
     return c  # type: ignore[return-value]
 
 
-def _lights(data: Any, where: str) -> tuple[Light, ...]:
+def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
     if not isinstance(data, list):
         raise SceneError(where, f"must be an array, not {_json_type(data)}")
     if len(data) > MAX_LIGHTS:
         raise SceneError(where, f"at most {MAX_LIGHTS} lights are supported, not {len(data)}")
-    return tuple(_light(item, f"{where}[{i}]") for i, item in enumerate(data))
+    return tuple(_light(item, f"{where}[{i}]", i, profile) for i, item in enumerate(data))
 
 
-def _light(data: Any, where: str) -> Light:
+def _light(data: Any, where: str, index: int, profile: Profile) -> Light:
     f = _Fields(data, where)
     kind = f.take("type", _choice(("directional", "positional")))
     d = Light(kind, (0.0, 0.0, 1.0))
+    if profile.first_light_only and index > 0:
+        d = replace(d, diffuse=BLACK, specular=BLACK)
     if kind == "directional":
         vector = f.take("to_light", _nonzero_vec3)
         attenuation = d.attenuation
@@ -265,7 +296,7 @@ def _light(data: Any, where: str) -> Light:
         spot = {
             "spot_direction": f.take("spot_direction", _nonzero_vec3, d.spot_direction),
             "spot_cutoff_deg": f.take("spot_cutoff_deg", _spot_cutoff, d.spot_cutoff_deg),
-            "spot_exponent": f.take("spot_exponent", _exponent, d.spot_exponent),
+            "spot_exponent": f.take("spot_exponent", _exponent(profile), d.spot_exponent),
         }
         known = ["type", "position", "attenuation", *spot]
     light = Light(
@@ -288,10 +319,10 @@ def _spot_cutoff(value: Any, where: str) -> float:
     return angle
 
 
-def _objects(data: Any, where: str, base_dir: Path) -> tuple[SceneObject, ...]:
+def _objects(data: Any, where: str, base_dir: Path, profile: Profile) -> tuple[SceneObject, ...]:
     if not isinstance(data, list) or not data:
         raise SceneError(where, "must be a non-empty array of objects")
-    objects = tuple(_object(item, f"{where}[{i}]", base_dir) for i, item in enumerate(data))
+    objects = tuple(_object(item, f"{where}[{i}]", base_dir, profile) for i, item in enumerate(data))
     names = [o.name for o in objects]
     for i, name in enumerate(names):
         if name in names[:i]:
@@ -299,13 +330,13 @@ def _objects(data: Any, where: str, base_dir: Path) -> tuple[SceneObject, ...]:
     return objects
 
 
-def _object(data: Any, where: str, base_dir: Path) -> SceneObject:
+def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObject:
     f = _Fields(data, where)
     obj = SceneObject(
         name=f.take("name", _name, where),
         mesh=f.take("mesh", lambda v, w: _mesh(v, w, base_dir)),
         transform=f.take("transform", _transform, Transform()),
-        material=f.take("material", _material, Material()),
+        material=f.take("material", lambda v, w: _material(v, w, profile), Material()),
     )
     f.finish(["name", "mesh", "transform", "material"])
     return obj
@@ -359,14 +390,18 @@ def _transform(data: Any, where: str) -> Transform:
     return _record(data, where, Transform, {"translate": _vec3, "rotate_deg": _vec3, "scale": _scale})
 
 
-def _exponent(value: Any, where: str) -> float:
-    """A shininess or spot exponent."""
-    n = _number(value, where)
-    if not 0.0 <= n <= MAX_EXPONENT:
-        raise SceneError(where, f"must be in [0, {MAX_EXPONENT:g}]")
-    return n
+def _exponent(profile: Profile) -> Callable[[Any, str], float]:
+    """The parser of a shininess or spot exponent in ``profile``'s range."""
+
+    def parse(value: Any, where: str) -> float:
+        n = _number(value, where)
+        if not 0.0 <= n <= profile.max_exponent:
+            raise SceneError(where, f"must be in [0, {profile.max_exponent:g}]")
+        return n
+
+    return parse
 
 
-def _material(data: Any, where: str) -> Material:
+def _material(data: Any, where: str, profile: Profile) -> Material:
     return _record(data, where, Material, {"emission": _color, "ambient": _color, "diffuse": _unit_color,
-                                           "specular": _color, "shininess": _exponent})
+                                           "specular": _color, "shininess": _exponent(profile)})

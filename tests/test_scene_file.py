@@ -41,8 +41,8 @@ BASE: dict = {
     ],
 }
 
-ROOT_FIELDS = ("format, version, camera, global_ambient, specular_model, attenuation, shading, local_viewer, "
-               "background, lights, objects")
+ROOT_FIELDS = ("format, version, profile, camera, global_ambient, specular_model, attenuation, shading, "
+               "local_viewer, background, lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
@@ -816,3 +816,59 @@ def test_spotlight_and_viewer_rules(mutate, where, rule):
 def test_local_viewer_defaults_to_the_lecture():
     assert parse_scene(base(), Path("."), SOURCE).local_viewer is True
     assert parse_scene(broken(put("local_viewer", False)), Path("."), SOURCE).local_viewer is False
+
+
+# --------------------------------------------------------------------------------------------
+# Profiles: lecture (the default) and gl21 (OpenGL 2.1's defaults and ranges).
+
+
+def _gl21(data: dict) -> dict:
+    data["profile"] = "gl21"
+    data.pop("attenuation")  # the base scene says "unclamped", which gl21 would accept anyway
+    return data
+
+
+def test_lecture_profile_defaults():
+    data = base()
+    for key in ("attenuation", "shading"):
+        data.pop(key, None)
+    data["lights"] = [{"type": "directional", "to_light": [0, 1, 0]}, {"type": "positional", "position": [0, 2, 0]}]
+    scene = parse_scene(data, Path("."), SOURCE)
+    assert (scene.profile, scene.attenuation, scene.shading, scene.local_viewer) == ("lecture", "clamped", "fragment", True)
+    assert [l.diffuse for l in scene.lights] == [(1.0, 1.0, 1.0, 1.0)] * 2  # every light white unless given
+
+
+def test_gl21_profile_defaults_are_opengls():
+    data = _gl21(base())
+    data["lights"] = [{"type": "directional", "to_light": [0, 1, 0]}, {"type": "positional", "position": [0, 2, 0]},
+                      {"type": "positional", "position": [0, 2, 0], "diffuse": [0.5, 0.5, 0.5]}]
+    data.pop("global_ambient")
+    scene = parse_scene(data, Path("."), SOURCE)
+    assert (scene.profile, scene.attenuation, scene.shading, scene.local_viewer) == ("gl21", "unclamped", "vertex", False)
+    assert [l.diffuse for l in scene.lights] == [(1.0, 1.0, 1.0, 1.0), (0.0, 0.0, 0.0, 1.0), (0.5, 0.5, 0.5, 1.0)]
+    assert [l.specular for l in scene.lights] == [(1.0, 1.0, 1.0, 1.0), (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0, 1.0)]
+    assert scene.global_ambient == (0.2, 0.2, 0.2, 1.0)
+
+
+@pytest.mark.parametrize("mutate, where, rule", [
+    pytest.param(put("attenuation", "clamped"), "attenuation", "the gl21 profile uses OpenGL's unclamped form",
+                 id="gl21-clamped-attenuation"),
+    pytest.param(put("objects", 0, "material", "shininess", 129), "objects[0].material.shininess", "must be in [0, 128]",
+                 id="gl21-shininess"),
+    pytest.param(put("lights", 1, "spot_exponent", 128.5), "lights[1].spot_exponent", "must be in [0, 128]",
+                 id="gl21-spot-exponent"),
+])
+def test_gl21_profile_ranges(mutate, where, rule):
+    data = _gl21(base())
+    mutate(data)
+    assert_error(scene_error(data), where, rule)
+
+
+def test_lecture_profile_allows_what_gl21_rejects():
+    data = broken(put("objects", 0, "material", "shininess", 5000))
+    data["attenuation"] = "clamped"
+    assert parse_scene(data, Path("."), SOURCE).objects[0].material.shininess == 5000.0
+
+
+def test_unknown_profile():
+    assert_error(scene_error(broken(put("profile", "gl46"))), "profile", "must be one of 'lecture', 'gl21', not 'gl46'")
