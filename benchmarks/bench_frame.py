@@ -65,7 +65,7 @@ def one_light(scene: Scene) -> Scene:
 def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
     """Print each object's fragment defines; for a flat scene, assert it really is the flat variant."""
     for obj in scene.objects:
-        variant = variant_for(scene, obj.material)
+        variant = variant_for(scene, obj)
         defines = variant.defines()
         print(f"  {label:8s} {obj.name:7s} {defines} normal={variant.needs_normal} position={variant.needs_position}")
         if flat:

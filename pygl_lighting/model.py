@@ -101,12 +101,14 @@ MeshSource = PrimitiveMesh | FileMesh
 
 @dataclass(frozen=True)
 class SceneObject:
-    """One drawn object: a mesh placed by a transform, with a material."""
+    """One drawn object: a mesh placed by a transform, with a material (and, for two-sided
+    lighting, a back material; None: the same as the front)."""
 
     name: str
     mesh: MeshSource
     transform: Transform = Transform()
     material: Material = Material()
+    back_material: Material | None = None
 
 
 @dataclass(frozen=True)
@@ -123,5 +125,11 @@ class Scene:
     attenuation: AttenuationForm = "clamped"
     shading: Shading = "fragment"
     local_viewer: bool = True  # False: V = the view direction everywhere (OpenGL's default)
+    two_sided: bool = False  # back faces lit with the back material, normal reversed
     background: Color = (0.0, 0.0, 0.0, 1.0)
     source: str = field(default="<memory>", compare=False)
+
+
+def lit_materials(scene: Scene, obj: SceneObject) -> tuple[Material, ...]:
+    """The materials ``obj`` is lit with: its own, and its back material when lighting is two-sided."""
+    return (obj.material, obj.back_material or obj.material) if scene.two_sided else (obj.material,)

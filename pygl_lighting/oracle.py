@@ -16,7 +16,7 @@ import numpy as np
 
 from .geometry import build_mesh
 from .lighting import Lighting, SpaceLight, shade
-from .model import Scene
+from .model import Material, Scene, lit_materials
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
 LightingSpace = Literal["eye", "world"]
@@ -121,8 +121,19 @@ def reference_image(
         positions = transform_points(space_model, mesh.positions)
         normals = mesh.normals @ normal_matrix(space_model).T
 
-        def lit(P: np.ndarray, N: np.ndarray) -> np.ndarray:
-            return shade(P, N, obj.material, lighting)
+        materials = lit_materials(scene, obj)
+        front, back = materials[0], materials[-1]
+
+        def lit(P: np.ndarray, N: np.ndarray, facing_front: np.ndarray | bool = True) -> np.ndarray:
+            """Front faces with the material; with two-sided lighting, back faces with the back
+            material and the normal reversed."""
+            if not scene.two_sided:
+                return shade(P, N, front, lighting)
+            out = np.empty((4, P.shape[1]))
+            facing_front = np.broadcast_to(facing_front, P.shape[1])
+            out[:, facing_front] = shade(P[:, facing_front], N[:, facing_front], front, lighting)
+            out[:, ~facing_front] = shade(P[:, ~facing_front], -N[:, ~facing_front], back, lighting)
+            return out
 
         covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
         covering[triangles[pixels]] = True
@@ -131,9 +142,15 @@ def reference_image(
         slot[used] = np.arange(len(used))
         faces = mesh.indices[used]
         clip_xyw = clip[:, [0, 1, 3]][faces]
+        # Counter-clockwise in window space is front facing (GL's default); the sign of the
+        # homogeneous determinant gives the winding, vertices behind the eye included.
+        front_facing = np.linalg.det(clip_xyw) > 0.0
         per_vertex = scene.shading == "vertex"
         if per_vertex:  # the vertices lit and clamped, as fixed-function GL did; then blended
             colors = lit(positions.T, normals.T).T[faces]  # (t, 3 vertices, 4)
+            if scene.two_sided:
+                back_colors = lit(positions.T, normals.T, False).T[faces]
+                colors = np.where(front_facing[:, None, None], colors, back_colors)
             planes = perspective_planes(clip_xyw)
         else:  # position and normal interpolated, then lit
             planes = interpolation_planes(clip_xyw, np.concatenate([positions, normals], axis=1)[faces])
@@ -154,7 +171,7 @@ def reference_image(
                 a, b, c = planes[:, :, triangle]
                 plane = a + x * b + y * c
                 interpolated = plane[:-1] / plane[-1]  # (6, k): position and normal at the pixels
-                image[chunk] = lit(interpolated[:3], interpolated[3:]).T
+                image[chunk] = lit(interpolated[:3], interpolated[3:], front_facing[triangle]).T
     return image.reshape(height, width, 4)
 
 
@@ -187,10 +204,14 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     # More permissive edges only add light, so this is the bound even where weights are negative.
     gate = spread({"gate_bias": -GATE_EPSILON, "absolute_weights": True},
                   {"gate_bias": GATE_EPSILON, "absolute_weights": True})
-    matte = replace(scene, objects=tuple(
-        replace(o, material=replace(o.material, specular=(0.0, 0.0, 0.0, 1.0))) for o in scene.objects))
-    specular = np.abs(reference_image(scene, masked) - reference_image(matte, masked)).max(axis=-1)
-    shininess = np.array([0.0] + [o.material.shininess for o in scene.objects])[masked[..., 0]]
+    def matte(m: Material | None) -> Material | None:
+        return None if m is None else replace(m, specular=(0.0, 0.0, 0.0, 1.0))
+
+    unlit = replace(scene, objects=tuple(
+        replace(o, material=matte(o.material), back_material=matte(o.back_material)) for o in scene.objects))
+    specular = np.abs(reference_image(scene, masked) - reference_image(unlit, masked)).max(axis=-1)
+    shininess = np.array([0.0] + [max(m.shininess for m in lit_materials(scene, o)) for o in scene.objects])
+    shininess = shininess[masked[..., 0]]
     powered = specular * shininess
     spots = [l for l in scene.lights if l.is_spot and l.spot_exponent > 0.0]
     if spots:

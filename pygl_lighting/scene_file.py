@@ -214,13 +214,14 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         attenuation=attenuation,  # type: ignore[arg-type]
         shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
+        two_sided=f.take("two_sided", _boolean, defaults.two_sided),
         background=f.take("background", _unit_color, defaults.background),
         lights=f.take("lights", lambda v, w: _lights(v, w, profile), ()),
         objects=f.take("objects", lambda v, w: _objects(v, w, base_dir, profile)),
         source=source,
     )
     f.finish(["format", "version", "profile", "camera", "global_ambient", "specular_model", "attenuation",
-              "shading", "local_viewer", "background", "lights", "objects"])
+              "shading", "local_viewer", "two_sided", "background", "lights", "objects"])
     return scene
 
 
@@ -337,8 +338,9 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
         mesh=f.take("mesh", lambda v, w: _mesh(v, w, base_dir)),
         transform=f.take("transform", _transform, Transform()),
         material=f.take("material", lambda v, w: _material(v, w, profile), Material()),
+        back_material=f.take("back_material", lambda v, w: _material(v, w, profile), None),
     )
-    f.finish(["name", "mesh", "transform", "material"])
+    f.finish(["name", "mesh", "transform", "material", "back_material"])
     return obj
 
 

@@ -11,7 +11,7 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .model import MAX_LIGHTS, Color, Light, Material, Scene, Shading, SpecularModel
+from .model import MAX_LIGHTS, Color, Light, Scene, SceneObject, Shading, SpecularModel, lit_materials
 
 
 def _nonzero(color: Color) -> bool:
@@ -35,6 +35,7 @@ class ShaderVariant:
     output_id: bool = False
     num_spot: int = 0
     local_viewer: bool | None = True
+    two_sided: bool = False
 
     @property
     def needs_normal(self) -> bool:
@@ -59,24 +60,26 @@ class ShaderVariant:
             "PGL_USE_AMBIENT": int(self.use_ambient),
             "PGL_USE_DIFFUSE": int(self.use_diffuse),
             "PGL_USE_SPECULAR": int(self.use_specular),
+            "PGL_TWO_SIDED": int(self.two_sided),
             "PGL_OUTPUT_ID": int(self.output_id),
         }
 
 
-def _terms(scene: Scene, material: Material) -> tuple[bool, bool, bool]:
-    """(ambient, diffuse, specular): whether each term can be non-zero for this material."""
+def _terms(scene: Scene, obj: SceneObject) -> tuple[bool, bool, bool]:
+    """(ambient, diffuse, specular): whether each term can be non-zero on ``obj``."""
     lights = scene.lights
-    ambient = _nonzero(material.ambient) and (
+    materials = lit_materials(scene, obj)
+    ambient = any(_nonzero(m.ambient) for m in materials) and (
         _nonzero(scene.global_ambient) or any(_nonzero(l.ambient) for l in lights)
     )
-    diffuse = _nonzero(material.diffuse) and any(_nonzero(l.diffuse) for l in lights)
-    specular = _nonzero(material.specular) and any(_nonzero(l.specular) for l in lights)
+    diffuse = any(_nonzero(m.diffuse) for m in materials) and any(_nonzero(l.diffuse) for l in lights)
+    specular = any(_nonzero(m.specular) for m in materials) and any(_nonzero(l.specular) for l in lights)
     return ambient, diffuse, specular
 
 
-def active_lights(scene: Scene, material: Material) -> tuple[Light, ...]:
-    """The lights that can light this material in the shader's order: directional, point, spot."""
-    ambient, diffuse, specular = _terms(scene, material)
+def active_lights(scene: Scene, obj: SceneObject) -> tuple[Light, ...]:
+    """The lights that can light ``obj``, in the shader's order: directional, point, spot."""
+    ambient, diffuse, specular = _terms(scene, obj)
 
     def contributes(light: Light) -> bool:
         return (
@@ -91,10 +94,10 @@ def active_lights(scene: Scene, material: Material) -> tuple[Light, ...]:
             + tuple(l for l in used if l.is_spot))
 
 
-def variant_for(scene: Scene, material: Material, output_id: bool = False) -> ShaderVariant:
-    """The smallest variant that renders ``material`` under ``scene``'s lights exactly."""
-    ambient, diffuse, specular = _terms(scene, material)
-    lights = active_lights(scene, material)
+def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> ShaderVariant:
+    """The smallest variant that renders ``obj`` under ``scene``'s lights exactly."""
+    ambient, diffuse, specular = _terms(scene, obj)
+    lights = active_lights(scene, obj)
     num_spot = sum(l.is_spot for l in lights)
     num_point = sum(l.type == "positional" for l in lights) - num_spot
     return ShaderVariant(
@@ -102,7 +105,7 @@ def variant_for(scene: Scene, material: Material, output_id: bool = False) -> Sh
         num_directional=len(lights) - num_point - num_spot,
         num_positional=num_point,
         num_spot=num_spot,
-        use_emission=_nonzero(material.emission),
+        use_emission=any(_nonzero(m.emission) for m in lit_materials(scene, obj)),
         use_ambient=ambient,
         use_diffuse=diffuse,
         use_specular=specular,
@@ -110,13 +113,14 @@ def variant_for(scene: Scene, material: Material, output_id: bool = False) -> Sh
         attenuation_clamp=(scene.attenuation == "clamped") if num_point + num_spot else None,
         output_id=output_id,
         local_viewer=scene.local_viewer if specular else None,
+        two_sided=scene.two_sided,
     )
 
 
 def all_variants() -> Iterator[ShaderVariant]:
     """Every variant ``variant_for`` can return (the shader validation test compiles each)."""
     counts = [c for c in itertools.product(range(MAX_LIGHTS + 1), repeat=3) if sum(c) <= MAX_LIGHTS]
-    for shading, (nd, np_, ns) in itertools.product(("fragment", "vertex"), counts):
+    for shading, two_sided, (nd, np_, ns) in itertools.product(("fragment", "vertex"), (False, True), counts):
         for emission, ambient, diffuse, specular, output_id in itertools.product((False, True), repeat=5):
             lights = nd + np_ + ns
             if lights and not (ambient or diffuse or specular):
@@ -126,4 +130,4 @@ def all_variants() -> Iterator[ShaderVariant]:
             for model, local in itertools.product(("phong", "blinn-phong"), (True, False)) if specular else [(None, None)]:
                 for clamp in (True, False) if np_ + ns else (None,):
                     yield ShaderVariant(shading, nd, np_, emission, ambient, diffuse, specular, model, clamp,
-                                        output_id, ns, local)
+                                        output_id, ns, local, two_sided)

@@ -22,6 +22,8 @@
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
+//   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
+//                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
 //   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
 
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
@@ -55,6 +57,9 @@
 #endif
 #ifndef PGL_USE_SPECULAR
 #define PGL_USE_SPECULAR 1
+#endif
+#ifndef PGL_TWO_SIDED
+#define PGL_TWO_SIDED 0
 #endif
 #ifndef PGL_OUTPUT_ID
 #define PGL_OUTPUT_ID 0
@@ -102,6 +107,7 @@
 //
 // Uniforms
 //   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
 //   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
 //   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
 //       field names as GL's gl_LightSourceParameters; the directional lights come first
@@ -131,6 +137,9 @@ struct pgl_MaterialParameters {
 };
 
 uniform pgl_MaterialParameters u_material;
+#if PGL_TWO_SIDED
+uniform pgl_MaterialParameters u_back_material;
+#endif
 uniform vec4 u_light_model_ambient;
 
 #if PGL_NUM_LIGHTS > 0
@@ -307,6 +316,10 @@ void main()
 #else
     vec3 normal = vec3(0.0);
 #endif
+#if PGL_TWO_SIDED
+    o_color = gl_FrontFacing ? pgl_shade(u_material, P, normal) : pgl_shade(u_back_material, P, -normal);
+#else
     o_color = pgl_shade(u_material, P, normal);
+#endif
     pgl_write_coverage();
 }

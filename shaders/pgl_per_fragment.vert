@@ -29,6 +29,8 @@
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
+//   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
+//                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
 //   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
 
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
@@ -62,6 +64,9 @@
 #endif
 #ifndef PGL_USE_SPECULAR
 #define PGL_USE_SPECULAR 1
+#endif
+#ifndef PGL_TWO_SIDED
+#define PGL_TWO_SIDED 0
 #endif
 #ifndef PGL_OUTPUT_ID
 #define PGL_OUTPUT_ID 0

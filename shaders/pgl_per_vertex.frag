@@ -5,7 +5,8 @@
 // as-is in any GL 3.3 core app; compile it with the same defines as the vertex stage.
 //
 // Inputs
-//   vec4 v_color   the interpolated vertex colour
+//   vec4 v_color        the interpolated vertex colour
+//   vec4 v_back_color   the same for back faces (only if PGL_TWO_SIDED)
 // Outputs
 //   layout(location = 0) out vec4 o_color
 //   layout(location = 1) out ivec2 o_id   (u_object_id, gl_PrimitiveID), only if PGL_OUTPUT_ID
@@ -21,6 +22,8 @@
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
+//   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
+//                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
 //   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
 
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
@@ -55,6 +58,9 @@
 #ifndef PGL_USE_SPECULAR
 #define PGL_USE_SPECULAR 1
 #endif
+#ifndef PGL_TWO_SIDED
+#define PGL_TWO_SIDED 0
+#endif
 #ifndef PGL_OUTPUT_ID
 #define PGL_OUTPUT_ID 0
 #endif
@@ -88,11 +94,18 @@ void pgl_write_coverage()
 // ---- end of pgl_coverage.glsl --------------------------------------------------------------
 
 in vec4 v_color;
+#if PGL_TWO_SIDED
+in vec4 v_back_color;
+#endif
 
 layout(location = 0) out vec4 o_color;
 
 void main()
 {
+#if PGL_TWO_SIDED
+    o_color = gl_FrontFacing ? v_color : v_back_color;
+#else
     o_color = v_color;
+#endif
     pgl_write_coverage();
 }

@@ -15,6 +15,8 @@
 //   mat3 u_normal_matrix   inverse transpose of mat3(u_model_view) (only if PGL_NEEDS_NORMAL)
 // Outputs (varyings)
 //   vec4 v_color           the lit, clamped vertex colour
+//   vec4 v_back_color      the same for back faces: u_back_material, the normal reversed
+//                          (only if PGL_TWO_SIDED)
 
 // ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
 // Every knob is optional; compile both stages of a pair with the same defines.
@@ -27,6 +29,8 @@
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
+//   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
+//                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
 //   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
 
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
@@ -60,6 +64,9 @@
 #endif
 #ifndef PGL_USE_SPECULAR
 #define PGL_USE_SPECULAR 1
+#endif
+#ifndef PGL_TWO_SIDED
+#define PGL_TWO_SIDED 0
 #endif
 #ifndef PGL_OUTPUT_ID
 #define PGL_OUTPUT_ID 0
@@ -107,6 +114,7 @@
 //
 // Uniforms
 //   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
 //   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
 //   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
 //       field names as GL's gl_LightSourceParameters; the directional lights come first
@@ -136,6 +144,9 @@ struct pgl_MaterialParameters {
 };
 
 uniform pgl_MaterialParameters u_material;
+#if PGL_TWO_SIDED
+uniform pgl_MaterialParameters u_back_material;
+#endif
 uniform vec4 u_light_model_ambient;
 
 #if PGL_NUM_LIGHTS > 0
@@ -288,6 +299,9 @@ uniform mat3 u_normal_matrix;
 #endif
 
 out vec4 v_color;
+#if PGL_TWO_SIDED
+out vec4 v_back_color;
+#endif
 
 void main()
 {
@@ -298,5 +312,8 @@ void main()
     vec3 normal = vec3(0.0);
 #endif
     v_color = pgl_shade(u_material, position_eye.xyz, normal);
+#if PGL_TWO_SIDED
+    v_back_color = pgl_shade(u_back_material, position_eye.xyz, -normal);
+#endif
     gl_Position = u_projection * position_eye;
 }

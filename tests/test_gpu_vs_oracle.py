@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from pygl_lighting.compare import compare
-from pygl_lighting.model import Camera, FileMesh, Light, PrimitiveMesh, SceneObject, Transform
+from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject, Transform
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.verify import check_scene
@@ -24,6 +24,19 @@ def assert_matches_oracle(renderer, scene, size=SIZE):
     assert report.covered_pixels > 0.05 * size[0] * size[1], "the scene should cover part of the image"
     assert report.passed, report.format()
     return report
+
+
+BACK = Material(ambient=(0.05, 0.3, 0.1, 1.0), diffuse=(0.1, 0.7, 0.2, 1.0), specular=(0.5, 0.5, 0.5, 1.0),
+                shininess=12.0)
+
+
+def _from_below(two_sided: bool):
+    """A tilted plane seen from underneath, lit from below too: only its back faces show."""
+    floor = SceneObject("floor", PrimitiveMesh("plane", (("divisions", 6.0), ("size", 3.0))),
+                        Transform(rotate_deg=(20.0, 0.0, 10.0)), sphere_scene().objects[0].material, BACK)
+    return sphere_scene(two_sided=two_sided, camera=Camera(eye=(0.5, -3.0, 1.5), near=0.5, far=20.0),
+                        lights=(replace(LAMP, vector=(1.0, -2.0, 1.0)), replace(SUN, vector=(0.2, -1.0, 0.3))),
+                        objects=(floor,))
 
 
 CASES = {
@@ -55,6 +68,14 @@ CASES = {
         replace(LAMP, vector=(0.0, 2.5, 0.0), spot_direction=(0.0, -1.0, 0.0), spot_cutoff_deg=40.0, spot_exponent=128.0))),
     "viewer at infinity": lambda: sphere_scene(local_viewer=False),
     "viewer at infinity, phong": lambda: sphere_scene(local_viewer=False, specular_model="phong"),
+    "plane from below, one-sided": lambda: _from_below(two_sided=False),
+    "plane from below, two-sided": lambda: _from_below(two_sided=True),
+    "inside of a cut-open sphere, two-sided": lambda: sphere_scene(
+        two_sided=True, camera=Camera(eye=(0.0, 0.3, 1.5), fov_y_deg=70.0, near=1.2, far=10.0),
+        lights=(replace(LAMP, vector=(0.2, 0.1, 0.3)), SUN),
+        objects=(replace(sphere_scene().objects[0], back_material=BACK),)),
+    "mirrored and two-sided": lambda: sphere_scene(two_sided=True, objects=(replace(
+        sphere_scene().objects[0], transform=Transform(scale=(-1.0, 1.0, 1.0)), back_material=BACK),)),
     "mirrored by a negative scale": lambda: sphere_scene(objects=(replace(
         sphere_scene().objects[0], transform=Transform(rotate_deg=(0.0, 30.0, 0.0), scale=(-1.0, 0.8, 1.0))),)),
     "light on the surface, c0 = 0, unclamped": lambda: sphere_scene(

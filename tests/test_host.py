@@ -38,25 +38,25 @@ def test_programs_and_meshes_are_made_once(ctx):
 def test_variant_leaves_out_zero_terms_and_unused_lights():
     scene = sphere_scene(lights=(SUN, LAMP, Light("positional", (0.0, 5.0, 0.0), diffuse=(0, 0, 0, 1),
                                                  specular=(0, 0, 0, 1))))
-    full = variant_for(scene, scene.objects[0].material)
+    full = variant_for(scene, scene.objects[0])
     assert (full.num_directional, full.num_positional) == (1, 1)  # the black light is dropped
-    matte = variant_for(scene, with_material(scene, specular=(0, 0, 0, 1), emission=(0, 0, 0, 1)).objects[0].material)
+    matte = variant_for(scene, with_material(scene, specular=(0, 0, 0, 1), emission=(0, 0, 0, 1)).objects[0])
     assert not matte.use_specular and not matte.use_emission and matte.specular_model is None
     emissive = with_material(scene, ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0, 0, 0, 1))
-    flat = variant_for(emissive, emissive.objects[0].material)
+    flat = variant_for(emissive, emissive.objects[0])
     assert flat == ShaderVariant(shading="fragment", num_directional=0, num_positional=0, use_emission=True,
                                  use_ambient=False, use_diffuse=False, use_specular=False, specular_model=None,
                                  attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None)
     assert not flat.needs_normal and not flat.needs_position
-    assert active_lights(emissive, emissive.objects[0].material) == ()
+    assert active_lights(emissive, emissive.objects[0]) == ()
 
 
 def test_light_order_is_directional_then_point_then_spot():
     spot = replace(LAMP, spot_cutoff_deg=30.0)
     scene = sphere_scene(lights=(spot, LAMP, SUN, LAMP))
-    ordered = active_lights(scene, scene.objects[0].material)
+    ordered = active_lights(scene, scene.objects[0])
     assert ordered == (SUN, LAMP, LAMP, spot)
-    variant = variant_for(scene, scene.objects[0].material)
+    variant = variant_for(scene, scene.objects[0])
     assert (variant.num_directional, variant.num_positional, variant.num_spot) == (1, 2, 1)
 
 

@@ -45,6 +45,7 @@ def lights(draw) -> Light:
 def scenes(draw) -> Scene:
     material = Material(emission=draw(color), ambient=draw(color), diffuse=draw(color), specular=draw(color),
                         shininess=draw(st.floats(0.0, 200.0)))
+    back = Material(ambient=draw(color), diffuse=draw(color), specular=draw(color), shininess=draw(st.floats(0.0, 50.0)))
     azimuth, elevation = draw(st.floats(0.0, 2 * math.pi)), draw(st.floats(-1.2, 1.2))
     distance = draw(st.floats(3.0, 5.0))
     eye = (distance * math.cos(elevation) * math.sin(azimuth), distance * math.sin(elevation),
@@ -57,12 +58,16 @@ def scenes(draw) -> Scene:
                         Transform((0.0, 0.0, 0.0), (0.0, draw(st.floats(0.0, 360.0)), 0.0), (1.0, 1.0, 1.0)), material),
             SceneObject("ball", PrimitiveMesh("sphere", (("rings", 12.0), ("segments", 24.0))),
                         Transform((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.5, 0.5, 0.5)), material),
+            SceneObject("sheet", PrimitiveMesh("plane", (("divisions", 3.0), ("size", 3.0))),
+                        Transform((0.0, -0.8, 0.0), (draw(st.floats(0.0, 360.0)), 0.0, 0.0), (1.0, 1.0, 1.0)),
+                        material, back),
         ),
         global_ambient=draw(color),
         specular_model=draw(st.sampled_from(["phong", "blinn-phong"])),
         attenuation=draw(st.sampled_from(["clamped", "unclamped"])),
         shading=draw(st.sampled_from(["fragment", "vertex"])),
         local_viewer=draw(st.booleans()),
+        two_sided=draw(st.booleans()),
     )
 
 
@@ -85,7 +90,8 @@ def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, flo
 
 
 def _moved(scene: Scene, degrees: float, shift: tuple[float, float, float]) -> Scene:
-    """The whole scene (objects, lights, camera) under one rigid motion: rotate about Y, then shift."""
+    """The whole scene (objects, lights, camera) under one rigid motion: rotate about Y, then shift.
+    (Objects turn only about X, then Y, so that the motion composes with their own rotation.)"""
     point = lambda p: tuple(a + b for a, b in zip(_rotate_y(p, degrees), shift))  # noqa: E731
     camera = replace(scene.camera, eye=point(scene.camera.eye), target=point(scene.camera.target),
                      up=_rotate_y(scene.camera.up, degrees))
@@ -94,7 +100,7 @@ def _moved(scene: Scene, degrees: float, shift: tuple[float, float, float]) -> S
                    for l in scene.lights)
     objects = tuple(
         replace(o, transform=replace(o.transform, translate=point(o.transform.translate),
-                                     rotate_deg=(0.0, o.transform.rotate_deg[1] + degrees, 0.0)))
+                                     rotate_deg=(o.transform.rotate_deg[0], o.transform.rotate_deg[1] + degrees, 0.0)))
         for o in scene.objects
     )
     return replace(scene, camera=camera, lights=lights, objects=objects)

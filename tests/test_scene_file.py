@@ -42,12 +42,12 @@ BASE: dict = {
 }
 
 ROOT_FIELDS = ("format, version, profile, camera, global_ambient, specular_model, attenuation, shading, "
-               "local_viewer, background, lights, objects")
+               "local_viewer, two_sided, background, lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
                      "diffuse, specular")
-OBJECT_FIELDS = "name, mesh, transform, material"
+OBJECT_FIELDS = "name, mesh, transform, material, back_material"
 TRANSFORM_FIELDS = "translate, rotate_deg, scale"
 MATERIAL_FIELDS = "emission, ambient, diffuse, specular, shininess"
 
@@ -872,3 +872,15 @@ def test_lecture_profile_allows_what_gl21_rejects():
 
 def test_unknown_profile():
     assert_error(scene_error(broken(put("profile", "gl46"))), "profile", "must be one of 'lecture', 'gl21', not 'gl46'")
+
+
+def test_two_sided_lighting_and_back_material():
+    scene = parse_scene(base(), Path("."), SOURCE)
+    assert scene.two_sided is False and scene.objects[0].back_material is None
+    data = broken(put("two_sided", True))
+    data["objects"][0]["back_material"] = {"diffuse": [0.1, 0.9, 0.1], "shininess": 3}
+    scene = parse_scene(data, Path("."), SOURCE)
+    assert scene.two_sided and scene.objects[0].back_material.diffuse == (0.1, 0.9, 0.1, 1.0)
+    assert scene.objects[0].back_material.ambient == (0.2, 0.2, 0.2, 1.0)  # OpenGL's default, not the front's
+    assert_error(scene_error(broken(put("objects", 0, "back_material", {"shininess": -1}))),
+                 "objects[0].back_material.shininess", "must be in [0, 10000]")

@@ -80,9 +80,9 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path
 @pytest.mark.slow
 def test_every_host_variant_compiles(tmp_path):
     """Each stage of every variant, compiled by glslangValidator in batches (one process compiles
-    many files, each on its own), so that all 48,656 fit in well under a minute."""
+    many files, each on its own), so that all 97,312 take about a minute."""
     variants = list(all_variants())
-    assert len(variants) == 48656  # the README quotes this count
+    assert len(variants) == 97312  # the README quotes this count
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 
     def check(indexed: tuple[int, list[ShaderVariant]]) -> str:
@@ -104,9 +104,9 @@ def test_every_stage_interface_links(tmp_path):
     distinct interface between them (which varyings and outputs exist)."""
     representatives = {}
     for variant in all_variants():
-        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id)
+        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id, variant.two_sided)
         representatives.setdefault(key, variant)
-    assert len(representatives) == 16
+    assert len(representatives) == 32
     for i, variant in enumerate(representatives.values()):
         assert _validate(*_write_pair(tmp_path, str(i), variant)) == "", variant
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import RenderError
 from ..geometry import build_mesh
-from ..model import MAX_LIGHTS, MeshSource, Scene
+from ..model import MAX_LIGHTS, MeshSource, Scene, lit_materials
 from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
 from ..uniforms import LIGHT_DTYPE, gpu_float, pack_lights
 from ..variant import ShaderVariant, active_lights, variant_for
@@ -96,7 +96,7 @@ class Renderer:
         projection = projection_matrix(scene.camera, size[0] / size[1])
         for index in _front_to_back(scene, view):
             obj = scene.objects[index]
-            variant = variant_for(scene, obj.material, output_id=ids)
+            variant = variant_for(scene, obj, output_id=ids)
             program = self.programs.get(variant)
             model_view = view @ model_matrix(obj.transform)
             uniforms: dict[str, object] = {
@@ -105,19 +105,22 @@ class Renderer:
                 "u_normal_matrix": _mat_bytes(normal_matrix(model_view)),
                 "u_light_model_ambient": scene.global_ambient,
                 "u_object_id": index + 1,
-                "u_material.emission": obj.material.emission,
-                "u_material.ambient": obj.material.ambient,
-                "u_material.diffuse": obj.material.diffuse,
-                "u_material.specular": obj.material.specular,
-                "u_material.shininess": gpu_float(obj.material.shininess),
             }
+            for name, material in zip(("u_material", "u_back_material"), lit_materials(scene, obj)):
+                uniforms |= {
+                    f"{name}.emission": material.emission,
+                    f"{name}.ambient": material.ambient,
+                    f"{name}.diffuse": material.diffuse,
+                    f"{name}.specular": material.specular,
+                    f"{name}.shininess": gpu_float(material.shininess),
+                }
             for name, value in uniforms.items():
                 if name in program:  # a variant leaves out the uniforms its terms do not use
                     if isinstance(value, bytes):
                         program[name].write(value)
                     else:
                         program[name].value = value
-            lights = active_lights(scene, obj.material)
+            lights = active_lights(scene, obj)
             if lights:
                 self._lights.write(pack_lights(lights, view))
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING

@@ -27,6 +27,7 @@
 //
 // Uniforms
 //   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
 //   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
 //   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
 //       field names as GL's gl_LightSourceParameters; the directional lights come first
@@ -56,6 +57,9 @@ struct pgl_MaterialParameters {
 };
 
 uniform pgl_MaterialParameters u_material;
+#if PGL_TWO_SIDED
+uniform pgl_MaterialParameters u_back_material;
+#endif
 uniform vec4 u_light_model_ambient;
 
 #if PGL_NUM_LIGHTS > 0

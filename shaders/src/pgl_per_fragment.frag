@@ -35,6 +35,10 @@ void main()
 #else
     vec3 normal = vec3(0.0);
 #endif
+#if PGL_TWO_SIDED
+    o_color = gl_FrontFacing ? pgl_shade(u_material, P, normal) : pgl_shade(u_back_material, P, -normal);
+#else
     o_color = pgl_shade(u_material, P, normal);
+#endif
     pgl_write_coverage();
 }

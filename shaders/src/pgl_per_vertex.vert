@@ -14,6 +14,8 @@
 //   mat3 u_normal_matrix   inverse transpose of mat3(u_model_view) (only if PGL_NEEDS_NORMAL)
 // Outputs (varyings)
 //   vec4 v_color           the lit, clamped vertex colour
+//   vec4 v_back_color      the same for back faces: u_back_material, the normal reversed
+//                          (only if PGL_TWO_SIDED)
 
 #include "pgl_config.glsl"
 #include "pgl_lighting.glsl"
@@ -29,6 +31,9 @@ uniform mat3 u_normal_matrix;
 #endif
 
 out vec4 v_color;
+#if PGL_TWO_SIDED
+out vec4 v_back_color;
+#endif
 
 void main()
 {
@@ -39,5 +44,8 @@ void main()
     vec3 normal = vec3(0.0);
 #endif
     v_color = pgl_shade(u_material, position_eye.xyz, normal);
+#if PGL_TWO_SIDED
+    v_back_color = pgl_shade(u_back_material, position_eye.xyz, -normal);
+#endif
     gl_Position = u_projection * position_eye;
 }
