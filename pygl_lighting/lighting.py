@@ -46,9 +46,10 @@ class Lighting:
     attenuation_form: AttenuationForm
     eye: np.ndarray  # the viewer's position, for a local viewer
     view_direction: np.ndarray | None = None  # towards a viewer at infinity; None: local viewer
-    # Moves the specular gate (N.L > bias) and the spot cone's edge (-L.D >= cos(cutoff) + bias):
-    # 0 in the equation; float32_allowance moves it to measure how much those edges matter.
+    # Move the specular gate (N.L > gate_bias) and the spot cone's edge (-L.D >= cos(cutoff) +
+    # cone_bias): 0 in the equation; float32_allowance moves them to measure how much they matter.
     gate_bias: float = 0.0
+    cone_bias: float = 0.0
 
 
 # Vectors below are component-first, (3, k): each component a contiguous row, which keeps the
@@ -126,7 +127,7 @@ def shade(P: np.ndarray, normals: np.ndarray, material: Material, lighting: Ligh
             L = safe_normalize(to_light)
             att = attenuation(light.attenuation, d, lighting.attenuation_form)
             if light.is_spot:
-                att = att * spot_factor(L, space_light.spot_direction, light, lighting.gate_bias)
+                att = att * spot_factor(L, space_light.spot_direction, light, lighting.cone_bias)
         n_dot_l = dot(N, L)
         s = np.where(n_dot_l > lighting.gate_bias,
                      specular_factor(N, L, V, shininess, lighting.specular_model), 0.0)

@@ -27,9 +27,12 @@ _CHUNK = 8192  # pixels per batch
 # A rasteriser evaluates varyings from plane equations anchored at the window origin, so its
 # effective sample position is off by a few ulps of the window coordinate:
 SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, see README)
-# N.L and -L.D computed in float32 from interpolated, normalised vectors are off by a few ulps of
-# 1, so the specular gate [N.L > 0] and a spotlight's cone edge may fall either way this close:
+# N.L computed in float32 from an interpolated, normalised normal may round either way this close
+# to the specular gate [N.L > 0] (normals carry the interpolation error of grazing views):
 GATE_EPSILON = 1e-5
+# -L.D against cos(cutoff) at a spotlight's rim: a few ulps of 1 (llvmpipe: about 1 ulp, 6e-8).
+# In angle that is CONE_EPSILON / sin(cutoff): 1% of the radius of a 0.5 degree cone.
+CONE_EPSILON = 1e-6
 # GLSL computes pow(x, n) as exp2(n log2 x) and lets log2 be off by 2^-21 (absolute) on [0.5, 2],
 # so x^n may be off by a relative n ln2 2^-21: 2.0e-5 at n = 60 (llvmpipe: 1.35e-5 at n = 128).
 POW_LOG2_EPSILON = 2.0**-21
@@ -81,12 +84,14 @@ def reference_image(
     space: LightingSpace = "eye",
     sample_offset: tuple[float, float] = (0.0, 0.0),
     gate_bias: float = 0.0,
+    cone_bias: float = 0.0,
     absolute_weights: bool = False,
 ) -> np.ndarray:
     """The float64 RGBA image (H, W, 4) the equation gives for ``scene`` with the GPU's coverage
     ``ids`` (H, W, 2), sampled at the pixel centres. ``space`` is where the lighting is computed;
     any space gives the same image. ``sample_offset`` (pixels, x right, y up) and
-    ``gate_bias`` (see ``lighting.Lighting``) move the sample and the edges, for ``float32_allowance``.
+    ``gate_bias``, ``cone_bias`` (see ``lighting.Lighting``) move the sample and the edges, for
+    ``float32_allowance``.
     With ``absolute_weights``, per-vertex colours are blended with |b_i| instead of b_i (they differ
     where a pixel centre lies just outside its triangle): the bound that measuring needs."""
     height, width = ids.shape[:2]
@@ -109,6 +114,7 @@ def reference_image(
         eye=eye,
         view_direction=view_direction,
         gate_bias=gate_bias,
+        cone_bias=cone_bias,
     )
     for index, obj in enumerate(scene.objects):
         pixels = np.flatnonzero(objects == index + 1)
@@ -183,12 +189,12 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     - sample position: SAMPLE_POSITION_EPSILON * (|dI/dx| x_w + |dI/dy| y_w), with x_w, y_w the
       window coordinates (origin bottom left) and the colour gradient from central differences;
       it matters at grazing silhouettes, where a triangle is seen edge-on;
-    - the edges: |I(edges moved by -e) - I(edges moved by +e)| with e = GATE_EPSILON, for the
-      specular gate on the terminator (N.L = 0), where a highlight may be cut off, and the rim of
-      a spotlight's cone;
+    - the edges: |I(edges moved out) - I(edges moved in)|, by GATE_EPSILON for the specular gate
+      on the terminator (N.L = 0), where a highlight may be cut off, and by CONE_EPSILON for the
+      rim of a spotlight's cone;
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
-      pow, which matters in bright highlights of high shininess n; and likewise the part of I
-      from spotlights times their largest spot exponent.
+      pow, which matters in bright highlights of high shininess n; and likewise the part of I from
+      each spotlight times its spot exponent.
     """
     height, width = ids.shape[:2]
     masked = np.where(pixels[..., None], ids, 0)
@@ -202,8 +208,8 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     slope_x = spread({"sample_offset": (h, 0.0)}, {"sample_offset": (-h, 0.0)}) / (2.0 * h)
     slope_y = spread({"sample_offset": (0.0, h)}, {"sample_offset": (0.0, -h)}) / (2.0 * h)
     # More permissive edges only add light, so this is the bound even where weights are negative.
-    gate = spread({"gate_bias": -GATE_EPSILON, "absolute_weights": True},
-                  {"gate_bias": GATE_EPSILON, "absolute_weights": True})
+    gate = spread({"gate_bias": -GATE_EPSILON, "cone_bias": -CONE_EPSILON, "absolute_weights": True},
+                  {"gate_bias": GATE_EPSILON, "cone_bias": CONE_EPSILON, "absolute_weights": True})
     def matte(m: Material | None) -> Material | None:
         return None if m is None else replace(m, specular=(0.0, 0.0, 0.0, 1.0))
 
@@ -213,11 +219,11 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     shininess = np.array([0.0] + [max(m.shininess for m in lit_materials(scene, o)) for o in scene.objects])
     shininess = shininess[masked[..., 0]]
     powered = specular * shininess
-    spots = [l for l in scene.lights if l.is_spot and l.spot_exponent > 0.0]
-    if spots:
-        unspotted = replace(scene, lights=tuple(l for l in scene.lights if l not in spots))
-        spotlit = np.abs(reference_image(scene, masked) - reference_image(unspotted, masked)).max(axis=-1)
-        powered = powered + spotlit * max(l.spot_exponent for l in spots)
+    for i, light in enumerate(scene.lights):
+        if light.is_spot and light.spot_exponent > 0.0:
+            without = replace(scene, lights=scene.lights[:i] + scene.lights[i + 1:])
+            spotlit = np.abs(reference_image(scene, masked) - reference_image(without, masked)).max(axis=-1)
+            powered = powered + spotlit * light.spot_exponent
     allowance = (SAMPLE_POSITION_EPSILON * (slope_x * x_window + slope_y * y_window) + gate
                  + powered * np.log(2.0) * POW_LOG2_EPSILON)
     return np.where(pixels, allowance, 0.0)

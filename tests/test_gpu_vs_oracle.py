@@ -66,6 +66,17 @@ CASES = {
         replace(SUN, diffuse=(0.2, 0.2, 0.2, 1.0)),
         replace(LAMP, vector=(-1.5, 0.0, 1.5), spot_direction=(1.0, 0.0, -1.0), spot_cutoff_deg=90.0),
         replace(LAMP, vector=(0.0, 2.5, 0.0), spot_direction=(0.0, -1.0, 0.0), spot_cutoff_deg=40.0, spot_exponent=128.0))),
+    "spotlights facing away and sideways": lambda: sphere_scene(
+        camera=Camera(eye=(0.0, 1.0, 4.0), fov_y_deg=60.0, near=0.5, far=20.0),
+        lights=(replace(LAMP, vector=(0.0, 0.0, 1.2), spot_direction=(0.0, 0.0, 1.0), spot_cutoff_deg=60.0),
+                replace(LAMP, vector=(0.0, 1.2, 0.0), spot_direction=(0.0, 1.0, 0.0), spot_cutoff_deg=90.0),
+                replace(LAMP, vector=(1.2, 0.0, 0.0), spot_direction=(0.0, 0.0, -1.0), spot_cutoff_deg=90.0,
+                        spot_exponent=3.0)),
+        objects=(sphere_scene().objects[0],
+                 SceneObject("floor", PrimitiveMesh("plane", (("divisions", 8.0), ("size", 6.0))),
+                             Transform((0.0, -1.0, 0.0)), sphere_scene().objects[0].material))),
+    "narrow spotlight": lambda: sphere_scene(lights=(
+        replace(LAMP, vector=(0.0, 0.0, 3.0), spot_direction=(0.0, 0.0, -1.0), spot_cutoff_deg=5.0),)),
     "viewer at infinity": lambda: sphere_scene(local_viewer=False),
     "viewer at infinity, phong": lambda: sphere_scene(local_viewer=False, specular_model="phong"),
     "plane from below, one-sided": lambda: _from_below(two_sided=False),

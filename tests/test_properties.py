@@ -79,8 +79,8 @@ def test_lighting_in_world_space_equals_eye_space(renderer, scene):
     eye = reference_image(scene, ids, space="eye")
     world = reference_image(scene, ids, space="world")
     # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ.
-    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, absolute_weights=True)
-                  - reference_image(scene, ids, gate_bias=1e-12, absolute_weights=True))
+    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, cone_bias=-1e-12, absolute_weights=True)
+                  - reference_image(scene, ids, gate_bias=1e-12, cone_bias=1e-12, absolute_weights=True))
     assert (np.abs(eye - world) <= 1e-9 + gate).all()
 
 
@@ -119,12 +119,14 @@ def test_rigid_motion_of_the_whole_scene_leaves_the_image_unchanged(renderer, sc
     # The oracle sees the same scene in eye space: its images agree wherever coverage does (up to
     # the specular gate, where N.L rounds to 0 in one and not in the other).
     ids = before.frame.ids
-    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, absolute_weights=True)
-                  - reference_image(scene, ids, gate_bias=1e-12, absolute_weights=True))
+    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, cone_bias=-1e-12, absolute_weights=True)
+                  - reference_image(scene, ids, gate_bias=1e-12, cone_bias=1e-12, absolute_weights=True))
     assert (np.abs(before.reference - after.reference) <= 1e-9 + gate)[same].all()
-    # And so does the GPU, within what each may differ from the oracle.
-    assert np.abs(before.frame.color - after.frame.color)[same].max() < 2 * 2e-5 + max(
-        before.report.max_abs_error, after.report.max_abs_error)
+    # So the two GPU images agree within what each may differ from its oracle (both passed above);
+    # away from the edges (where a highlight or cone may switch), that is within 2 x 2e-5.
+    calm = same & (gate == 0.0).all(axis=-1)
+    allowed = 2 * 2e-5 + np.maximum(before.report.max_abs_error, after.report.max_abs_error)
+    assert (np.abs(before.frame.color - after.frame.color)[calm] <= allowed).all()
 
 
 @PROPERTY_SETTINGS

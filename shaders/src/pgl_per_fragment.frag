@@ -4,7 +4,8 @@
 // answers, the uniforms and the knobs are documented in the included sections below.
 //
 // Inputs (varyings from pgl_per_fragment.vert)
-//   vec3 v_position   eye-space position (only if PGL_NEEDS_POSITION: positional lights or specular)
+//   vec3 v_position   eye-space position (only if PGL_NEEDS_POSITION: point or spot lights, or
+//                     specular with a local viewer)
 //   vec3 v_normal     eye-space normal   (only if PGL_NEEDS_NORMAL: diffuse or specular)
 // Outputs
 //   layout(location = 0) out vec4 o_color

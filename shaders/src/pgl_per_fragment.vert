@@ -14,7 +14,8 @@
 //   mat3 u_normal_matrix   inverse transpose of mat3(u_model_view): keeps normals perpendicular
 //                          to surfaces under non-uniform scale (only if PGL_NEEDS_NORMAL)
 // Outputs (varyings)
-//   vec3 v_position        eye-space position (only if PGL_NEEDS_POSITION: positional lights or specular)
+//   vec3 v_position        eye-space position (only if PGL_NEEDS_POSITION: point or spot lights, or
+//                          specular with a local viewer)
 //   vec3 v_normal          eye-space normal, not normalised (only if PGL_NEEDS_NORMAL: diffuse or specular)
 
 #include "pgl_config.glsl"
