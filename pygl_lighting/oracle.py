@@ -54,10 +54,10 @@ def perspective_planes(clip_xyw: np.ndarray) -> np.ndarray:
     """Per triangle, the coefficients (t, 3, 3) of its perspective-correct barycentrics as
     functions of the NDC sample position (x, y):
 
-        b_i(x, y) = e_i(x, y) / sum_j e_j(x, y),   e_i = a_i + b_i x + c_i y,   row i = (a_i, b_i, c_i)
+        weight_i(x, y) = e_i(x, y) / sum_j e_j(x, y),   e_i = p_i + q_i x + r_i y,   row i = (p_i, q_i, r_i)
 
     from the clip-space x, y, w of the vertices ``clip_xyw`` (t, 3, 3). The weights solve
-    sum b_i (X_i - x W_i) = 0, sum b_i (Y_i - y W_i) = 0, sum b_i = 1, so e is the cross product of
+    sum w_i (X_i - x W_i) = 0, sum w_i (Y_i - y W_i) = 0, sum w_i = 1, so e is the cross product of
     the first two rows, which is linear in x and y (the xy terms cancel): no division by w, and no
     clipping needed for vertices behind the eye.
     """
