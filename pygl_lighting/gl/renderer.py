@@ -22,7 +22,8 @@ LIGHT_BLOCK_BINDING = 0
 @dataclass(frozen=True)
 class Frame:
     """A rendered image, top row first. ``color`` (H, W, 4) is float32 or uint8; ``ids`` (H, W, 2)
-    int32 holds (object index + 1, triangle index) per pixel, 0 for background, when requested."""
+    int32 holds (object index + 1, triangle index) per pixel, 0 for background, when requested.
+    Both are flipped views of what GL read back (negative row stride), not copies."""
 
     color: np.ndarray
     ids: np.ndarray | None
@@ -73,11 +74,15 @@ class Renderer:
         self.draw(scene, size, dtype, ids)
         target = self._target(size, dtype, ids)
         width, height = size
-        color = np.frombuffer(target.color.read(), np.float32 if dtype == "f4" else np.uint8)
+        # GL's rows run bottom up; the returned arrays are flipped views, which costs no copy.
+        color = np.empty((height, width, 4), np.float32 if dtype == "f4" else np.uint8)
+        target.color.read_into(color)
         id_image = None
         if target.ids is not None:
-            id_image = np.frombuffer(target.ids.read(), np.int32).reshape(height, width, 2)[::-1].copy()
-        return Frame(color.reshape(height, width, 4)[::-1].copy(), id_image)
+            id_image = np.empty((height, width, 2), np.int32)
+            target.ids.read_into(id_image)
+            id_image = id_image[::-1]
+        return Frame(color[::-1], id_image)
 
     def draw(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> moderngl.Framebuffer:
         """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back;
