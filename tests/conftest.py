@@ -6,7 +6,9 @@ import moderngl
 import pytest
 from hypothesis import settings
 
-settings.register_profile("default", max_examples=20)
+# The default run is derandomized, so CI sees the same examples every time; explore new ones
+# with --hypothesis-profile=thorough.
+settings.register_profile("default", max_examples=20, derandomize=True)
 settings.register_profile("thorough", max_examples=400)
 settings.load_profile("default")
 
