@@ -1,4 +1,5 @@
-"""The ``pygl-lighting`` command: render a scene, check a render against the oracle, or diff two images."""
+"""The ``pygl-lighting`` command: render a scene, check a render against the oracle, render the
+lecture's gallery, or diff two images."""
 
 from __future__ import annotations
 
@@ -48,6 +49,12 @@ def _parser() -> argparse.ArgumentParser:
 
     check = commands.add_parser("check", help="render, recompute every pixel with the oracle, report the error")
     common(check)
+
+    gallery = commands.add_parser("gallery", help="render the lecture's figures as a labelled contact sheet")
+    gallery.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
+    gallery.add_argument("--size", type=_size, default=None, metavar="WxH", help="panel size (default 200x150)")
+    gallery.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
+                         help="OpenGL backend (default: $PGL_BACKEND, else auto: EGL, then OSMesa)")
 
     diff = commands.add_parser(
         "diff", help="compare two images (PNG or .npy): exit 0 within tolerance, 1 over it",
@@ -162,7 +169,27 @@ def _diff(args: argparse.Namespace) -> int:
     return 0 if report.passed else 1
 
 
-COMMANDS = {"render": _render, "check": _check, "diff": _diff}
+def _gallery(args: argparse.Namespace) -> int:
+    from PIL import Image
+
+    from .gallery import PANEL_SIZE, attenuation_plot, contact_sheet, lecture_panels
+    from .gl import Renderer, create_context
+
+    if args.output.exists() and not args.output.is_dir():
+        raise UsageError(f"-o: {args.output}: is not a folder")
+    size = args.size or PANEL_SIZE
+    renderer = Renderer(create_context(args.backend))
+    panels = [(label, renderer.render(scene, size, "f1").color) for label, scene in lecture_panels()]
+    for i, (label, image) in enumerate(panels):
+        name = f"{i:02d}_" + "".join(ch if ch.isalnum() else "_" for ch in label).strip("_") + ".png"
+        _write(args.output / "panels" / name, "-o", lambda path, image=image: Image.fromarray(image, "RGBA").save(path))
+    sheet = contact_sheet(panels)
+    _write(args.output / "gallery.png", "-o", lambda path: Image.fromarray(sheet, "RGBA").save(path))
+    _write(args.output / "attenuation.png", "-o", attenuation_plot)
+    return 0
+
+
+COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff}
 
 
 def main(argv: list[str] | None = None) -> int:

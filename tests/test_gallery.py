@@ -1,0 +1,66 @@
+"""The lecture gallery: every panel matches the oracle, the sheet matches its golden, the CLI writes it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from pygl_lighting.gallery import attenuation_plot, contact_sheet, lecture_panels
+from pygl_lighting.verify import check_scene
+
+GOLDENS = Path(__file__).resolve().parent / "goldens"
+SMALL = (80, 60)
+PANELS = lecture_panels()
+
+
+@pytest.mark.parametrize("label, scene", PANELS, ids=[label for label, _ in PANELS])
+def test_every_panel_matches_the_oracle(renderer, label, scene):
+    report = check_scene(renderer, scene, SMALL).report
+    assert report.covered_pixels > 0.1 * SMALL[0] * SMALL[1] and report.passed, report.format()
+
+
+def test_the_figures_differ_where_the_lecture_says_they_do(renderer):
+    images = {label: renderer.render(scene, SMALL, "f4").color for label, scene in PANELS}
+    centre = (SMALL[1] // 2, SMALL[0] // 2)
+    tiles = [images[f"diffuse: {t} deg"][centre][0] for t in ("0", "35", "70", "90", "110")]
+    assert tiles[0] > tiles[1] > tiles[2] > tiles[3] >= tiles[4] == 0.0
+    assert tiles[3] < 1e-6  # 90 degrees: cos is 0 up to the rounding of the light's direction
+    assert (images["ambient: with"] >= images["ambient: without"]).all()
+    assert not np.array_equal(images["Phong (R.V)^n"], images["Blinn-Phong (N.H)^n"])
+    peaks = [images[f"glossiness n = {n}"][..., 1].max() for n in ("1", "5", "10", "100")]
+    assert all(p > 0.9 for p in peaks)  # every highlight reaches white in green...
+    spread = [(images[f"glossiness n = {n}"][..., 1] > 0.5).sum() for n in ("1", "5", "10", "100")]
+    assert spread[0] > spread[1] > spread[2] > spread[3]  # ...and shrinks as n grows
+
+
+def test_contact_sheet_matches_its_golden(renderer, pgl_golden):
+    sheet = contact_sheet([(label, renderer.render(scene, SMALL, "f1").color) for label, scene in PANELS])
+    rows = -(-len(PANELS) // 4)
+    assert sheet.shape == (rows * (SMALL[1] + 18), 4 * SMALL[0], 4)
+    pgl_golden.check("gallery", sheet, directory=GOLDENS)
+
+
+def test_attenuation_plot(tmp_path):
+    path = attenuation_plot(tmp_path / "attenuation.png")
+    with Image.open(path) as image:
+        assert image.size == (600, 400)
+
+
+def test_gallery_command_writes_every_panel_the_sheet_and_the_plot(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "pygl_lighting", "gallery", "-o", str(tmp_path / "out"),
+                             "--size", "64x48"], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert len(list((tmp_path / "out" / "panels").glob("*.png"))) == len(PANELS)
+    assert (tmp_path / "out" / "gallery.png").is_file() and (tmp_path / "out" / "attenuation.png").is_file()
+
+
+def test_gallery_output_must_be_a_folder(tmp_path):
+    (tmp_path / "file").write_text("x")
+    result = subprocess.run([sys.executable, "-m", "pygl_lighting", "gallery", "-o", str(tmp_path / "file")],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2 and "is not a folder" in result.stderr
