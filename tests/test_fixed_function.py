@@ -1,0 +1,75 @@
+"""The gl21 profile against OpenGL's own fixed-function pipeline (Mesa, compatibility profile):
+per-vertex lighting must match glLight/glMaterial/glLightModel within 1 LSB at 8 bits."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pygl_lighting.scene_file import load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+SIZE = (160, 100)
+
+
+def _scene(**changes) -> dict:
+    scene = {
+        "format": "pygl_lighting/scene", "version": 1, "profile": "gl21",
+        "camera": {"eye": [0.5, 1.5, 4.0], "target": [0, 0, 0], "near": 0.5, "far": 20},
+        "global_ambient": [0.1, 0.1, 0.12],
+        "lights": [
+            {"type": "directional", "to_light": [-0.4, 1.0, 0.5], "ambient": [0.05, 0.05, 0.05]},
+            {"type": "positional", "position": [1.5, 1.0, 2.0], "attenuation": [0.5, 0.2, 0.1],
+             "diffuse": [0.6, 0.5, 0.9], "specular": [0.8, 0.8, 0.8]},
+        ],
+        "objects": [
+            {"name": "ball", "mesh": {"primitive": "sphere", "segments": 48, "rings": 24},
+             "material": {"emission": [0.02, 0, 0], "ambient": [0.3, 0.2, 0.1], "diffuse": [0.7, 0.4, 0.2],
+                          "specular": [0.9, 0.9, 0.9], "shininess": 40}},
+            {"name": "floor", "mesh": {"primitive": "plane", "size": 5, "divisions": 16},
+             "transform": {"translate": [0, -1, 0]},
+             "material": {"diffuse": [0.6, 0.6, 0.6], "specular": [0.3, 0.3, 0.3], "shininess": 8}},
+        ],
+    }
+    scene.update(changes)
+    return scene
+
+
+SCENES = {
+    "directional and point lights": _scene(),
+    "local viewer": _scene(local_viewer=True),
+    "spotlights": None,  # examples/gl21_spotlights.json
+    "two-sided, seen from below": _scene(
+        two_sided=True, camera={"eye": [0.3, -3.0, 2.0], "target": [0, -1, 0], "near": 0.5, "far": 20},
+        lights=[{"type": "positional", "position": [0.5, -2.0, 1.0], "attenuation": [1, 0, 0.05],
+                 "spot_direction": [0, 1, -0.3], "spot_cutoff_deg": 50, "spot_exponent": 3}],
+        objects=[{"name": "sheet", "mesh": {"primitive": "plane", "size": 4, "divisions": 12},
+                  "transform": {"translate": [0, -1, 0], "rotate_deg": [15, 0, 10]},
+                  "material": {"diffuse": [0.8, 0.2, 0.2]},
+                  "back_material": {"ambient": [0.1, 0.3, 0.1], "diffuse": [0.2, 0.8, 0.3],
+                                    "specular": [0.5, 0.5, 0.5], "shininess": 20}}]),
+}
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_gl21_per_vertex_matches_fixed_function_opengl(renderer, tmp_path, name):
+    if SCENES[name] is None:
+        path = ROOT / "examples" / "gl21_spotlights.json"
+    else:
+        path = tmp_path / "scene.json"
+        path.write_text(json.dumps(SCENES[name]))
+    out = tmp_path / "fixed.npy"
+    subprocess.run([sys.executable, str(ROOT / "tests" / "fixed_function.py"), str(path), f"{SIZE[0]}x{SIZE[1]}",
+                    str(out)], check=True, timeout=120, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    fixed = np.load(out).astype(np.int16)
+    scene = load_scene(path)
+    assert scene.shading == "vertex" and scene.attenuation == "unclamped"
+    ours = renderer.render(scene, SIZE, "f1").color.astype(np.int16)
+    lit = (fixed[..., :3] != np.round(np.array(scene.background[:3]) * 255)).any(axis=-1)
+    assert lit.mean() > 0.2, "the scene should cover much of the image"
+    assert np.abs(ours - fixed).max() <= 1
