@@ -14,6 +14,7 @@ import sys
 import numpy as np
 
 from pygl_lighting.geometry import build_mesh
+from pygl_lighting.gl.context import osmesa_surface
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.transforms import model_matrix, projection_matrix, view_matrix
 from pygl_lighting.uniforms import gpu_float
@@ -31,26 +32,11 @@ GL = {  # the enums used, from GL/gl.h
 }
 
 
-def _context(width: int, height: int):
-    lib = ctypes.CDLL("libOSMesa.so.8")
-    lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
-    lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
-    lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int]
-    lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
-    lib.OSMesaGetProcAddress.argtypes = [ctypes.c_char_p]
-    # RGBA, 24-bit depth, compatibility profile, OpenGL 2.1
-    attributes = (ctypes.c_int * 11)(0x22, 0x1908, 0x30, 24, 0x33, 0x35, 0x36, 2, 0x37, 1, 0)
-    handle = lib.OSMesaCreateContextAttribs(attributes, None)
-    surface = (ctypes.c_ubyte * (width * height * 4))()
-    assert handle and lib.OSMesaMakeCurrent(handle, surface, GL["UNSIGNED_BYTE"], width, height)
-    return lib, handle, surface
-
-
 def render(scene_path: str, width: int, height: int) -> np.ndarray:
-    lib, _, _ = keep = _context(width, height)
+    osmesa = osmesa_surface((width, height), version=(2, 1), compatibility=True)
 
     def gl(name: str, *argtypes):
-        return ctypes.CFUNCTYPE(None, *argtypes)(lib.OSMesaGetProcAddress(name.encode()))
+        return ctypes.CFUNCTYPE(None, *argtypes)(osmesa.proc(name))
 
     u, i, f, p = ctypes.c_uint, ctypes.c_int, ctypes.c_float, ctypes.c_void_p
     enable, clear_color, clear = gl("glEnable", u), gl("glClearColor", f, f, f, f), gl("glClear", u)
@@ -114,7 +100,6 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
         draw(GL["TRIANGLES"], indices.size, GL["UNSIGNED_INT"], indices.ctypes.data)
     pixels = np.empty((height, width, 4), np.uint8)
     read_pixels(0, 0, width, height, GL["RGBA"], GL["UNSIGNED_BYTE"], pixels.ctypes.data)
-    del keep
     return pixels[::-1].copy()
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
+from dataclasses import dataclass
 from typing import Any
 
 import moderngl
@@ -17,7 +18,7 @@ REQUIRED_GL = 330
 # OSMesa constants (GL/osmesa.h).
 _OSMESA_FORMAT, _OSMESA_RGBA = 0x22, 0x1908
 _OSMESA_DEPTH_BITS = 0x30
-_OSMESA_PROFILE, _OSMESA_CORE_PROFILE = 0x33, 0x34
+_OSMESA_PROFILE, _OSMESA_CORE_PROFILE, _OSMESA_COMPAT_PROFILE = 0x33, 0x34, 0x35
 _OSMESA_CONTEXT_MAJOR_VERSION, _OSMESA_CONTEXT_MINOR_VERSION = 0x36, 0x37
 _GL_UNSIGNED_BYTE = 0x1401
 
@@ -62,36 +63,52 @@ def _current() -> moderngl.Context:
     return moderngl.create_context(require=REQUIRED_GL)
 
 
-class _OSMesaLoader:
-    """Resolves GL functions through OSMesa for moderngl."""
+@dataclass
+class OSMesaSurface:
+    """A current OSMesa context drawing into ``surface`` (RGBA8, bottom row first)."""
 
-    def __init__(self, lib: Any) -> None:
-        self.lib = lib
+    lib: Any
+    handle: int
+    surface: ctypes.Array
+    size: tuple[int, int]
 
-    def load_opengl_function(self, name: str) -> int:
+    def proc(self, name: str) -> int:
+        """The address of GL function ``name``, 0 if OSMesa has none."""
         return self.lib.OSMesaGetProcAddress(name.encode()) or 0
 
+    def load_opengl_function(self, name: str) -> int:  # what moderngl.init_context asks its loader
+        return self.proc(name)
 
-def _osmesa() -> moderngl.Context:
-    path = ctypes.util.find_library("OSMesa") or "libOSMesa.so.8"
-    lib = ctypes.CDLL(path)
+
+def osmesa_surface(size: tuple[int, int] = (1, 1), version: tuple[int, int] = (3, 3),
+                   compatibility: bool = False) -> OSMesaSurface:
+    """Make an OSMesa context current, drawing into its own RGBA8 buffer of ``size``: a core profile
+    for ``create_context("osmesa")``, or a compatibility one (the tests' fixed-function reference)."""
+    lib = ctypes.CDLL(ctypes.util.find_library("OSMesa") or "libOSMesa.so.8")
     lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
     lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
     lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int]
     lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
     lib.OSMesaGetProcAddress.argtypes = [ctypes.c_char_p]
+    profile = _OSMESA_COMPAT_PROFILE if compatibility else _OSMESA_CORE_PROFILE
     attributes = (ctypes.c_int * 11)(
-        _OSMESA_FORMAT, _OSMESA_RGBA, _OSMESA_DEPTH_BITS, 24, _OSMESA_PROFILE, _OSMESA_CORE_PROFILE,
-        _OSMESA_CONTEXT_MAJOR_VERSION, 3, _OSMESA_CONTEXT_MINOR_VERSION, 3, 0,
+        _OSMESA_FORMAT, _OSMESA_RGBA, _OSMESA_DEPTH_BITS, 24, _OSMESA_PROFILE, profile,
+        _OSMESA_CONTEXT_MAJOR_VERSION, version[0], _OSMESA_CONTEXT_MINOR_VERSION, version[1], 0,
     )
     handle = lib.OSMesaCreateContextAttribs(attributes, None)
     if not handle:
-        raise ContextError("OSMesaCreateContextAttribs failed (no OpenGL 3.3 core profile)")
-    # OSMesa needs a default framebuffer to be current; we render to our own FBOs, so 1x1 will do.
-    surface = (ctypes.c_ubyte * 4)()
-    if not lib.OSMesaMakeCurrent(handle, surface, _GL_UNSIGNED_BYTE, 1, 1):
+        kind = "compatibility" if compatibility else "core"
+        raise ContextError(f"OSMesaCreateContextAttribs failed (no OpenGL {version[0]}.{version[1]} {kind} profile)")
+    surface = (ctypes.c_ubyte * (size[0] * size[1] * 4))()
+    if not lib.OSMesaMakeCurrent(handle, surface, _GL_UNSIGNED_BYTE, *size):
         raise ContextError("OSMesaMakeCurrent failed")
-    moderngl.init_context(_OSMesaLoader(lib))
+    return OSMesaSurface(lib, handle, surface, size)
+
+
+def _osmesa() -> moderngl.Context:
+    # OSMesa needs a default framebuffer to be current; we render to our own FBOs, so 1x1 will do.
+    osmesa = osmesa_surface()
+    moderngl.init_context(osmesa)
     ctx = moderngl.get_context()
-    ctx.extra = {"osmesa": (lib, handle, surface)}  # keep them alive as long as the context
+    ctx.extra = {"osmesa": osmesa}  # keep it alive as long as the context
     return ctx
