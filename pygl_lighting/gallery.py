@@ -1,5 +1,5 @@
-"""The lecture's figures as scenes, rendered into one labelled contact sheet, plus a plot of the
-attenuation curves. No OpenGL here: rendering is done by the Renderer passed in.
+"""The lecture's figures as scenes, a labelled contact sheet of their renders, and a plot of the
+attenuation curves. No OpenGL here: the caller renders the scenes (``pygl-lighting gallery`` does).
 
 Each panel is an ordinary Scene, so it can also be checked against the oracle (the tests do).
 """

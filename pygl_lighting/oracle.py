@@ -210,19 +210,23 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     # More permissive edges only add light, so this is the bound even where weights are negative.
     gate = spread({"gate_bias": -GATE_EPSILON, "cone_bias": -CONE_EPSILON, "absolute_weights": True},
                   {"gate_bias": GATE_EPSILON, "cone_bias": CONE_EPSILON, "absolute_weights": True})
+    exact = reference_image(scene, masked)
+
+    def part_lost_in(other: Scene) -> np.ndarray:
+        """How much of the exact image ``other`` lacks, per pixel."""
+        return np.abs(exact - reference_image(other, masked)).max(axis=-1)
+
     def matte(m: Material | None) -> Material | None:
         return None if m is None else replace(m, specular=(0.0, 0.0, 0.0, 1.0))
 
-    unlit = replace(scene, objects=tuple(
-        replace(o, material=matte(o.material), back_material=matte(o.back_material)) for o in scene.objects))
-    specular = np.abs(reference_image(scene, masked) - reference_image(unlit, masked)).max(axis=-1)
+    specular = part_lost_in(replace(scene, objects=tuple(
+        replace(o, material=matte(o.material), back_material=matte(o.back_material)) for o in scene.objects)))
     shininess = np.array([0.0] + [max(m.shininess for m in lit_materials(scene, o)) for o in scene.objects])
     shininess = shininess[masked[..., 0]]
     powered = specular * shininess
     for i, light in enumerate(scene.lights):
         if light.is_spot and light.spot_exponent > 0.0:
-            without = replace(scene, lights=scene.lights[:i] + scene.lights[i + 1:])
-            spotlit = np.abs(reference_image(scene, masked) - reference_image(without, masked)).max(axis=-1)
+            spotlit = part_lost_in(replace(scene, lights=scene.lights[:i] + scene.lights[i + 1:]))
             powered = powered + spotlit * light.spot_exponent
     allowance = (SAMPLE_POSITION_EPSILON * (slope_x * x_window + slope_y * y_window) + gate
                  + powered * np.log(2.0) * POW_LOG2_EPSILON)
