@@ -15,9 +15,13 @@ compares ``image`` ((H, W, 4) uint8 RGBA) with ``directory / f"{name}.png"`` usi
 
 **Options.** ``--pgl-update-goldens`` writes (or rewrites) the goldens instead of comparing them;
 the files written are listed at the end of the run. ``--pgl-artifacts DIR`` is where failures leave
-their evidence (default ``artifacts/pgl`` under the pytest rootdir): one folder per test, named
-after its node id, holding ``actual.png``, ``expected.png``, ``diff.png`` (the signed heatmap),
-``triptych.png`` (actual | expected | diff) and ``report.json``.
+their evidence (default ``artifacts/pgl`` under the pytest rootdir): one folder per check,
+``<node id>/<name>/`` (both sanitised, so two checks in one test keep theirs apart), holding
+``actual.png``, ``expected.png``, ``diff.png`` (the signed heatmap), ``triptych.png``
+(actual | expected | diff) and ``report.json``; a size mismatch writes only the first two. Each
+check owns its folder: it first removes what an earlier run left there (only those files; the
+folder goes too unless it holds files of yours), so after a pass there is nothing, and after a
+failure only this run's evidence.
 
 **Policy: goldens are compared only on Mesa llvmpipe.** Goldens are made on llvmpipe, and other
 drivers (GPU vendors, other Mesa drivers) legitimately round differently, so their renders differ
@@ -33,9 +37,12 @@ holds on any driver (it accounts for float32 error per pixel). So:
 * ``--pgl-update-goldens`` on any other renderer fails: goldens must be made on llvmpipe (Mesa
   gives llvmpipe with ``LIBGL_ALWAYS_SOFTWARE=1``).
 
-The GL context whose renderer decides is ``renderer.ctx`` when a renderer is given; otherwise the
-context moderngl created last (creating a second context would take the current one away from
-the test), or, when there is none, one session-wide context created on first use.
+The GL context whose renderer decides is ``renderer.ctx`` when a renderer is given. Otherwise it is
+``moderngl.get_context()`` at the first such check, kept for the session (only its ``GL_RENDERER``
+is read): the context moderngl created last (the test's own, typically) or, when moderngl has none,
+the GL context current on this thread. Only when there is no context at all does the plugin create
+one, with :func:`pygl_lighting.gl.create_context`: a new context is made current, so creating one
+beside the test's would break the test's later renders with its own context.
 """
 
 from __future__ import annotations
@@ -61,6 +68,7 @@ __all__ = ["GoldenChecker", "GoldenOutcome", "renderer_is_reference"]
 
 REFERENCE_RENDERER = "llvmpipe"
 UPDATE_OPTION = "--pgl-update-goldens"
+ARTIFACT_FILES = ("actual.png", "expected.png", "diff.png", "triptych.png", "report.json")
 
 
 def renderer_is_reference(ctx: "moderngl.Context") -> bool:
@@ -95,13 +103,14 @@ class _SessionState:
         if self._ctx is None:
             import moderngl
 
-            existing = getattr(getattr(moderngl, "_store", None), "default_context", None)
-            if existing is None:
+            try:
+                ctx = moderngl.get_context()
+            except RuntimeError:  # moderngl has no context and none is current: nothing to take over
                 from .gl import create_context
 
-                existing = create_context()
-            existing.info  # read now, while it is current (moderngl caches it)
-            self._ctx = existing
+                ctx = create_context()
+            ctx.info  # read now, while it is current (moderngl caches it)
+            self._ctx = ctx
         return self._ctx
 
 
@@ -152,8 +161,21 @@ class GoldenChecker:
 
     @property
     def artifacts_dir(self) -> Path:
-        """Where this test's failure artifacts go."""
+        """This test's artifacts folder; each check's failure artifacts go in ``artifacts_dir / name``
+        (sanitised)."""
         return self._state.artifacts / _sanitise(self.nodeid)
+
+    def _artifacts_of(self, name: str) -> Path:
+        return self.artifacts_dir / _sanitise(name)
+
+    def _clear_artifacts(self, name: str) -> None:
+        """Remove what an earlier run of this check left: our files only, then the folders if empty."""
+        out = self._artifacts_of(name)
+        for file in ARTIFACT_FILES:
+            (out / file).unlink(missing_ok=True)
+        for folder in (out, out.parent):
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
 
     def check(
         self,
@@ -180,6 +202,7 @@ class GoldenChecker:
                              + (f"{image.dtype} {image.shape}" if isinstance(image, np.ndarray)
                                 else type(image).__name__))
         golden = Path(directory) / f"{name}.png"
+        self._clear_artifacts(name)
         ctx = self._state.context(renderer)
         renderer_name = str(ctx.info.get("GL_RENDERER", "?"))
         reference = renderer_is_reference(ctx)
@@ -200,7 +223,7 @@ class GoldenChecker:
         if not golden.is_file():
             pytest.fail(f"pgl_golden: golden {golden} does not exist; run pytest with {UPDATE_OPTION} "
                         "to create it", pytrace=False)
-        return self._compare(golden, image, tolerance)
+        return self._compare(name, golden, image, tolerance)
 
     # ----------------------------------------------------------------------------------------
 
@@ -223,13 +246,13 @@ class GoldenChecker:
                         f"replaced by the oracle)\n{result.report.format()}", pytrace=False)
         return GoldenOutcome("oracle", golden, result)
 
-    def _compare(self, golden: Path, image: "np.ndarray", tolerance: "Tolerance") -> GoldenOutcome:
+    def _compare(self, name: str, golden: Path, image: "np.ndarray", tolerance: "Tolerance") -> GoldenOutcome:
         import numpy as np
         from PIL import Image
 
         from .testing import ImageMismatchError, compare_images, write_heatmap, write_triptych
 
-        out = self.artifacts_dir
+        out = self._artifacts_of(name)
         try:
             report = compare_images(image, golden, tolerance)
         except ImageMismatchError as exc:
@@ -242,13 +265,7 @@ class GoldenChecker:
         if report.passed:
             return GoldenOutcome("golden", golden, report)
         out.mkdir(parents=True, exist_ok=True)
-        paths = {
-            "actual": out / "actual.png",
-            "expected": out / "expected.png",
-            "diff": out / "diff.png",
-            "triptych": out / "triptych.png",
-            "report": out / "report.json",
-        }
+        paths = {Path(file).stem: out / file for file in ARTIFACT_FILES}
         Image.fromarray(np.ascontiguousarray(image), "RGBA").save(paths["actual"], format="PNG")
         shutil.copyfile(golden, paths["expected"])
         write_heatmap(paths["diff"], image, golden, tolerance)

@@ -30,7 +30,7 @@ from pygl_lighting.gl import Renderer, create_context
 from pygl_lighting.scene_file import load_scene
 
 GOLDENS = Path(__file__).parent / "goldens"
-SIZE = (48, 32)
+SIZE = tuple(int(v) for v in os.environ.get("PGL_SIZE", "48x32").split("x"))
 
 
 def render():
@@ -82,6 +82,44 @@ def test_skipped_without_scene(pgl_golden):
     raise AssertionError("not reached: the check skips")
 '''
 
+# Two checks in one test, on plain arrays: the test has no GL context, so the plugin makes its own.
+TWO_CHECKS = '''
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+
+def test_two(pgl_golden):
+    image = np.full((4, 6, 4), 200, np.uint8)
+    with pytest.raises(pytest.fail.Exception):
+        pgl_golden.check("one", image, directory=Path(__file__).parent / "goldens")
+    pgl_golden.check("two", image, directory=Path(__file__).parent / "goldens")
+'''
+
+# A check without renderer= between two renders with the test's own context.
+OWN_CONTEXT = '''
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.scene_file import load_scene
+
+
+def test_own_context(pgl_golden):
+    ctx = create_context()
+    renderer, scene = Renderer(ctx), load_scene()
+    before = renderer.render(scene, (48, 32), "f1").color.copy()
+    outcome = pgl_golden.check("default", before, directory=Path(__file__).parent / "goldens")
+    assert outcome.mode == ("written" if pgl_golden.update else "golden")
+    assert moderngl.get_context() is ctx  # the plugin used the test's context and made none
+    after = renderer.render(scene, (48, 32), "f1").color
+    assert ctx.error == "GL_NO_ERROR"
+    assert np.array_equal(before, after)
+'''
+
 ARTIFACTS = ("actual.png", "expected.png", "diff.png", "triptych.png", "report.json")
 
 
@@ -93,6 +131,21 @@ def inner(pytester: pytest.Pytester) -> pytest.Pytester:
 
 def golden_of(pytester: pytest.Pytester) -> Path:
     return pytester.path / "goldens" / "default.png"
+
+
+def artifacts_of(pytester: pytest.Pytester) -> Path:
+    """The inner test_render's folder for its "default" check, under the default --pgl-artifacts."""
+    return pytester.path / "artifacts" / "pgl" / "test_inner.py_test_render" / "default"
+
+
+def fail_with_all_artifacts(inner: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Write the golden, then fail against it with a changed render; returns the artifacts folder."""
+    inner.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=1)
+    monkeypatch.setenv("PGL_BUMP", "10")
+    inner.runpytest_subprocess().assert_outcomes(failed=1)
+    folder = artifacts_of(inner)
+    assert sorted(path.name for path in folder.iterdir()) == sorted(ARTIFACTS)
+    return folder
 
 
 def test_entry_point_is_registered() -> None:
@@ -126,7 +179,7 @@ def test_changed_image_fails_and_writes_artifacts(inner: pytest.Pytester, monkey
     base = inner.path / "elsewhere" if custom else inner.path / "artifacts" / "pgl"
     result = inner.runpytest_subprocess(*(["--pgl-artifacts", str(base)] if custom else []))
     result.assert_outcomes(failed=1)
-    folder = base / "test_inner.py_test_render"
+    folder = base / "test_inner.py_test_render" / "default"
     for name in ARTIFACTS:
         assert (folder / name).is_file(), name
     out = result.stdout.str()
@@ -142,6 +195,52 @@ def test_changed_image_fails_and_writes_artifacts(inner: pytest.Pytester, monkey
     assert np.array_equal(expected, np.asarray(Image.open(golden_of(inner))))
     actual = np.asarray(Image.open(folder / "actual.png"))
     assert int(np.abs(actual.astype(int) - expected).max()) == 10
+
+
+def test_a_passing_run_removes_the_artifacts_of_a_failing_one(inner: pytest.Pytester,
+                                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = fail_with_all_artifacts(inner, monkeypatch)
+    monkeypatch.delenv("PGL_BUMP")
+    inner.runpytest_subprocess().assert_outcomes(passed=1)
+    assert not folder.parent.exists()  # the check's folder and the then empty test folder
+
+
+def test_a_passing_run_keeps_the_users_files(inner: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = fail_with_all_artifacts(inner, monkeypatch)
+    (folder / "notes.txt").write_text("mine\n")
+    monkeypatch.delenv("PGL_BUMP")
+    inner.runpytest_subprocess().assert_outcomes(passed=1)
+    assert [path.name for path in folder.iterdir()] == ["notes.txt"]
+
+
+def test_a_second_failure_leaves_no_stale_files(inner: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = fail_with_all_artifacts(inner, monkeypatch)
+    monkeypatch.setenv("PGL_SIZE", "40x30")  # a size mismatch writes only actual.png and expected.png
+    result = inner.runpytest_subprocess()
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*--pgl-update-goldens if the new size is intended*"])
+    assert sorted(path.name for path in folder.iterdir()) == ["actual.png", "expected.png"]
+    with Image.open(folder / "actual.png") as actual:
+        assert actual.size == (40, 30)
+
+
+def test_two_checks_in_one_test_keep_separate_artifacts(pytester: pytest.Pytester) -> None:
+    pytester.makepyfile(test_two=TWO_CHECKS)
+    goldens = {"one": np.zeros((4, 6, 4), np.uint8), "two": np.full((4, 6, 4), 100, np.uint8)}
+    (pytester.path / "goldens").mkdir()
+    for name, image in goldens.items():
+        Image.fromarray(image, "RGBA").save(pytester.path / "goldens" / f"{name}.png")
+    pytester.runpytest_subprocess().assert_outcomes(failed=1)
+    for name, image in goldens.items():
+        folder = pytester.path / "artifacts" / "pgl" / "test_two.py_test_two" / name
+        assert sorted(path.name for path in folder.iterdir()) == sorted(ARTIFACTS), name
+        assert np.array_equal(np.asarray(Image.open(folder / "expected.png")), image), name
+
+
+def test_check_without_renderer_leaves_the_tests_context_current(pytester: pytest.Pytester) -> None:
+    pytester.makepyfile(test_own=OWN_CONTEXT)
+    pytester.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=1)
+    pytester.runpytest_subprocess().assert_outcomes(passed=1)
 
 
 def test_missing_golden_fails_with_the_hint(inner: pytest.Pytester) -> None:
@@ -183,6 +282,10 @@ def test_renderer_is_reference() -> None:
     assert renderer_is_reference(SimpleNamespace(info={"GL_RENDERER": "llvmpipe (LLVM 15.0.6, 256 bits)"}))
     assert not renderer_is_reference(SimpleNamespace(info={"GL_RENDERER": "NVIDIA H100/PCIe/SSE2"}))
     assert not renderer_is_reference(SimpleNamespace(info={}))
+
+
+def test_no_private_moderngl_api() -> None:
+    assert "_store" not in Path(pytest_plugin.__file__).read_text(encoding="utf-8")
 
 
 def test_sanitise() -> None:
