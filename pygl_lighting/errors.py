@@ -26,6 +26,10 @@ class MeshError(PglError):
     """A mesh file is missing, unreadable, or holds no usable triangles."""
 
 
+class TextureError(PglError):
+    """A texture image is missing, unreadable, or in a mode we cannot use."""
+
+
 class ShaderError(PglError):
     """A shader failed to compile or link; the message lists ``file:line: message`` entries."""
 

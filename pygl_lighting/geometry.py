@@ -1,6 +1,8 @@
 """Triangle meshes: procedural primitives with exact normals, and mesh files through trimesh.
 
-All meshes wind counter-clockwise seen from the side their normals point to. No OpenGL here.
+All meshes wind counter-clockwise seen from the side their normals point to. Texture coordinates
+follow OpenGL: (0, 0) is the image's bottom-left corner and v grows upwards, whatever the file
+format's own convention. No OpenGL here.
 """
 
 from __future__ import annotations
@@ -8,20 +10,52 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from .errors import MeshError
 from .model import FileMesh, MeshSource, PrimitiveMesh
 
+if TYPE_CHECKING:
+    import trimesh
+
+Attribute = Literal["texcoords", "colors", "gloss"]
+
 
 @dataclass(frozen=True, eq=False)
 class Mesh:
-    """Indexed triangles: ``positions`` and ``normals`` (n, 3) float64, ``indices`` (m, 3) uint32."""
+    """Indexed triangles: ``positions`` and ``normals`` (n, 3) float64, ``indices`` (m, 3) uint32,
+    and optional per-vertex attributes, None where the mesh has none: ``texcoords`` (n, 2) float64,
+    (0, 0) at the image's bottom-left; ``colors`` (n, 4) float64 RGBA in [0, 1]; ``gloss`` (n,)
+    float64 in [0, 1], the factor that scales shininess."""
 
     positions: np.ndarray
     normals: np.ndarray
     indices: np.ndarray
+    texcoords: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    gloss: np.ndarray | None = None
+
+
+# How require() names each attribute, and where a mesh file can carry it.
+_ATTRIBUTE_NAMES: dict[Attribute, tuple[str, str]] = {
+    "texcoords": ("texture coordinates",
+                  "OBJ vt, PLY s/t or u/v vertex properties, glTF TEXCOORD_0 on a primitive with a material"),
+    "colors": ("colours", "OBJ 'v x y z r g b', PLY red/green/blue[/alpha] vertex properties, glTF COLOR_0"),
+    "gloss": ("gloss", "a PLY vertex property 'gloss'"),
+}
+
+
+def require(mesh: Mesh, attribute: Attribute, source: str, needed_for: str) -> np.ndarray:
+    """The mesh's ``attribute`` array; raises MeshError, saying that ``needed_for`` needs it and
+    which file formats can carry it, when the mesh has none. ``source`` describes the mesh (a file
+    path, "the sphere primitive") and starts the message."""
+    values = getattr(mesh, attribute)
+    if values is None:
+        what, carriers = _ATTRIBUTE_NAMES[attribute]
+        raise MeshError(f"{source}: {needed_for} needs per-vertex {what}, and the mesh has none ({carriers})")
+    return values
 
 
 # Parameters each primitive takes, with their defaults: (name, default, must be an integer >= minimum).
@@ -47,11 +81,12 @@ def _sphere(radius: float, segments: int, rings: int) -> Mesh:
     normals = np.stack(
         np.broadcast_arrays(np.sin(theta) * np.sin(phi), np.cos(theta), np.sin(theta) * np.cos(phi)), -1
     ).reshape(-1, 3)
+    texcoords = np.stack(np.broadcast_arrays(phi / (2.0 * np.pi), 1.0 - theta / np.pi), -1).reshape(-1, 2)
     indices = _grid_indices(rings, segments)
     # Drop the zero-area triangles that touch the poles.
     p = normals[indices]
     area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    return Mesh(normals * radius, normals, indices[area2 > 1e-12])
+    return Mesh(normals * radius, normals, indices[area2 > 1e-12], texcoords)
 
 
 def _torus(major_radius: float, minor_radius: float, segments: int, sides: int) -> Mesh:
@@ -63,21 +98,28 @@ def _torus(major_radius: float, minor_radius: float, segments: int, sides: int) 
         np.broadcast_arrays(np.cos(v) * np.sin(u), np.sin(v) + 0.0 * u, np.cos(v) * np.cos(u)), -1
     )
     positions = major_radius * centre + minor_radius * normals
-    return Mesh(positions.reshape(-1, 3), normals.reshape(-1, 3), _grid_indices(segments, sides))
+    texcoords = np.stack(np.broadcast_arrays(u / (2.0 * np.pi), v / (2.0 * np.pi)), -1)
+    return Mesh(positions.reshape(-1, 3), normals.reshape(-1, 3), _grid_indices(segments, sides),
+                texcoords.reshape(-1, 2))
 
 
 def _plane(size: float, divisions: int) -> Mesh:
-    """A square in the XZ plane, facing +Y."""
+    """A square in the XZ plane, facing +Y; v = 1 along its far (-Z) edge."""
     s = np.linspace(-size / 2.0, size / 2.0, divisions + 1)
     z, x = np.meshgrid(s, s, indexing="ij")
     positions = np.stack([x, np.zeros_like(x), z], -1).reshape(-1, 3)
     normals = np.tile([0.0, 1.0, 0.0], (len(positions), 1))
-    return Mesh(positions, normals, _grid_indices(divisions, divisions))
+    texcoords = np.stack([x / size + 0.5, 0.5 - z / size], -1).reshape(-1, 2)
+    return Mesh(positions, normals, _grid_indices(divisions, divisions), texcoords)
 
 
 def _cube(size: float) -> Mesh:
-    """Axis-aligned, centred at the origin; four vertices per face so each face has its own normal."""
-    positions, normals, indices = [], [], []
+    """Axis-aligned, centred at the origin; four vertices per face so each face has its own normal.
+
+    Each face shows the whole image, upright seen from outside: u along ``u``, v along
+    ``v = n x u``, so u x v = n.
+    """
+    positions, normals, texcoords, indices = [], [], [], []
     for axis in range(3):
         for sign in (1.0, -1.0):
             n = np.zeros(3)
@@ -88,8 +130,9 @@ def _cube(size: float) -> Mesh:
             for du, dv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
                 positions.append((n + du * u + dv * v) * size / 2.0)
                 normals.append(n)
+                texcoords.append(((du + 1) / 2.0, (dv + 1) / 2.0))
             indices += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
-    return Mesh(np.array(positions), np.array(normals), np.array(indices, np.uint32))
+    return Mesh(np.array(positions), np.array(normals), np.array(indices, np.uint32), np.array(texcoords))
 
 
 def _load_file(path: Path) -> Mesh:
@@ -97,18 +140,128 @@ def _load_file(path: Path) -> Mesh:
 
     if not path.is_file():
         raise MeshError(f"{path}: mesh file not found")
+    # A PLY keeps the file's vertex order: trimesh would otherwise re-index the vertices by their
+    # texture coordinates and leave the properties it does not map (gloss, colours) on the wrong ones.
+    options = {"fix_texture": False} if path.suffix.lower() == ".ply" else {}
     try:
-        loaded = trimesh.load(path, force="mesh", process=False)
+        scene = trimesh.load(path, force="scene", process=False, **options)
     except Exception as exc:  # trimesh raises many types for unreadable files
         raise MeshError(f"{path}: cannot read mesh ({type(exc).__name__}: {exc})") from None
-    faces = np.asarray(getattr(loaded, "faces", np.empty((0, 3))))
-    if faces.ndim != 2 or len(faces) == 0:
+    parts = []
+    for node in scene.graph.nodes_geometry:
+        transform, name = scene.graph[node]
+        geometry = scene.geometry[name]
+        if isinstance(geometry, trimesh.Trimesh) and len(geometry.faces):
+            parts.append(_file_part(path, geometry, transform))
+    if not parts:
         raise MeshError(f"{path}: the file holds no triangles")
-    positions = np.asarray(loaded.vertices, np.float64)
-    normals = np.asarray(loaded.vertex_normals, np.float64)
+    return _concatenate(parts)
+
+
+def _file_part(path: Path, geometry: trimesh.Trimesh, transform: np.ndarray) -> Mesh:
+    """One mesh of a file placed by its scene node, as trimesh.Scene.to_mesh places it. The attributes
+    are read from ``geometry`` itself: its copy loses a textured glTF primitive's vertex colours."""
+    placed = geometry.copy(include_cache=True)  # the cache holds the file's own normals
+    placed.apply_transform(transform)
+    positions = np.asarray(placed.vertices, np.float64)
+    normals = np.asarray(placed.vertex_normals, np.float64)
     if not (np.isfinite(positions).all() and np.isfinite(normals).all()):
         raise MeshError(f"{path}: vertex positions or normals are not finite")
-    return Mesh(positions, normals, faces.astype(np.uint32))
+    count = len(positions)
+    return Mesh(positions, normals, np.asarray(placed.faces).astype(np.uint32), _file_texcoords(path, geometry, count),
+                _file_colors(path, geometry, count), _file_gloss(path, geometry, count))
+
+
+def _file_texcoords(path: Path, geometry: trimesh.Trimesh, count: int) -> np.ndarray | None:
+    # trimesh gives every format's UVs with (0, 0) at the bottom-left: OBJ and PLY store them so,
+    # and it flips glTF's top-left v on loading.
+    uv = getattr(geometry.visual, "uv", None)
+    if uv is None:
+        return None
+    uv = np.asarray(uv, np.float64)
+    if uv.shape != (count, 2):
+        raise MeshError(f"{path}: texture coordinates must be one (u, v) pair per vertex, "
+                        f"got shape {uv.shape} for {count} vertices")
+    if not np.isfinite(uv).all():
+        raise MeshError(f"{path}: texture coordinates of vertex {_first(~np.isfinite(uv))} are not finite")
+    face = geometry.metadata.get("_ply_raw", {}).get("face")
+    if face is not None and "texcoord" in face["properties"]:
+        _check_ply_corner_texcoords(path, face["data"]["texcoord"], np.asarray(geometry.faces), uv)
+    return uv
+
+
+def _check_ply_corner_texcoords(path: Path, corners: np.ndarray, faces: np.ndarray, uv: np.ndarray) -> None:
+    """Per-corner PLY texture coordinates (MeshLab's face property ``texcoord``) were stored per
+    vertex, the last face's winning: that is only right where the faces sharing a vertex agree."""
+    corners = corners["f1"] if corners.dtype.names else corners  # binary PLY: (count, values) records
+    if corners.shape != (len(faces), 6) or not np.array_equal(uv[faces].reshape(-1, 6), corners):
+        raise MeshError(f"{path}: the per-corner texture coordinates (face property 'texcoord') differ "
+                        "between faces that share a vertex: split the vertices along the UV seams, or "
+                        "store s, t per vertex")
+
+
+def _file_colors(path: Path, geometry: trimesh.Trimesh, count: int) -> np.ndarray | None:
+    visual = geometry.visual
+    if visual.kind == "vertex":
+        values: Any = visual.vertex_colors
+    else:
+        # Beside texture coordinates trimesh keeps vertex colours as a vertex attribute: the mesh's
+        # (OBJ, PLY) or the visual's (glTF). Face colours are not vertex colours: they stay None.
+        values = geometry.vertex_attributes.get("color", getattr(visual, "vertex_attributes", {}).get("color"))
+    if values is None:
+        return None
+    values = np.asarray(values)
+    if values.ndim != 2 or values.shape[1] not in (3, 4) or len(values) != count:
+        raise MeshError(f"{path}: vertex colours must be one RGB or RGBA colour per vertex, "
+                        f"got shape {values.shape} for {count} vertices")
+    if values.dtype.kind == "u":
+        values = values / np.iinfo(values.dtype).max  # normalised integers: c / 255 for 8-bit colours
+    elif values.dtype.kind == "f":
+        values = values.astype(np.float64)
+    else:
+        raise MeshError(f"{path}: vertex colours of type {values.dtype} are not supported "
+                        "(unsigned integers, or floats in [0, 1])")
+    _check_unit_range(path, "vertex colours", values)
+    return values if values.shape[1] == 4 else np.column_stack([values, np.ones(count)])
+
+
+def _file_gloss(path: Path, geometry: trimesh.Trimesh, count: int) -> np.ndarray | None:
+    # trimesh keeps the PLY properties it does not interpret only in its raw parse.
+    vertex = geometry.metadata.get("_ply_raw", {}).get("vertex")
+    if vertex is None or "gloss" not in vertex["properties"]:
+        return None
+    values = np.asarray(vertex["data"]["gloss"])
+    if values.shape not in ((count,), (count, 1)) or values.dtype.kind not in "iuf":
+        raise MeshError(f"{path}: the vertex property 'gloss' must be one number per vertex")
+    values = values.astype(np.float64).reshape(count)
+    _check_unit_range(path, "gloss", values)
+    return values
+
+
+def _check_unit_range(path: Path, what: str, values: np.ndarray) -> None:
+    bad = ~(np.isfinite(values) & (values >= 0.0) & (values <= 1.0))
+    if bad.any():
+        vertex = _first(bad)
+        raise MeshError(f"{path}: {what} must lie in [0, 1], and vertex {vertex} has {values[vertex]}")
+
+
+def _first(bad: np.ndarray) -> int:
+    """The first vertex (row) with a True entry."""
+    return int(np.flatnonzero(bad.reshape(len(bad), -1).any(axis=1))[0])
+
+
+def _concatenate(parts: list[Mesh]) -> Mesh:
+    """One mesh of all ``parts``; an attribute only some parts have is dropped (None)."""
+    if len(parts) == 1:
+        return parts[0]
+
+    def joined(attribute: str) -> np.ndarray | None:
+        arrays = [getattr(part, attribute) for part in parts]
+        return None if any(a is None for a in arrays) else np.concatenate(arrays)
+
+    offsets = np.cumsum([0] + [len(part.positions) for part in parts[:-1]])
+    indices = np.concatenate([part.indices + offset for part, offset in zip(parts, offsets)]).astype(np.uint32)
+    return Mesh(joined("positions"), joined("normals"), indices, joined("texcoords"), joined("colors"), joined("gloss"))
 
 
 @lru_cache(maxsize=64)

@@ -18,6 +18,10 @@ SpecularModel = Literal["phong", "blinn-phong"]
 AttenuationForm = Literal["clamped", "unclamped"]
 Shading = Literal["fragment", "vertex"]  # where the equation is evaluated: Phong or Gouraud shading
 ProfileName = Literal["lecture", "gl21"]  # whose defaults and ranges a scene file follows
+Filter = Literal["nearest", "bilinear"]  # GL_NEAREST, GL_LINEAR; level 0 only, no mipmaps
+Wrap = Literal["repeat", "clamp", "mirror"]  # GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT
+MaterialTerm = Literal["emission", "ambient", "diffuse", "specular", "shininess"]
+MATERIAL_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular", "shininess")
 
 MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
 
@@ -57,6 +61,38 @@ class Material:
     diffuse: Color = (0.8, 0.8, 0.8, 1.0)
     specular: Color = (0.0, 0.0, 0.0, 1.0)
     shininess: float = 0.0
+
+
+@dataclass(frozen=True)
+class TextureMap:
+    """An image file sampled with texture coordinates (u, v), (0, 0) at the image's bottom-left
+    corner as in OpenGL; ``wrap`` is (along u, along v). Texel values are used as stored (c / 255,
+    no sRGB decoding), as fixed-function OpenGL did, and only level 0 is sampled (no mipmaps)."""
+
+    path: Path
+    filter: Filter = "bilinear"
+    wrap: tuple[Wrap, Wrap] = ("repeat", "repeat")
+
+
+# Where a material term comes from: the object's constant alone ("object"), or the constant times
+# the vertex colour ("vertex"; for shininess the vertex's gloss), or times a map's texel.
+Source = Literal["object", "vertex"] | TextureMap
+
+
+@dataclass(frozen=True)
+class MaterialSources:
+    """Each term's source, shared by both sides of a two-sided object. The colour terms multiply
+    their constant by the vertex colour (RGBA) or the texel (RGBA); shininess multiplies its
+    constant by a gloss value in [0, 1]: the vertex's gloss, or the map's red channel."""
+
+    emission: Source = "object"
+    ambient: Source = "object"
+    diffuse: Source = "object"
+    specular: Source = "object"
+    shininess: Source = "object"
+
+    def of(self, term: MaterialTerm) -> Source:
+        return getattr(self, term)
 
 
 @dataclass(frozen=True)
@@ -102,13 +138,17 @@ MeshSource = PrimitiveMesh | FileMesh
 @dataclass(frozen=True)
 class SceneObject:
     """One drawn object: a mesh placed by a transform, with a material (and, for two-sided
-    lighting, a back material; None: the same as the front)."""
+    lighting, a back material; None: the same as the front). ``sources`` say where each material
+    term comes from; ``texture`` is a map that multiplies the lit colour (OpenGL's GL_MODULATE
+    texture environment), applied after lighting."""
 
     name: str
     mesh: MeshSource
     transform: Transform = Transform()
     material: Material = Material()
     back_material: Material | None = None
+    sources: MaterialSources = MaterialSources()
+    texture: TextureMap | None = None
 
 
 @dataclass(frozen=True)
@@ -126,6 +166,9 @@ class Scene:
     shading: Shading = "fragment"
     local_viewer: bool = True  # False: V = the view direction everywhere (OpenGL's default)
     two_sided: bool = False  # back faces lit with the back material, normal reversed
+    # GL_SEPARATE_SPECULAR_COLOR: the specular sum is added after an object's texture modulates
+    # the rest (GL_SINGLE_COLOR, False: the texture modulates the specular term too)
+    separate_specular: bool = False
     background: Color = (0.0, 0.0, 0.0, 1.0)
     source: str = field(default="<memory>", compare=False)
 
