@@ -47,14 +47,18 @@ _ATTRIBUTE_NAMES: dict[Attribute, tuple[str, str]] = {
 }
 
 
-def require(mesh: Mesh, attribute: Attribute, source: str, needed_for: str) -> np.ndarray:
-    """The mesh's ``attribute`` array; raises MeshError, saying that ``needed_for`` needs it and
-    which file formats can carry it, when the mesh has none. ``source`` describes the mesh (a file
-    path, "the sphere primitive") and starts the message."""
-    values = getattr(mesh, attribute)
+def describe(source: MeshSource) -> str:
+    """How messages name a mesh: "the mesh file PATH" or "the sphere primitive"."""
+    return f"the mesh file {source.path}" if isinstance(source, FileMesh) else f"the {source.kind} primitive"
+
+
+def require(source: MeshSource, attribute: Attribute, needed_for: str) -> np.ndarray:
+    """The ``attribute`` array of the mesh ``source`` builds; raises MeshError, naming the mesh and
+    saying that ``needed_for`` needs it and which file formats can carry it, when the mesh has none."""
+    values = getattr(build_mesh(source), attribute)
     if values is None:
         what, carriers = _ATTRIBUTE_NAMES[attribute]
-        raise MeshError(f"{source}: {needed_for} needs per-vertex {what}, and the mesh has none ({carriers})")
+        raise MeshError(f"{describe(source)}: {needed_for} needs per-vertex {what}, and the mesh has none ({carriers})")
     return values
 
 

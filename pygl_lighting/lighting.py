@@ -7,7 +7,9 @@ with S = (R.V)^n (Phong, R = 2(N.L)N - L) or (N.H)^n (Blinn-Phong, H = (L+V)/|L+
 f_att = min(1, 1/(c0 + c1 d + c2 d^2)) (clamped, the lecture) or unclamped (OpenGL 2.1) for
 positional lights, 1 for directional ones; spot_i = max(-L.D, 0)^e inside a spotlight's cone
 (-L.D >= cos(cutoff)), 0 outside, 1 for other lights. V points to the eye, or is the view direction
-for a viewer at infinity. The result is clamped to [0, 1]; alpha = k_d alpha.
+for a viewer at infinity. The result is clamped to [0, 1]; alpha = k_d alpha. With separate
+specular, the specular terms form a second sum, clamped on its own (the texture environment adds
+it after modulating the first; see ``surface.texture_environment``).
 
 Undefined cases get the same answers as shaders/src/pgl_lighting.glsl: x^0 = 1, normalize(0) = 0,
 and f_att where its denominator is 0.
@@ -52,6 +54,28 @@ class Lighting:
     cone_bias: float = 0.0
 
 
+@dataclass(frozen=True)
+class SurfaceMaterial:
+    """The material at k surface points: RGBA ``emission``, ``ambient``, ``diffuse``, ``specular``
+    (4, k) or (4, 1) for a constant, and ``shininess`` (k,) or a number, as the shader receives it."""
+
+    emission: np.ndarray
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+    shininess: np.ndarray | float
+
+    @classmethod
+    def constant(cls, material: Material) -> "SurfaceMaterial":
+        """``material``'s uniforms, the same at every point."""
+        def column(color: tuple[float, ...]) -> np.ndarray:
+            return np.asarray(color, np.float64)[:, None]
+
+        # The exponent as the shader receives it: x^n jumps at n = 0, where a tiny n may end up.
+        return cls(column(material.emission), column(material.ambient), column(material.diffuse),
+                   column(material.specular), gpu_float(material.shininess))
+
+
 # Vectors below are component-first, (3, k): each component a contiguous row, which keeps the
 # element-wise arithmetic fast.
 
@@ -68,9 +92,9 @@ def safe_normalize(v: np.ndarray) -> np.ndarray:
     return v * inverse
 
 
-def power(base: np.ndarray, exponent: float) -> np.ndarray:
-    """base^exponent for base >= 0, with x^0 = 1 for every x."""
-    return np.ones_like(base) if exponent == 0.0 else base**exponent
+def power(base: np.ndarray, exponent: np.ndarray | float) -> np.ndarray:
+    """base^exponent for base >= 0, with x^0 = 1 for every x (NumPy's 0.0**0.0 is 1, too)."""
+    return np.ones_like(base) if np.isscalar(exponent) and exponent == 0.0 else base**exponent
 
 
 def attenuation(c: tuple[float, float, float], d: np.ndarray, form: AttenuationForm) -> np.ndarray:
@@ -82,7 +106,8 @@ def attenuation(c: tuple[float, float, float], d: np.ndarray, form: AttenuationF
     return np.divide(1.0, denominator, out=np.zeros_like(denominator), where=denominator > 0.0)
 
 
-def specular_factor(N: np.ndarray, L: np.ndarray, V: np.ndarray, shininess: float, model: SpecularModel) -> np.ndarray:
+def specular_factor(N: np.ndarray, L: np.ndarray, V: np.ndarray, shininess: np.ndarray | float,
+                    model: SpecularModel) -> np.ndarray:
     """S = max(R.V, 0)^n (Phong, R = 2(L.N)N - L) or max(N.H, 0)^n (Blinn-Phong, H = (L+V)/|L+V|);
     (3, k) unit vectors in, (k,) out."""
     if model == "phong":
@@ -104,18 +129,20 @@ def spot_factor(L: np.ndarray, axis: np.ndarray, light: Light, bias: float = 0.0
     return np.where(inside, power(np.maximum(cosine, 0.0), gpu_float(light.spot_exponent)), 0.0)
 
 
-def shade(P: np.ndarray, normals: np.ndarray, material: Material, lighting: Lighting) -> np.ndarray:
-    """RGBA colour (4, k) at surface points ``P`` (3, k) with (not necessarily unit) ``normals``
-    (3, k), all in the space of ``lighting``."""
+def shade(P: np.ndarray, normals: np.ndarray, material: SurfaceMaterial, lighting: Lighting,
+          separate_specular: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """The primary RGBA colour (4, k) and the secondary RGB colour (3, k), each clamped to [0, 1],
+    at surface points ``P`` (3, k) with (not necessarily unit) ``normals`` (3, k), all in the space of
+    ``lighting``. The secondary colour holds the specular terms with ``separate_specular``, else 0."""
+    k = P.shape[1]
     N = safe_normalize(normals)
     if lighting.view_direction is None:
         V = safe_normalize(np.asarray(lighting.eye, np.float64)[:, None] - P)
     else:
         V = safe_normalize(np.asarray(lighting.view_direction, np.float64)[:, None])
-    k_a, k_d, k_s = _rgb(material.ambient), _rgb(material.diffuse), _rgb(material.specular)
-    # The exponent as the shader receives it: x^n jumps at n = 0, where a tiny n may end up.
-    shininess = gpu_float(material.shininess)
-    color = np.repeat(_rgb(material.emission) + _rgb(lighting.global_ambient) * k_a, P.shape[1], axis=1)
+    k_a, k_d, k_s = material.ambient[:3], material.diffuse[:3], material.specular[:3]
+    color = np.broadcast_to(material.emission[:3] + _rgb(lighting.global_ambient) * k_a, (3, k)).copy()
+    specular = np.zeros((3, k)) if separate_specular else color  # where the specular terms go
     for space_light in lighting.lights:
         light = space_light.light
         if light.type == "directional":
@@ -130,9 +157,9 @@ def shade(P: np.ndarray, normals: np.ndarray, material: Material, lighting: Ligh
                 att = att * spot_factor(L, space_light.spot_direction, light, lighting.cone_bias)
         n_dot_l = dot(N, L)
         s = np.where(n_dot_l > lighting.gate_bias,
-                     specular_factor(N, L, V, shininess, lighting.specular_model), 0.0)
-        term = _rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0)
-        term += _rgb(light.specular) * k_s * s
-        color += att * term
-    alpha = np.full((1, P.shape[1]), material.diffuse[3])
-    return np.concatenate([np.clip(color, 0.0, 1.0), alpha])
+                     specular_factor(N, L, V, material.shininess, lighting.specular_model), 0.0)
+        color += att * (_rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0))
+        specular += att * _rgb(light.specular) * k_s * s
+    alpha = np.broadcast_to(material.diffuse[3:], (1, k))
+    secondary = np.clip(specular, 0.0, 1.0) if separate_specular else np.zeros((3, k))
+    return np.concatenate([np.clip(color, 0.0, 1.0), alpha]), secondary

@@ -14,9 +14,10 @@ from typing import Literal
 
 import numpy as np
 
-from .geometry import build_mesh
+from .geometry import build_mesh, require
 from .lighting import Lighting, SpaceLight, shade
-from .model import Material, Scene, lit_materials
+from .model import MATERIAL_TERMS, Material, Scene, SceneObject, lit_materials
+from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
 LightingSpace = Literal["eye", "world"]
@@ -36,6 +37,10 @@ CONE_EPSILON = 1e-6
 # GLSL computes pow(x, n) as exp2(n log2 x) and lets log2 be off by 2^-21 (absolute) on [0.5, 2],
 # so x^n may be off by a relative n ln2 2^-21: 2.0e-5 at n = 60 (llvmpipe: 1.35e-5 at n = 128).
 POW_LOG2_EPSILON = 2.0**-21
+# A texture's sample position in texel coordinates is a float32 product of interpolated texture
+# coordinates: relative error a few ulps (llvmpipe filters float32 textures exactly otherwise).
+# Hardware that quantises bilinear weights to 8 bits would need 2**-9 texel (no GPU measured yet).
+TEXEL_EPSILON = 2.0**-20
 _GRADIENT_STEP = 1e-3  # pixels, for the central differences
 
 
@@ -78,6 +83,29 @@ def interpolation_planes(clip_xyw: np.ndarray, values: np.ndarray) -> np.ndarray
     return np.concatenate([numerator, planes.sum(axis=1).T[:, None, :]], axis=1)
 
 
+def _material_attributes(obj: SceneObject) -> dict[str, np.ndarray]:
+    """The per-vertex arrays (n, c) ``obj``'s material sources and texture read, by PointAttributes
+    field; the mesh must have them (MeshError otherwise)."""
+    sources = {term: obj.sources.of(term) for term in MATERIAL_TERMS}
+    wanted = {
+        "colors": any(s == "vertex" for t, s in sources.items() if t != "shininess"),
+        "gloss": sources["shininess"] == "vertex",
+        "uv": obj.texture is not None or any(not isinstance(s, str) for s in sources.values()),
+    }
+    arrays = {}
+    for field, attribute in (("colors", "colors"), ("gloss", "gloss"), ("uv", "texcoords")):
+        if wanted[field]:
+            values = require(obj.mesh, attribute, f"object {obj.name!r}'s material")  # type: ignore[arg-type]
+            arrays[field] = values.reshape(len(values), -1)
+    return arrays
+
+
+def _points(arrays: dict[str, np.ndarray]) -> PointAttributes:
+    """PointAttributes from component-first arrays (c, k) by field; gloss becomes (k,)."""
+    return PointAttributes(colors=arrays.get("colors"), uv=arrays.get("uv"),
+                           gloss=arrays["gloss"][0] if "gloss" in arrays else None)
+
+
 def reference_image(
     scene: Scene,
     ids: np.ndarray,
@@ -86,11 +114,13 @@ def reference_image(
     gate_bias: float = 0.0,
     cone_bias: float = 0.0,
     absolute_weights: bool = False,
+    texel_bias: float = 0.0,
 ) -> np.ndarray:
     """The float64 RGBA image (H, W, 4) the equation gives for ``scene`` with the GPU's coverage
     ``ids`` (H, W, 2), sampled at the pixel centres. ``space`` is where the lighting is computed;
     any space gives the same image. ``sample_offset`` (pixels, x right, y up) and
-    ``gate_bias``, ``cone_bias`` (see ``lighting.Lighting``) move the sample and the edges, for
+    ``gate_bias``, ``cone_bias`` (see ``lighting.Lighting``) and ``texel_bias`` (see
+    ``surface.sample_map``) move the sample, the edges and the texture samples, for
     ``float32_allowance``.
     With ``absolute_weights``, per-vertex colours are blended with |b_i| instead of b_i (they differ
     where a pixel centre lies just outside its triangle): the bound that measuring needs."""
@@ -127,18 +157,24 @@ def reference_image(
         positions = transform_points(space_model, mesh.positions)
         normals = mesh.normals @ normal_matrix(space_model).T
 
+        attributes = _material_attributes(obj)
+        names = list(attributes)
         materials = lit_materials(scene, obj)
         front, back = materials[0], materials[-1]
 
-        def lit(P: np.ndarray, N: np.ndarray, facing_front: np.ndarray | bool = True) -> np.ndarray:
-            """Front faces with the material; with two-sided lighting, back faces with the back
-            material and the normal reversed."""
-            if not scene.two_sided:
-                return shade(P, N, front, lighting)
-            out = np.empty((4, P.shape[1]))
+        def lit(P: np.ndarray, N: np.ndarray, points: dict[str, np.ndarray],
+                facing_front: np.ndarray | bool = True) -> np.ndarray:
+            """Primary and secondary colours (7, k): front faces with the material; with two-sided
+            lighting, back faces with the back material and the normal reversed."""
             facing_front = np.broadcast_to(facing_front, P.shape[1])
-            out[:, facing_front] = shade(P[:, facing_front], N[:, facing_front], front, lighting)
-            out[:, ~facing_front] = shade(P[:, ~facing_front], -N[:, ~facing_front], back, lighting)
+            out = np.empty((7, P.shape[1]))
+            sides = ((facing_front, front, 1.0), (~facing_front, back, -1.0)) if scene.two_sided else (
+                (slice(None), front, 1.0),)
+            for where, material, sign in sides:
+                surface = surface_material(material, obj.sources, _points({k: v[:, where] for k, v in points.items()}),
+                                           texel_bias)
+                primary, secondary = shade(P[:, where], sign * N[:, where], surface, lighting, scene.separate_specular)
+                out[:4, where], out[4:, where] = primary, secondary
             return out
 
         covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
@@ -152,14 +188,17 @@ def reference_image(
         # homogeneous determinant gives the winding, vertices behind the eye included.
         front_facing = np.linalg.det(clip_xyw) > 0.0
         per_vertex = scene.shading == "vertex"
+        vertex_points = {name: attributes[name].T for name in names}
         if per_vertex:  # the vertices lit and clamped, as fixed-function GL did; then blended
-            colors = lit(positions.T, normals.T).T[faces]  # (t, 3 vertices, 4)
+            colors = lit(positions.T, normals.T, vertex_points).T[faces]  # (t, 3 vertices, 7)
             if scene.two_sided:
-                back_colors = lit(positions.T, normals.T, False).T[faces]
+                back_colors = lit(positions.T, normals.T, vertex_points, False).T[faces]
                 colors = np.where(front_facing[:, None, None], colors, back_colors)
             planes = perspective_planes(clip_xyw)
-        else:  # position and normal interpolated, then lit
-            planes = interpolation_planes(clip_xyw, np.concatenate([positions, normals], axis=1)[faces])
+            uv = attributes["uv"][faces] if obj.texture is not None else None  # for the texture environment
+        else:  # position, normal and material attributes interpolated, then lit
+            values = np.concatenate([positions, normals, *attributes.values()], axis=1)
+            planes = interpolation_planes(clip_xyw, values[faces])
         # In chunks, so that the temporaries stay in the CPU's cache.
         for start in range(0, len(pixels), _CHUNK):
             chunk = pixels[start:start + _CHUNK]
@@ -170,14 +209,19 @@ def reference_image(
                 p = planes[triangle]  # (k, vertex, coefficient)
                 weights = p[..., 0] + x[:, None] * p[..., 1] + y[:, None] * p[..., 2]
                 weights /= weights.sum(axis=1, keepdims=True)
+                pixel_uv = None if uv is None else np.einsum("kv,kvc->ck", weights, uv[triangle])
                 if absolute_weights:
                     weights = np.abs(weights)
-                image[chunk] = np.einsum("kv,kvc->kc", weights, colors[triangle])
+                blended = np.einsum("kv,kvc->ck", weights, colors[triangle])
             else:
                 a, b, c = planes[:, :, triangle]
                 plane = a + x * b + y * c
-                interpolated = plane[:-1] / plane[-1]  # (6, k): position and normal at the pixels
-                image[chunk] = lit(interpolated[:3], interpolated[3:], front_facing[triangle]).T
+                interpolated = plane[:-1] / plane[-1]  # (m, k): the vertex values at the pixels
+                split = np.split(interpolated[6:], np.cumsum([attributes[n].shape[1] for n in names])[:-1])
+                points = dict(zip(names, split))
+                blended = lit(interpolated[:3], interpolated[3:6], points, front_facing[triangle])
+                pixel_uv = points.get("uv")
+            image[chunk] = texture_environment(blended[:4], blended[4:], obj.texture, pixel_uv, texel_bias).T
     return image.reshape(height, width, 4)
 
 
@@ -191,7 +235,8 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
       it matters at grazing silhouettes, where a triangle is seen edge-on;
     - the edges: |I(edges moved out) - I(edges moved in)|, by GATE_EPSILON for the specular gate
       on the terminator (N.L = 0), where a highlight may be cut off, and by CONE_EPSILON for the
-      rim of a spotlight's cone;
+      rim of a spotlight's cone; and by TEXEL_EPSILON for texture samples, where a nearest
+      texel may flip to its neighbour and a bilinear weight moves;
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
       pow, which matters in bright highlights of high shininess n; and likewise the part of I from
       each spotlight times its spot exponent.
@@ -208,8 +253,10 @@ def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.n
     slope_x = spread({"sample_offset": (h, 0.0)}, {"sample_offset": (-h, 0.0)}) / (2.0 * h)
     slope_y = spread({"sample_offset": (0.0, h)}, {"sample_offset": (0.0, -h)}) / (2.0 * h)
     # More permissive edges only add light, so this is the bound even where weights are negative.
-    gate = spread({"gate_bias": -GATE_EPSILON, "cone_bias": -CONE_EPSILON, "absolute_weights": True},
-                  {"gate_bias": GATE_EPSILON, "cone_bias": CONE_EPSILON, "absolute_weights": True})
+    gate = spread({"gate_bias": -GATE_EPSILON, "cone_bias": -CONE_EPSILON, "absolute_weights": True,
+                   "texel_bias": -TEXEL_EPSILON},
+                  {"gate_bias": GATE_EPSILON, "cone_bias": CONE_EPSILON, "absolute_weights": True,
+                   "texel_bias": TEXEL_EPSILON})
     exact = reference_image(scene, masked)
 
     def part_lost_in(other: Scene) -> np.ndarray:

@@ -15,24 +15,29 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import SceneError
-from .geometry import PRIMITIVE_PARAMS
+from .errors import MeshError, SceneError, TextureError
+from .geometry import PRIMITIVE_PARAMS, require
 from .model import (
+    MATERIAL_TERMS,
     MAX_LIGHTS,
     AttenuationForm,
-    Shading,
     Camera,
     Color,
     FileMesh,
     Light,
     Material,
+    MaterialSources,
     MeshSource,
     PrimitiveMesh,
     Scene,
     SceneObject,
+    Shading,
+    Source,
+    TextureMap,
     Transform,
     Vec3,
 )
+from .textures import load_texture
 
 FORMAT = "pygl_lighting/scene"
 VERSION = 1
@@ -62,6 +67,9 @@ MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M tr
 MAX_MAGNITUDE = 1e6  # coordinates, colours, scales, attenuation coefficients
 MIN_MAGNITUDE = 1e-6  # the smallest non-zero scale or attenuation coefficient
 MAX_DEPTH_RATIO = 1e6  # far / near
+# A term from the vertex or a map multiplies its factor by that source; without a factor the source
+# alone gives the term (as GL_COLOR_MATERIAL does), and a gloss of 1 gives this shininess:
+DEFAULT_GLOSS_SHININESS = 128.0  # OpenGL 2.1's largest shininess
 
 T = TypeVar("T")
 _MISSING = object()
@@ -215,13 +223,14 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
         two_sided=f.take("two_sided", _boolean, defaults.two_sided),
+        separate_specular=f.take("separate_specular", _boolean, defaults.separate_specular),
         background=f.take("background", _unit_color, defaults.background),
         lights=f.take("lights", lambda v, w: _lights(v, w, profile), ()),
         objects=f.take("objects", lambda v, w: _objects(v, w, base_dir, profile)),
         source=source,
     )
     f.finish(["format", "version", "profile", "camera", "global_ambient", "specular_model", "attenuation",
-              "shading", "local_viewer", "two_sided", "background", "lights", "objects"])
+              "shading", "local_viewer", "two_sided", "separate_specular", "background", "lights", "objects"])
     return scene
 
 
@@ -333,15 +342,32 @@ def _objects(data: Any, where: str, base_dir: Path, profile: Profile) -> tuple[S
 
 def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObject:
     f = _Fields(data, where)
-    obj = SceneObject(
-        name=f.take("name", _name, where),
-        mesh=f.take("mesh", lambda v, w: _mesh(v, w, base_dir)),
-        transform=f.take("transform", _transform, Transform()),
-        material=f.take("material", lambda v, w: _material(v, w, profile), Material()),
-        back_material=f.take("back_material", lambda v, w: _material(v, w, profile), None),
-    )
-    f.finish(["name", "mesh", "transform", "material", "back_material"])
-    return obj
+    name = f.take("name", _name, where)
+    mesh = f.take("mesh", lambda v, w: _mesh(v, w, base_dir))
+    transform = f.take("transform", _transform, Transform())
+    material, sources = f.take("material", lambda v, w: _material(v, w, profile, base_dir), (Material(), MaterialSources()))
+    back_material = f.take("back_material", lambda v, w: _back_material(v, w, profile, sources), None)
+    texture = f.take("texture", lambda v, w: _texture_map(v, w, base_dir), None)
+    f.finish(["name", "mesh", "transform", "material", "back_material", "texture"])
+    _check_mesh_attributes(mesh, sources, texture, where)
+    return SceneObject(name, mesh, transform, material, back_material, sources, texture)
+
+
+def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: TextureMap | None, where: str) -> None:
+    """The mesh must carry what the sources read: vertex colours, gloss, texture coordinates."""
+    needs = [(f"{where}.material.{term}", _ATTRIBUTE[term if source == "vertex" else "texture"], term)
+             for term in MATERIAL_TERMS if (source := sources.of(term)) != "object"]
+    if texture is not None:
+        needs.append((f"{where}.texture", "texcoords", "texture"))
+    for path, attribute, term in needs:
+        try:
+            require(mesh, attribute, f"the {term}'s source")
+        except MeshError as exc:
+            raise SceneError(path, str(exc)) from None
+
+
+_ATTRIBUTE = {"emission": "colors", "ambient": "colors", "diffuse": "colors", "specular": "colors",
+              "shininess": "gloss", "texture": "texcoords"}
 
 
 def _name(value: Any, where: str) -> str:
@@ -357,10 +383,7 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     if "file" in f.data:
         path = f.take("file", _name)
         f.finish(["file"])
-        try:
-            resolved = (base_dir / path).resolve()
-        except (OSError, ValueError, RuntimeError) as exc:  # a NUL in the name; a symlink loop
-            raise SceneError(f"{where}.file", f"not a usable file name ({exc})") from None
+        resolved = _resolve(base_dir, path, f"{where}.file")
         if not resolved.is_file():
             raise SceneError(f"{where}.file", f"mesh file not found: {resolved}")
         return FileMesh(resolved)
@@ -377,6 +400,14 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
         params.append((name, value))
     f.finish(["primitive", *PRIMITIVE_PARAMS[kind]])
     return PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]
+
+
+def _resolve(base_dir: Path, name: str, where: str) -> Path:
+    """A file name in a scene, relative to the scene's folder."""
+    try:
+        return (base_dir / name).resolve()
+    except (OSError, ValueError, RuntimeError) as exc:  # a NUL in the name; a symlink loop
+        raise SceneError(where, f"not a usable file name ({exc})") from None
 
 
 def _scale(value: Any, where: str) -> Vec3:
@@ -404,6 +435,82 @@ def _exponent(profile: Profile) -> Callable[[Any, str], float]:
     return parse
 
 
-def _material(data: Any, where: str, profile: Profile) -> Material:
-    return _record(data, where, Material, {"emission": _color, "ambient": _color, "diffuse": _unit_color,
-                                           "specular": _color, "shininess": _exponent(profile)})
+def _material(data: Any, where: str, profile: Profile, base_dir: Path) -> tuple[Material, MaterialSources]:
+    """A material and where each of its terms comes from. A term is a constant (a colour, or a number
+    for shininess), or ``{"source": "vertex" | "texture", "factor": ..., "map": ...}``."""
+    f = _Fields(data, where)
+    defaults, values, sources = Material(), {}, {}
+    for term in MATERIAL_TERMS:
+        constant = _exponent(profile) if term == "shininess" else _unit_color if term == "diffuse" else _color
+        value = f.data.get(term)
+        if isinstance(value, dict):
+            values[term], sources[term] = f.take(term, lambda v, w: _sourced_term(v, w, term, constant, base_dir))
+        else:
+            values[term] = f.take(term, constant, getattr(defaults, term))
+            sources[term] = "object"
+    f.finish(list(MATERIAL_TERMS))
+    return Material(**values), MaterialSources(**sources)
+
+
+def _sourced_term(data: Any, where: str, term: str, constant: Callable[[Any, str], Any],
+                  base_dir: Path) -> tuple[Any, Source]:
+    f = _Fields(data, where)
+    kind = f.take("source", _choice(("vertex", "texture")))
+    factor = f.take("factor", constant, DEFAULT_GLOSS_SHININESS if term == "shininess" else WHITE)
+    if kind == "vertex":
+        f.finish(["source", "factor"])
+        return factor, "vertex"
+    texture = _texture_fields(f, base_dir)
+    f.finish(["source", "factor", *_TEXTURE_FIELDS])
+    return factor, texture
+
+
+def _back_material(data: Any, where: str, profile: Profile, sources: MaterialSources) -> Material:
+    """The back faces' constants. Sources are the front material's (one per term and object), so a
+    term that has one defaults to the same factor as a front term without one."""
+    f = _Fields(data, where)
+    for term in MATERIAL_TERMS:
+        if isinstance(f.data.get(term), dict):
+            raise SceneError(f.path(term), f"must be a {'number' if term == 'shininess' else 'colour'}: a term's "
+                             "source (vertex or texture) is set in 'material' and shared by both sides")
+    defaults = Material(**{term: DEFAULT_GLOSS_SHININESS if term == "shininess" else WHITE
+                           for term in MATERIAL_TERMS if sources.of(term) != "object"})
+    values = {term: f.take(term, _exponent(profile) if term == "shininess" else _unit_color if term == "diffuse"
+                           else _color, getattr(defaults, term)) for term in MATERIAL_TERMS}
+    f.finish(list(MATERIAL_TERMS))
+    return Material(**values)
+
+
+_TEXTURE_FIELDS = ("map", "filter", "wrap")
+
+
+def _texture_fields(f: _Fields, base_dir: Path) -> TextureMap:
+    """The map's file (read now, so that a bad image is reported with its field), filter and wrap."""
+    name = f.take("map", _name)
+    where = f.path("map")
+    path = _resolve(base_dir, name, where)
+    try:
+        load_texture(path)
+    except TextureError as exc:
+        raise SceneError(where, str(exc)) from None
+    filter_ = f.take("filter", _choice(("bilinear", "nearest")), "bilinear")
+    wrap = f.take("wrap", _wrap, ("repeat", "repeat"))
+    return TextureMap(path, filter_, wrap)  # type: ignore[arg-type]
+
+
+def _wrap(value: Any, where: str) -> tuple[str, str]:
+    """One wrap mode for both axes, or [along u, along v]."""
+    modes = _choice(("repeat", "clamp", "mirror"))
+    if isinstance(value, list):
+        if len(value) != 2:
+            raise SceneError(where, "must be a wrap mode or an array of 2 (along u, along v)")
+        return modes(value[0], f"{where}[0]"), modes(value[1], f"{where}[1]")
+    mode = modes(value, where)
+    return mode, mode
+
+
+def _texture_map(data: Any, where: str, base_dir: Path) -> TextureMap:
+    f = _Fields(data, where)
+    texture = _texture_fields(f, base_dir)
+    f.finish(list(_TEXTURE_FIELDS))
+    return texture

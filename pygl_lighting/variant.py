@@ -1,8 +1,9 @@
 """Which shader a scene object needs: the variant key and its #defines. No OpenGL here.
 
 A variant holds exactly what changes the compiled program: light counts per type, the specular
-model, the attenuation form, which terms of the equation are non-zero. Everything a term does not
-use is left out, so a scene's program contains nothing the scene does not use.
+model, the attenuation form, which terms of the equation are non-zero, where each material term
+comes from, the texture environment. Everything a term does not use is left out, so a scene's
+program contains nothing the scene does not use.
 """
 
 from __future__ import annotations
@@ -11,7 +12,13 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from .model import MAX_LIGHTS, Color, Light, Scene, SceneObject, Shading, SpecularModel, lit_materials
+from typing import Literal
+
+from .model import (MAX_LIGHTS, Color, Light, MaterialTerm, Scene, SceneObject, Shading, Source, SpecularModel,
+                    lit_materials)
+
+SourceKind = Literal["object", "vertex", "texture"]
+_SOURCE_DEFINES = {"object": "PGL_FROM_OBJECT", "vertex": "PGL_FROM_VERTEX", "texture": "PGL_FROM_TEXTURE"}
 
 
 def _nonzero(color: Color) -> bool:
@@ -36,6 +43,35 @@ class ShaderVariant:
     num_spot: int = 0
     local_viewer: bool | None = True
     two_sided: bool = False
+    emission_source: SourceKind | None = "object"
+    ambient_source: SourceKind | None = "object"
+    diffuse_source: SourceKind | None = "object"
+    specular_source: SourceKind | None = "object"
+    shininess_source: SourceKind | None = "object"
+    modulate: bool = False  # an object texture multiplies the lit colour (GL_MODULATE)
+    separate_specular: bool = False  # True only where it changes the result
+
+    def source(self, term: MaterialTerm) -> SourceKind | None:
+        """Where ``term`` comes from; None when the variant leaves the term out."""
+        return getattr(self, f"{term}_source")
+
+    def _terms_from(self, kind: SourceKind) -> bool:
+        return any(self.source(t) == kind for t in ("emission", "ambient", "diffuse", "specular", "shininess"))
+
+    @property
+    def needs_color(self) -> bool:
+        """Whether a colour term comes from the vertex colour (attribute a_color)."""
+        return any(self.source(t) == "vertex" for t in ("emission", "ambient", "diffuse", "specular"))
+
+    @property
+    def needs_gloss(self) -> bool:
+        """Whether shininess comes from the vertex's gloss (attribute a_gloss)."""
+        return self.shininess_source == "vertex"
+
+    @property
+    def needs_texcoord(self) -> bool:
+        """Whether a map is sampled (attribute a_texcoord)."""
+        return self.modulate or self._terms_from("texture")
 
     @property
     def needs_normal(self) -> bool:
@@ -62,6 +98,13 @@ class ShaderVariant:
             "PGL_USE_SPECULAR": int(self.use_specular),
             "PGL_TWO_SIDED": int(self.two_sided),
             "PGL_OUTPUT_ID": int(self.output_id),
+            "PGL_EMISSION_SOURCE": _SOURCE_DEFINES[self.emission_source or "object"],
+            "PGL_AMBIENT_SOURCE": _SOURCE_DEFINES[self.ambient_source or "object"],
+            "PGL_DIFFUSE_SOURCE": _SOURCE_DEFINES[self.diffuse_source or "object"],
+            "PGL_SPECULAR_SOURCE": _SOURCE_DEFINES[self.specular_source or "object"],
+            "PGL_SHININESS_SOURCE": _SOURCE_DEFINES[self.shininess_source or "object"],
+            "PGL_MODULATE_TEXTURE": int(self.modulate),
+            "PGL_SEPARATE_SPECULAR": int(self.separate_specular),
         }
 
 
@@ -94,9 +137,21 @@ def active_lights(scene: Scene, obj: SceneObject) -> tuple[Light, ...]:
             + tuple(l for l in used if l.is_spot))
 
 
+def source_kind(source: Source) -> SourceKind:
+    """"object", "vertex" or "texture" (a TextureMap)."""
+    return source if isinstance(source, str) else "texture"  # type: ignore[return-value]
+
+
 def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> ShaderVariant:
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly."""
     ambient, diffuse, specular = _terms(scene, obj)
+    emission = any(_nonzero(m.emission) for m in lit_materials(scene, obj))
+    used = {"emission": emission, "ambient": ambient, "diffuse": diffuse, "specular": specular, "shininess": specular}
+    sources = {f"{term}_source": source_kind(obj.sources.of(term)) if on else None for term, on in used.items()}
+    modulate = obj.texture is not None
+    # Separate sums differ from one sum only where something comes between the sum and the clamp:
+    # the texture's modulation, or per-vertex clamping followed by interpolation.
+    separate = scene.separate_specular and specular and (modulate or scene.shading == "vertex")
     lights = active_lights(scene, obj)
     num_spot = sum(l.is_spot for l in lights)
     num_point = sum(l.type == "positional" for l in lights) - num_spot
@@ -105,7 +160,7 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> Shad
         num_directional=len(lights) - num_point - num_spot,
         num_positional=num_point,
         num_spot=num_spot,
-        use_emission=any(_nonzero(m.emission) for m in lit_materials(scene, obj)),
+        use_emission=emission,
         use_ambient=ambient,
         use_diffuse=diffuse,
         use_specular=specular,
@@ -114,11 +169,15 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> Shad
         output_id=output_id,
         local_viewer=scene.local_viewer if specular else None,
         two_sided=scene.two_sided,
+        modulate=modulate,
+        separate_specular=separate,
+        **sources,
     )
 
 
-def all_variants() -> Iterator[ShaderVariant]:
-    """Every variant ``variant_for`` can return (the shader validation test compiles each)."""
+def light_structure_variants() -> Iterator[ShaderVariant]:
+    """Every light structure ``variant_for`` can return, with every material term from the object:
+    all light counts, specular models, viewers, attenuation forms and term subsets."""
     counts = [c for c in itertools.product(range(MAX_LIGHTS + 1), repeat=3) if sum(c) <= MAX_LIGHTS]
     for shading, two_sided, (nd, np_, ns) in itertools.product(("fragment", "vertex"), (False, True), counts):
         for emission, ambient, diffuse, specular, output_id in itertools.product((False, True), repeat=5):
@@ -127,7 +186,50 @@ def all_variants() -> Iterator[ShaderVariant]:
                 continue  # lights that no term uses are dropped
             if not lights and (diffuse or specular):
                 continue  # these terms need a light
+            terms = dict(zip(("emission", "ambient", "diffuse", "specular"), (emission, ambient, diffuse, specular)))
             for model, local in itertools.product(("phong", "blinn-phong"), (True, False)) if specular else [(None, None)]:
                 for clamp in (True, False) if np_ + ns else (None,):
-                    yield ShaderVariant(shading, nd, np_, emission, ambient, diffuse, specular, model, clamp,
-                                        output_id, ns, local, two_sided)
+                    yield ShaderVariant(
+                        shading=shading, num_directional=nd, num_positional=np_, num_spot=ns,
+                        **{f"use_{t}": on for t, on in terms.items()},
+                        **{f"{t}_source": "object" if on else None for t, on in terms.items()},
+                        shininess_source="object" if specular else None,
+                        specular_model=model, attenuation_clamp=clamp, output_id=output_id, local_viewer=local,
+                        two_sided=two_sided)
+
+
+def material_variants() -> Iterator[ShaderVariant]:
+    """Every combination of material sources and texture environment ``variant_for`` can return
+    that ``light_structure_variants`` lacks, for each shading, sidedness and coverage output, with no
+    lights and with one light of each type.
+
+    The material code and the light loops are separate blocks of the shader, so these two families
+    together cover what their full product would (tens of millions of variants)."""
+    kinds: tuple[SourceKind, ...] = ("object", "vertex", "texture")
+    for shading, two_sided, output_id, lights in itertools.product(
+            ("fragment", "vertex"), (False, True), (False, True), (0, 1)):
+        for emission, ambient, diffuse, specular in itertools.product((None, *kinds), repeat=4):  # None: off
+            if lights and not (ambient or diffuse or specular):
+                continue
+            if not lights and (diffuse or specular):
+                continue
+            terms = {"emission": emission, "ambient": ambient, "diffuse": diffuse, "specular": specular}
+            for shininess, modulate in itertools.product(kinds if specular else (None,), (False, True)):
+                for separate in (False, True) if specular and (modulate or shading == "vertex") else (False,):
+                    if not (modulate or separate) and {*terms.values(), shininess} <= {None, "object"}:
+                        continue  # a light structure variant
+                    yield ShaderVariant(
+                        shading=shading, num_directional=lights, num_positional=lights, num_spot=lights,
+                        **{f"use_{t}": kind is not None for t, kind in terms.items()},
+                        **{f"{t}_source": kind for t, kind in terms.items()}, shininess_source=shininess,
+                        specular_model="blinn-phong" if specular else None,
+                        attenuation_clamp=True if lights else None, output_id=output_id,
+                        local_viewer=True if specular else None, two_sided=two_sided,
+                        modulate=modulate, separate_specular=separate)
+
+
+def all_variants() -> Iterator[ShaderVariant]:
+    """The variants the shader validation test compiles: every light structure, and every material
+    configuration (see ``light_structure_variants`` and ``material_variants``)."""
+    yield from light_structure_variants()
+    yield from material_variants()

@@ -3,7 +3,9 @@ compatibility-profile OSMesa context: the reference the gl21 profile must match.
 
 Run as ``python tests/fixed_function.py SCENE.json WIDTHxHEIGHT OUT.npy``; it writes the RGBA8 image,
 top row first. A separate process, because OSMesa's context would displace the test's own.
-Fixed-function GL has no Phong (R.V) model, so scenes must use Blinn-Phong.
+Fixed-function GL has no Phong (R.V) model, so scenes must use Blinn-Phong; it can take colour
+terms from the vertex colour only as GL_COLOR_MATERIAL does (one term, or ambient and diffuse), and
+maps only as the texture environment (GL_MODULATE), with the texels uploaded as float32 like ours.
 """
 
 from __future__ import annotations
@@ -15,7 +17,9 @@ import numpy as np
 
 from pygl_lighting.geometry import build_mesh
 from pygl_lighting.gl.context import osmesa_surface
+from pygl_lighting.model import MATERIAL_TERMS
 from pygl_lighting.scene_file import load_scene
+from pygl_lighting.textures import load_texture
 from pygl_lighting.transforms import model_matrix, projection_matrix, view_matrix
 from pygl_lighting.uniforms import gpu_float
 
@@ -29,7 +33,14 @@ GL = {  # the enums used, from GL/gl.h
     "LIGHT_MODEL_LOCAL_VIEWER": 0x0B51, "LIGHT_MODEL_TWO_SIDE": 0x0B52, "SMOOTH": 0x1D01,
     "VERTEX_ARRAY": 0x8074, "NORMAL_ARRAY": 0x8075, "FLOAT": 0x1406, "TRIANGLES": 0x0004,
     "UNSIGNED_INT": 0x1405, "UNSIGNED_BYTE": 0x1401, "RGBA": 0x1908,
+    "COLOR_MATERIAL": 0x0B57, "AMBIENT_AND_DIFFUSE": 0x1602, "COLOR_ARRAY": 0x8076,
+    "TEXTURE_COORD_ARRAY": 0x8078, "TEXTURE_2D": 0x0DE1, "RGBA32F": 0x8814, "TEXTURE_MIN_FILTER": 0x2801,
+    "TEXTURE_MAG_FILTER": 0x2800, "NEAREST": 0x2600, "LINEAR": 0x2601, "TEXTURE_WRAP_S": 0x2802,
+    "TEXTURE_WRAP_T": 0x2803, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F, "MIRRORED_REPEAT": 0x8370,
+    "TEXTURE_ENV": 0x2300, "TEXTURE_ENV_MODE": 0x2200, "MODULATE": 0x2100,
+    "LIGHT_MODEL_COLOR_CONTROL": 0x81F8, "SINGLE_COLOR": 0x81F9, "SEPARATE_SPECULAR_COLOR": 0x81FA,
 }
+WRAP = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT"}
 
 
 def render(scene_path: str, width: int, height: int) -> np.ndarray:
@@ -48,6 +59,10 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
     normal_pointer, draw = gl("glNormalPointer", u, i, p), gl("glDrawElements", u, i, u, p)
     read_pixels, viewport, shade_model = gl("glReadPixels", i, i, i, i, u, u, p), gl("glViewport", i, i, i, i), \
         gl("glShadeModel", u)
+    disable, disable_client, color_material = gl("glDisable", u), gl("glDisableClientState", u), gl("glColorMaterial", u, u)
+    color_pointer, texcoord_pointer = gl("glColorPointer", i, u, i, p), gl("glTexCoordPointer", i, u, i, p)
+    tex_image, tex_parameter = gl("glTexImage2D", u, i, i, i, i, i, u, u, p), gl("glTexParameteri", u, u, i)
+    tex_env, gen_textures, bind_texture = gl("glTexEnvi", u, u, i), gl("glGenTextures", i, p), gl("glBindTexture", u, u)
 
     def floats(*values) -> ctypes.Array:
         return (ctypes.c_float * len(values))(*values)
@@ -71,6 +86,8 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
     model_fv(GL["LIGHT_MODEL_AMBIENT"], floats(*scene.global_ambient))
     model_i(GL["LIGHT_MODEL_LOCAL_VIEWER"], int(scene.local_viewer))
     model_i(GL["LIGHT_MODEL_TWO_SIDE"], int(scene.two_sided))
+    model_i(GL["LIGHT_MODEL_COLOR_CONTROL"], GL["SEPARATE_SPECULAR_COLOR" if scene.separate_specular else "SINGLE_COLOR"])
+    tex_env(GL["TEXTURE_ENV"], GL["TEXTURE_ENV_MODE"], GL["MODULATE"])
     for n, light in enumerate(scene.lights):
         name = GL["LIGHT0"] + n
         enable(name)
@@ -97,7 +114,36 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
         indices = np.ascontiguousarray(mesh.indices, np.uint32)
         vertex_pointer(3, GL["FLOAT"], 0, positions.ctypes.data)
         normal_pointer(GL["FLOAT"], 0, normals.ctypes.data)
+        from_vertex = [t for t in MATERIAL_TERMS if obj.sources.of(t) != "object"]
+        assert all(obj.sources.of(t) == "vertex" for t in from_vertex), "fixed-function GL has no material maps"
+        colors = np.ascontiguousarray(mesh.colors, np.float32) if from_vertex else None
+        if colors is not None:
+            mode = {("ambient", "diffuse"): "AMBIENT_AND_DIFFUSE"}.get(tuple(from_vertex), from_vertex[0].upper())
+            assert mode == "AMBIENT_AND_DIFFUSE" or len(from_vertex) == 1, "GL_COLOR_MATERIAL takes one term"
+            color_material(GL["FRONT_AND_BACK"], GL[mode])
+            enable(GL["COLOR_MATERIAL"])
+            client_state(GL["COLOR_ARRAY"])
+            color_pointer(4, GL["FLOAT"], 0, colors.ctypes.data)
+        texcoords = np.ascontiguousarray(mesh.texcoords, np.float32) if obj.texture else None
+        if texcoords is not None:
+            texels = np.ascontiguousarray(load_texture(obj.texture.path), np.float32)
+            name = (ctypes.c_uint * 1)()
+            gen_textures(1, name)
+            bind_texture(GL["TEXTURE_2D"], name[0])
+            tex_image(GL["TEXTURE_2D"], 0, GL["RGBA32F"], texels.shape[1], texels.shape[0], 0, GL["RGBA"], GL["FLOAT"],
+                      texels.ctypes.data)
+            texture_filter = GL["NEAREST" if obj.texture.filter == "nearest" else "LINEAR"]
+            for parameter, value in (("TEXTURE_MIN_FILTER", texture_filter), ("TEXTURE_MAG_FILTER", texture_filter),
+                                     ("TEXTURE_WRAP_S", GL[WRAP[obj.texture.wrap[0]]]),
+                                     ("TEXTURE_WRAP_T", GL[WRAP[obj.texture.wrap[1]]])):
+                tex_parameter(GL["TEXTURE_2D"], GL[parameter], value)
+            enable(GL["TEXTURE_2D"])
+            client_state(GL["TEXTURE_COORD_ARRAY"])
+            texcoord_pointer(2, GL["FLOAT"], 0, texcoords.ctypes.data)
         draw(GL["TRIANGLES"], indices.size, GL["UNSIGNED_INT"], indices.ctypes.data)
+        for capability, array in (("COLOR_MATERIAL", "COLOR_ARRAY"), ("TEXTURE_2D", "TEXTURE_COORD_ARRAY")):
+            disable(GL[capability])
+            disable_client(GL[array])
     pixels = np.empty((height, width, 4), np.uint8)
     read_pixels(0, 0, width, height, GL["RGBA"], GL["UNSIGNED_BYTE"], pixels.ctypes.data)
     return pixels[::-1].copy()

@@ -13,6 +13,8 @@ import pytest
 
 from pygl_lighting.scene_file import load_scene
 
+from . import assets
+
 ROOT = Path(__file__).resolve().parent.parent
 SIZE = (160, 100)
 
@@ -56,11 +58,41 @@ SCENES = {
 }
 
 
+def _textured(separate_specular: bool, filter: str, wrap: str) -> dict:
+    """The coloured ball (GL_COLOR_MATERIAL on ambient and diffuse) and the wide-UV floor, both
+    modulated by a texture; the files are written next to the scene."""
+    scene = _scene(separate_specular=separate_specular)
+    ball, floor = scene["objects"]
+    ball["mesh"] = {"file": "ball.ply"}
+    ball["material"] = {"ambient": {"source": "vertex"}, "diffuse": {"source": "vertex"},
+                        "specular": [0.9, 0.9, 0.9], "shininess": 40}
+    ball["texture"] = {"map": "checker.png", "filter": filter}
+    floor["mesh"] = {"file": "floor.obj"}
+    floor["transform"] = {"translate": [0, -1, 0], "scale": [2.5, 1, 2.5]}
+    floor["texture"] = {"map": "noise.png", "filter": filter, "wrap": wrap}
+    return scene
+
+
+SCENES |= {
+    "vertex colour on emission": _scene(objects=[{
+        "name": "ball", "mesh": {"file": "ball.ply"},
+        "material": {"emission": {"source": "vertex"}, "diffuse": [0.3, 0.3, 0.3], "specular": [0.5, 0.5, 0.5],
+                     "shininess": 10}}, _scene()["objects"][1]]),
+    "texture, single colour, bilinear mirror": _textured(False, "bilinear", "mirror"),
+    "texture, separate specular, nearest clamp": _textured(True, "nearest", "clamp"),
+    "texture, separate specular, bilinear repeat": _textured(True, "bilinear", "repeat"),
+}
+
+
 @pytest.mark.parametrize("name", SCENES)
 def test_gl21_per_vertex_matches_fixed_function_opengl(renderer, tmp_path, name):
     if SCENES[name] is None:
         path = ROOT / "examples" / "gl21_spotlights.json"
     else:
+        assets.coloured_sphere_ply(tmp_path / "ball.ply", rings=24, segments=48)
+        assets.wide_uv_plane_obj(tmp_path / "floor.obj", divisions=8)
+        assets.checker_image(tmp_path / "checker.png", 4, 4, (250, 250, 250), (90, 160, 240))
+        assets.noise_image(tmp_path / "noise.png", 9, 7)
         path = tmp_path / "scene.json"
         path.write_text(json.dumps(SCENES[name]))
     out = tmp_path / "fixed.npy"

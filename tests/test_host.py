@@ -46,7 +46,9 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
     flat = variant_for(emissive, emissive.objects[0])
     assert flat == ShaderVariant(shading="fragment", num_directional=0, num_positional=0, use_emission=True,
                                  use_ambient=False, use_diffuse=False, use_specular=False, specular_model=None,
-                                 attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None)
+                                 attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None,
+                                 ambient_source=None, diffuse_source=None, specular_source=None,
+                                 shininess_source=None)
     assert not flat.needs_normal and not flat.needs_position
     assert active_lights(emissive, emissive.objects[0]) == ()
 
@@ -81,7 +83,7 @@ def test_light_block_layout_matches_numpy_dtype(ctx, count):
 
 def test_compile_errors_name_the_file_and_line(ctx):
     vertex_name, fragment_name = SHADER_PAIRS["fragment"]
-    fragment = read_shader(fragment_name).replace("o_color = pgl_shade(", "o_colour = pgl_shade(", 1)
+    fragment = read_shader(fragment_name).replace("o_color = pgl_texture_environment(", "o_colour = pgl_texture_environment(", 1)
     line = next(i for i, text in enumerate(fragment.splitlines(), start=1) if "o_colour" in text)
     with pytest.raises(ShaderError) as err:
         compile_program(ctx, with_defines(read_shader(vertex_name), {}), with_defines(fragment, {"PGL_USE_AMBIENT": 0}))

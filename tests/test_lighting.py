@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from pygl_lighting.lighting import Lighting, SpaceLight, attenuation, power, safe_normalize, shade
+from pygl_lighting.lighting import Lighting, SpaceLight, SurfaceMaterial, attenuation, power, safe_normalize, shade
 from pygl_lighting.model import Light, Material
 
 BLACK = (0.0, 0.0, 0.0, 1.0)
@@ -22,7 +22,9 @@ def _shade_one(material, lights, point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), 
                 for l in lights],
         global_ambient=global_ambient, specular_model=model, attenuation_form=form,
         eye=np.asarray(eye, np.float64), view_direction=None if view_direction is None else np.asarray(view_direction))
-    return shade(np.array([point], np.float64).T, np.array([normal], np.float64).T, material, lighting)[:, 0]
+    primary, _ = shade(np.array([point], np.float64).T, np.array([normal], np.float64).T,
+                       SurfaceMaterial.constant(material), lighting)
+    return primary[:, 0]
 
 
 def _directional(theta_deg: float, **colors) -> Light:

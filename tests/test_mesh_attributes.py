@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import itertools
+import re
 import json
 import struct
 from pathlib import Path
@@ -105,18 +106,20 @@ def test_build_mesh_is_cached():
 # ---- require -----------------------------------------------------------------------------------
 
 
-def test_require_returns_the_array_or_says_what_is_missing(obj_mesh):
-    mesh = build_mesh(PRIMITIVES[0])
-    assert require(mesh, "texcoords", "the sphere primitive", "the texture") is mesh.texcoords
+def test_require_returns_the_array_or_says_what_is_missing(tmp_path):
+    sphere = PrimitiveMesh("sphere")
+    assert require(sphere, "texcoords", "the texture") is build_mesh(sphere).texcoords
     with pytest.raises(MeshError, match=r"^the sphere primitive: the diffuse's source needs per-vertex colours, "
                                         r"and the mesh has none \(OBJ .*PLY red/green/blue.*glTF COLOR_0\)$"):
-        require(mesh, "colors", "the sphere primitive", "the diffuse's source")
-    with pytest.raises(MeshError, match=r"^m\.ply: the shininess's source needs per-vertex gloss, and the mesh "
-                                        r"has none \(a PLY vertex property 'gloss'\)$"):
-        require(mesh, "gloss", "m.ply", "the shininess's source")
-    no_uv = obj_mesh("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-    with pytest.raises(MeshError, match=r"needs per-vertex texture coordinates, and the mesh has none \(OBJ vt"):
-        require(no_uv, "texcoords", "x.obj", "the texture")
+        require(sphere, "colors", "the diffuse's source")
+    with pytest.raises(MeshError, match=r"^the sphere primitive: the shininess's source needs per-vertex gloss, "
+                                        r"and the mesh has none \(a PLY vertex property 'gloss'\)$"):
+        require(sphere, "gloss", "the shininess's source")
+    path = tmp_path / "x.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(MeshError, match=rf"^the mesh file {re.escape(str(path))}: the texture needs per-vertex "
+                                        r"texture coordinates, and the mesh has none \(OBJ vt"):
+        require(FileMesh(path), "texcoords", "the texture")
 
 
 # ---- OBJ ---------------------------------------------------------------------------------------

@@ -42,12 +42,12 @@ BASE: dict = {
 }
 
 ROOT_FIELDS = ("format, version, profile, camera, global_ambient, specular_model, attenuation, shading, "
-               "local_viewer, two_sided, background, lights, objects")
+               "local_viewer, two_sided, separate_specular, background, lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
                      "diffuse, specular")
-OBJECT_FIELDS = "name, mesh, transform, material, back_material"
+OBJECT_FIELDS = "name, mesh, transform, material, back_material, texture"
 TRANSFORM_FIELDS = "translate, rotate_deg, scale"
 MATERIAL_FIELDS = "emission, ambient, diffuse, specular, shininess"
 

@@ -11,7 +11,7 @@ import pytest
 
 from pygl_lighting.gl.programs import ProgramCache
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, flatten, read_shader, shader_dir, with_defines
-from pygl_lighting.variant import ShaderVariant, all_variants
+from pygl_lighting.variant import ShaderVariant, all_variants, light_structure_variants, material_variants
 
 GLSLANG = shutil.which("glslangValidator")
 pytestmark = pytest.mark.skipif(GLSLANG is None, reason="glslangValidator missing: scripts/setup.sh installs glslang-tools")
@@ -79,10 +79,13 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path
 
 @pytest.mark.slow
 def test_every_host_variant_compiles(tmp_path):
-    """Each stage of every variant, compiled by glslangValidator in batches (one process compiles
-    many files, each on its own), so that all 97,312 take about a minute."""
+    """Each stage of every variant of both families (every light structure; every material and
+    texture configuration), compiled by glslangValidator in batches (one process compiles many
+    files, each on its own), so that all 114,512 take about a minute and a half."""
     variants = list(all_variants())
-    assert len(variants) == 97312  # the README quotes this count
+    # The README quotes these counts.
+    assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)
+    assert len(set(variants)) == len(variants) == 97312 + 17200
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 
     def check(indexed: tuple[int, list[ShaderVariant]]) -> str:
@@ -104,16 +107,18 @@ def test_every_stage_interface_links(tmp_path):
     distinct interface between them (which varyings and outputs exist)."""
     representatives = {}
     for variant in all_variants():
-        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id, variant.two_sided)
+        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id, variant.two_sided,
+               variant.needs_color, variant.needs_gloss, variant.needs_texcoord, variant.modulate,
+               variant.separate_specular)
         representatives.setdefault(key, variant)
-    assert len(representatives) == 32
+    assert len(representatives) == 264
     for i, variant in enumerate(representatives.values()):
         assert _validate(*_write_pair(tmp_path, str(i), variant)) == "", variant
 
 
 def test_a_spread_of_variants_links_on_the_real_driver(ctx):
     cache = ProgramCache(ctx)
-    variants = list(all_variants())[::97]
+    variants = list(light_structure_variants())[::97] + list(material_variants())[::17]
     for variant in variants:
         cache.get(variant)
     assert cache.compilations == len(variants)

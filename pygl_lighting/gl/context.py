@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -53,6 +54,23 @@ def create_context(backend: str | None = None) -> moderngl.Context:
         ctx.extra = {**(ctx.extra or {}), "backend": name}
         return ctx
     raise ContextError("cannot create an OpenGL context (" + "; ".join(failures) + "); " + _INSTALL_HINT)
+
+
+def gl_function(ctx: moderngl.Context, name: str, argtypes: list[Any]) -> Callable[..., Any]:
+    """OpenGL entry point ``name`` for ``ctx`` (made current), for the few calls moderngl does not
+    wrap. OSMesa has its own entry points; EGL and window contexts dispatch through GLVND's libOpenGL."""
+    osmesa = (ctx.extra or {}).get("osmesa")
+    if osmesa is not None:
+        address = osmesa.proc(name)
+        function = ctypes.CFUNCTYPE(None, *argtypes)(address) if address else None
+    else:
+        library = ctypes.CDLL(ctypes.util.find_library("OpenGL") or ctypes.util.find_library("GL") or "libGL.so.1")
+        function = getattr(library, name, None)
+        if function is not None:
+            function.restype, function.argtypes = None, argtypes
+    if function is None:
+        raise ContextError(f"the OpenGL driver has no {name}")
+    return function
 
 
 def _egl() -> moderngl.Context:

@@ -4,19 +4,29 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import ctypes
+
 import moderngl
 import numpy as np
 
 from ..errors import RenderError
-from ..geometry import build_mesh
-from ..model import MAX_LIGHTS, MeshSource, Scene, lit_materials
+from ..geometry import build_mesh, require
+from ..model import MATERIAL_TERMS, MAX_LIGHTS, MeshSource, Scene, SceneObject, TextureMap, lit_materials
+from ..textures import load_texture
 from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
 from ..uniforms import LIGHT_DTYPE, gpu_float, pack_lights
 from ..variant import ShaderVariant, active_lights, variant_for
+from .context import gl_function
 from .programs import ProgramCache
 
 LIGHT_BLOCK = "pgl_LightBlock"
 LIGHT_BLOCK_BINDING = 0
+# Texture units: one per material map, then the texture environment's map.
+TEXTURE_UNITS = {term: unit for unit, term in enumerate((*MATERIAL_TERMS, "modulate"))}
+# The optional vertex attributes: (Mesh field, shader attribute, moderngl format).
+_ATTRIBUTES = {"colors": ("a_color", "4f"), "texcoords": ("a_texcoord", "2f"), "gloss": ("a_gloss", "1f")}
+# moderngl sets repeat and clamp-to-edge itself, not GL_MIRRORED_REPEAT.
+_GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_MIRRORED_REPEAT = 0x0DE1, 0x2802, 0x2803, 0x8370
 
 
 @dataclass(frozen=True)
@@ -34,6 +44,7 @@ class _GpuMesh:
     positions: moderngl.Buffer
     normals: moderngl.Buffer
     indices: moderngl.Buffer
+    attributes: dict[str, moderngl.Buffer]  # the optional ones, uploaded on first use
 
 
 @dataclass
@@ -65,6 +76,7 @@ class Renderer:
         self._meshes: dict[MeshSource, _GpuMesh] = {}
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
         self._targets: dict[tuple[tuple[int, int], str, bool], _Target] = {}
+        self._textures: dict[TextureMap, moderngl.Texture] = {}
         self._lights = ctx.buffer(reserve=MAX_LIGHTS * LIGHT_DTYPE.itemsize)
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
 
@@ -119,6 +131,10 @@ class Renderer:
                     f"{name}.specular": material.specular,
                     f"{name}.shininess": gpu_float(material.shininess),
                 }
+            for map_name, texture in _maps(obj, variant).items():
+                unit = TEXTURE_UNITS[map_name]
+                self._texture(texture).use(unit)
+                uniforms[f"u_{map_name}_map"] = unit
             for name, value in uniforms.items():
                 if name in program:  # a variant leaves out the uniforms its terms do not use
                     if isinstance(value, bytes):
@@ -130,7 +146,7 @@ class Renderer:
                 self._lights.write(pack_lights(lights, view))
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
-            self._vao(variant, program, obj.mesh).render(moderngl.TRIANGLES)
+            self._vao(variant, program, obj).render(moderngl.TRIANGLES)
         return target.draw
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
@@ -141,22 +157,57 @@ class Renderer:
                 self.ctx.buffer(mesh.positions.astype("f4").tobytes()),
                 self.ctx.buffer(mesh.normals.astype("f4").tobytes()),
                 self.ctx.buffer(mesh.indices.astype("u4").tobytes()),
+                {},
             )
             self._meshes[source] = gpu
             self.uploads += 1
         return gpu
 
-    def _vao(self, variant: ShaderVariant, program: moderngl.Program, source: MeshSource) -> moderngl.VertexArray:
-        key = (variant, source)
+    def _vao(self, variant: ShaderVariant, program: moderngl.Program, obj: SceneObject) -> moderngl.VertexArray:
+        key = (variant, obj.mesh)
         vao = self._vaos.get(key)
         if vao is None:
-            gpu = self._mesh(source)
+            gpu = self._mesh(obj.mesh)
             content = [(gpu.positions, "3f", "a_position")]
             if variant.needs_normal:
                 content.append((gpu.normals, "3f", "a_normal"))
+            needed = {"colors": variant.needs_color, "texcoords": variant.needs_texcoord, "gloss": variant.needs_gloss}
+            for field, (attribute, layout) in _ATTRIBUTES.items():
+                if needed[field]:
+                    content.append((self._attribute(gpu, obj, field), layout, attribute))
             vao = self.ctx.vertex_array(program, content, gpu.indices, index_element_size=4)
             self._vaos[key] = vao
         return vao
+
+    def _attribute(self, gpu: _GpuMesh, obj: SceneObject, field: str) -> moderngl.Buffer:
+        """The buffer of an optional vertex attribute; MeshError if the mesh has none."""
+        buffer = gpu.attributes.get(field)
+        if buffer is None:
+            values = require(obj.mesh, field, f"object {obj.name!r}'s material")  # type: ignore[arg-type]
+            buffer = gpu.attributes[field] = self.ctx.buffer(values.astype("f4").tobytes())
+        return buffer
+
+    def _texture(self, texture: TextureMap) -> moderngl.Texture:
+        """The map uploaded once, as float32 texels: llvmpipe filters 8-bit textures with 8-bit weights
+        (off by up to 5e-3), float32 ones exactly."""
+        gl_texture = self._textures.get(texture)
+        if gl_texture is None:
+            texels = load_texture(texture.path)
+            height, width = texels.shape[:2]
+            try:
+                gl_texture = self.ctx.texture((width, height), 4, texels.astype("f4").tobytes(), dtype="f4")
+            except moderngl.Error as exc:
+                raise RenderError(f"{texture.path}: cannot create a {width}x{height} texture: {exc}") from None
+            gl_texture.filter = (moderngl.NEAREST,) * 2 if texture.filter == "nearest" else (moderngl.LINEAR,) * 2
+            gl_texture.repeat_x, gl_texture.repeat_y = (mode == "repeat" for mode in texture.wrap)
+            if "mirror" in texture.wrap:
+                parameter = gl_function(self.ctx, "glTexParameteri", [ctypes.c_uint, ctypes.c_uint, ctypes.c_int])
+                gl_texture.use(0)
+                for axis, mode in zip((_GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T), texture.wrap):
+                    if mode == "mirror":
+                        parameter(_GL_TEXTURE_2D, axis, _GL_MIRRORED_REPEAT)
+            self._textures[texture] = gl_texture
+        return gl_texture
 
     def _target(self, size: tuple[int, int], dtype: str, ids: bool) -> _Target:
         key = (size, dtype, ids)
@@ -179,3 +230,11 @@ class Renderer:
                 raise RenderError(f"cannot create a {size[0]}x{size[1]} render target: {exc}") from None
             self._targets[key] = target
         return target
+
+
+def _maps(obj: SceneObject, variant: ShaderVariant) -> dict[str, TextureMap]:
+    """The maps ``variant`` samples, by unit name: material terms from a map, and "modulate"."""
+    maps = {term: obj.sources.of(term) for term in MATERIAL_TERMS if variant.source(term) == "texture"}
+    if variant.modulate:
+        maps["modulate"] = obj.texture
+    return maps  # type: ignore[return-value]

@@ -12,6 +12,16 @@
 //   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
 //                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
 //   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
+//   PGL_EMISSION_SOURCE, PGL_AMBIENT_SOURCE, PGL_DIFFUSE_SOURCE, PGL_SPECULAR_SOURCE,
+//   PGL_SHININESS_SOURCE [PGL_FROM_OBJECT]   where each material term comes from:
+//                              PGL_FROM_OBJECT (0): u_material's constant alone;
+//                              PGL_FROM_VERTEX (1): the constant times the vertex colour a_color
+//                                (shininess: times the vertex gloss a_gloss in [0, 1]);
+//                              PGL_FROM_TEXTURE (2): the constant times the texel of
+//                                u_<term>_map at a_texcoord (shininess: times its red channel)
+//   PGL_MODULATE_TEXTURE [0]   1: u_modulate_map multiplies the lit colour (GL_MODULATE)
+//   PGL_SEPARATE_SPECULAR [0]  1: the specular sum is kept apart and added after the texture's
+//                              modulation (GL_SEPARATE_SPECULAR_COLOR); 0: one sum (GL_SINGLE_COLOR)
 
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
 #define PGL_NUM_DIRECTIONAL_LIGHTS 1
@@ -51,6 +61,30 @@
 #ifndef PGL_OUTPUT_ID
 #define PGL_OUTPUT_ID 0
 #endif
+#define PGL_FROM_OBJECT 0
+#define PGL_FROM_VERTEX 1
+#define PGL_FROM_TEXTURE 2
+#ifndef PGL_EMISSION_SOURCE
+#define PGL_EMISSION_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_AMBIENT_SOURCE
+#define PGL_AMBIENT_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_DIFFUSE_SOURCE
+#define PGL_DIFFUSE_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_SPECULAR_SOURCE
+#define PGL_SPECULAR_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_SHININESS_SOURCE
+#define PGL_SHININESS_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_MODULATE_TEXTURE
+#define PGL_MODULATE_TEXTURE 0
+#endif
+#ifndef PGL_SEPARATE_SPECULAR
+#define PGL_SEPARATE_SPECULAR 0
+#endif
 
 #define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
 #define PGL_NUM_LIGHTS (PGL_FIRST_SPOT_LIGHT + PGL_NUM_SPOT_LIGHTS)
@@ -60,8 +94,23 @@
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
 #endif
+#if PGL_EMISSION_SOURCE < 0 || PGL_EMISSION_SOURCE > 2 || PGL_AMBIENT_SOURCE < 0 || PGL_AMBIENT_SOURCE > 2 || PGL_DIFFUSE_SOURCE < 0 || PGL_DIFFUSE_SOURCE > 2 || PGL_SPECULAR_SOURCE < 0 || PGL_SPECULAR_SOURCE > 2 || PGL_SHININESS_SOURCE < 0 || PGL_SHININESS_SOURCE > 2
+#error "pygl_lighting: a PGL_*_SOURCE must be PGL_FROM_OBJECT, PGL_FROM_VERTEX or PGL_FROM_TEXTURE"
+#endif
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
 #define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POSITIONAL_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+// Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
+#define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
+#define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)
+#define PGL_DIFFUSE_FROM(source) (PGL_USE_DIFFUSE && PGL_DIFFUSE_SOURCE == source)
+#define PGL_SPECULAR_FROM(source) (PGL_USE_SPECULAR && PGL_SPECULAR_SOURCE == source)
+#define PGL_SHININESS_FROM(source) (PGL_USE_SPECULAR && PGL_SHININESS_SOURCE == source)
+#define PGL_NEEDS_COLOR (PGL_EMISSION_FROM(PGL_FROM_VERTEX) || PGL_AMBIENT_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_SPECULAR_FROM(PGL_FROM_VERTEX))
+#define PGL_NEEDS_GLOSS PGL_SHININESS_FROM(PGL_FROM_VERTEX)
+#define PGL_MATERIAL_MAPS (PGL_EMISSION_FROM(PGL_FROM_TEXTURE) || PGL_AMBIENT_FROM(PGL_FROM_TEXTURE) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE) || PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE))
+#define PGL_NEEDS_TEXCOORD (PGL_MATERIAL_MAPS || PGL_MODULATE_TEXTURE)
+// Separate specular only matters with the specular term on.
+#define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------

@@ -14,6 +14,9 @@
 //                                             (-L.D >= cos(cutoff), the edge included), else 0
 //   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
 //
+// With PGL_SEPARATE_SPECULAR the specular terms form a second sum, clamped on its own and added
+// after the texture environment (pgl_material.glsl); otherwise they are part of the one sum.
+//
 // All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
 // at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
 // Products of colours are per channel (R, G, B).
@@ -117,9 +120,16 @@ float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
     return pgl_power(cosine, shininess);
 }
 
-/// One light's term: f_att * (I_a k_a + I_d k_d max(N.L, 0) + [N.L > 0] I_s k_s S).
-vec3 pgl_light_term(pgl_LightSourceParameters light, pgl_MaterialParameters material,
-                    vec3 N, vec3 L, vec3 V, float att)
+/// The sums of the equation at one point: ``primary`` holds every term but, with
+/// PGL_SEPARATE_SPECULAR, the specular ones, which go to ``secondary`` (0 otherwise).
+struct pgl_LightSums {
+    vec3 primary;
+    vec3 secondary;
+};
+
+/// Adds one light's term f_att * (I_a k_a + I_d k_d max(N.L, 0) + [N.L > 0] I_s k_s S) to ``sums``.
+void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pgl_MaterialParameters material,
+                   vec3 N, vec3 L, vec3 V, float att)
 {
     vec3 term = vec3(0.0);
 #if PGL_USE_AMBIENT
@@ -131,19 +141,24 @@ vec3 pgl_light_term(pgl_LightSourceParameters light, pgl_MaterialParameters mate
 #if PGL_USE_DIFFUSE
     term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
 #endif
+    sums.primary += att * term;
 #if PGL_USE_SPECULAR
     if (NdotL > 0.0) {
-        term += light.specular.rgb * material.specular.rgb
-              * pgl_specular_factor(N, L, V, material.shininess);
+        vec3 specular = att * light.specular.rgb * material.specular.rgb
+                      * pgl_specular_factor(N, L, V, material.shininess);
+#if PGL_SPLIT_SPECULAR
+        sums.secondary += specular;
+#else
+        sums.primary += specular;
+#endif
     }
 #endif
-    return att * term;
 }
 
-/// A positional light's term at P: L and d from its position, times f_att (and the spot factor
-/// for a spotlight).
-vec3 pgl_positional_term(pgl_LightSourceParameters light, pgl_MaterialParameters material,
-                         vec3 P, vec3 N, vec3 V, bool spot)
+/// Adds a positional light's term at P: L and d from its position, times f_att (and the spot
+/// factor for a spotlight).
+void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameters light,
+                              pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V, bool spot)
 {
     vec3 to_light = light.position.xyz - P;
     float d = length(to_light);
@@ -152,38 +167,40 @@ vec3 pgl_positional_term(pgl_LightSourceParameters light, pgl_MaterialParameters
     if (spot) {
         factor *= pgl_spot_factor(light, L);
     }
-    return pgl_light_term(light, material, N, L, V, factor);
+    pgl_add_light(sums, light, material, N, L, V, factor);
 }
 
 /// The whole equation at one surface point: eye-space position P, unit normal N, unit view V.
-vec3 pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
+pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
 {
-    vec3 color = vec3(0.0);
+    pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
 #if PGL_USE_EMISSION
-    color += material.emission.rgb;
+    sums.primary += material.emission.rgb;
 #endif
 #if PGL_USE_AMBIENT
-    color += u_light_model_ambient.rgb * material.ambient.rgb;
+    sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;
 #endif
 #if PGL_NUM_LIGHTS > 0
     for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i) {
         vec3 L = pgl_safe_normalize(u_light[i].position.xyz);
-        color += pgl_light_term(u_light[i], material, N, L, V, 1.0);
+        pgl_add_light(sums, u_light[i], material, N, L, V, 1.0);
     }
     for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i) {
-        color += pgl_positional_term(u_light[i], material, P, N, V, false);
+        pgl_add_positional_light(sums, u_light[i], material, P, N, V, false);
     }
     for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
-        color += pgl_positional_term(u_light[i], material, P, N, V, true);
+        pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
     }
 #endif
-    return color;
+    return sums;
 }
 
-/// The result colour at a surface point with eye-space position P and (not necessarily unit)
-/// eye-space normal: vec4(clamp(pgl_lighting(...), 0, 1), k_d.a). Only what the enabled terms
-/// need is computed (P and the normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
-vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal)
+/// The lit colour at a surface point with eye-space position P and (not necessarily unit)
+/// eye-space normal, each sum clamped to [0, 1]: the primary colour
+/// vec4(clamp(primary, 0, 1), k_d.a), and in ``secondary`` clamp(specular, 0, 1) with
+/// PGL_SEPARATE_SPECULAR (0 otherwise). Only what the enabled terms need is computed (P and the
+/// normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
+vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 secondary)
 {
 #if PGL_NEEDS_NORMAL
     vec3 N = pgl_safe_normalize(normal);
@@ -197,6 +214,8 @@ vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal)
 #else
     vec3 V = vec3(0.0);
 #endif
-    return vec4(clamp(pgl_lighting(material, P, N, V), 0.0, 1.0), material.diffuse.a);
+    pgl_LightSums sums = pgl_lighting(material, P, N, V);
+    secondary = clamp(sums.secondary, 0.0, 1.0);
+    return vec4(clamp(sums.primary, 0.0, 1.0), material.diffuse.a);
 }
 // ---- end of pgl_lighting.glsl --------------------------------------------------------------

@@ -1,0 +1,78 @@
+"""What a surface's vertex colours and maps do to the equation, in float64. No OpenGL here.
+
+Each material term is its constant times its source (shaders/src/pgl_material.glsl):
+
+    k = constant            (object)      k = constant * vertex colour      (vertex)
+    k = constant * texel    (texture)     n = constant * gloss, gloss = the vertex's, or texel.r
+
+and after lighting the texture environment (shaders/src/pgl_texture_env.glsl, GL_MODULATE):
+
+    result = (min(primary.rgb * T.rgb + secondary, 1), primary.a * T.a)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .lighting import SurfaceMaterial
+from .model import Material, MaterialSources, TextureMap
+from .textures import load_texture, sample
+
+_FLOAT32_TINY = float(np.finfo(np.float32).tiny)
+
+
+@dataclass(frozen=True)
+class PointAttributes:
+    """The material attributes at k points, each None where the mesh has none: RGBA ``colors``
+    (4, k), ``gloss`` (k,), texture coordinates ``uv`` (2, k)."""
+
+    colors: np.ndarray | None = None
+    gloss: np.ndarray | None = None
+    uv: np.ndarray | None = None
+
+
+def sample_map(texture: TextureMap, uv: np.ndarray, texel_bias: float = 0.0) -> np.ndarray:
+    """The (4, k) texels of ``texture`` at ``uv`` (2, k); ``texel_bias`` moves the sample position
+    by that fraction of its texel coordinates (plus one texel), for the float32 allowance."""
+    texels = load_texture(texture.path)
+    shift: float | np.ndarray = 0.0
+    if texel_bias:
+        height, width = texels.shape[:2]
+        shift = texel_bias * (1.0 + np.abs(uv[0]) * width + np.abs(uv[1]) * height)
+    return sample(texels, uv, texture.filter, texture.wrap, shift)
+
+
+def surface_material(material: Material, sources: MaterialSources, points: PointAttributes,
+                     texel_bias: float = 0.0) -> SurfaceMaterial:
+    """``material``'s constants times each term's source at the points."""
+    base = SurfaceMaterial.constant(material)
+
+    def factor(term: str) -> np.ndarray | None:
+        source = sources.of(term)  # type: ignore[arg-type]
+        if source == "object":
+            return None
+        if source == "vertex":
+            return points.gloss if term == "shininess" else points.colors
+        texels = sample_map(source, points.uv, texel_bias)
+        return texels[0] if term == "shininess" else texels
+
+    colors = {}
+    for term in ("emission", "ambient", "diffuse", "specular"):
+        f = factor(term)
+        colors[term] = getattr(base, term) if f is None else getattr(base, term) * f
+    gloss = factor("shininess")
+    shininess = base.shininess if gloss is None else base.shininess * gloss
+    if gloss is not None:  # the float32 product, flushed to 0 where subnormal as on the GPU
+        shininess = np.where(shininess < _FLOAT32_TINY, 0.0, shininess)
+    return SurfaceMaterial(shininess=shininess, **colors)
+
+
+def texture_environment(primary: np.ndarray, secondary: np.ndarray, texture: TextureMap | None,
+                        uv: np.ndarray | None, texel_bias: float = 0.0) -> np.ndarray:
+    """The fragment colour (4, k) from the primary (4, k) and secondary (3, k) colours: modulated by
+    ``texture``'s texels at ``uv`` (GL_MODULATE), then the secondary added and clamped."""
+    if texture is not None:
+        primary = primary * sample_map(texture, uv, texel_bias)
+    return np.concatenate([np.minimum(primary[:3] + secondary, 1.0), primary[3:]])

@@ -1,0 +1,129 @@
+"""Material sources per term (object, vertex, texture), the texture environment and separate
+specular: GPU against the oracle, both shading frequencies."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pygl_lighting.model import (Camera, FileMesh, Material, MaterialSources, PrimitiveMesh, SceneObject, TextureMap,
+                                 Transform)
+from pygl_lighting.oracle import reference_image
+from pygl_lighting.verify import check_scene
+
+from . import assets
+from .scenes import LAMP, SUN, sphere_scene
+
+SIZE = (96, 72)
+WHITE = (1.0, 1.0, 1.0, 1.0)
+FACTORS = Material(emission=(0.1, 0.05, 0.0, 1.0), ambient=(0.6, 0.5, 0.4, 1.0), diffuse=(0.9, 0.8, 1.0, 0.9),
+                   specular=(0.8, 0.9, 1.0, 1.0), shininess=60.0)
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sources")
+    return {
+        "noise": assets.noise_image(d / "noise.png", 7, 5),
+        "noise_rgb": assets.noise_image(d / "noise_rgb.png", 6, 9, channels=3, seed=1),
+        "gloss": assets.noise_image(d / "gloss.png", 5, 4, channels=1, seed=2),
+        "checker": assets.checker_image(d / "checker.png", 4, 3, (230, 40, 20), (20, 60, 220)),
+        "sphere": assets.coloured_sphere_ply(d / "sphere.ply"),
+        "plane": assets.wide_uv_plane_obj(d / "plane.obj"),
+    }
+
+
+def _object(mesh, sources=MaterialSources(), material=FACTORS, texture=None, back=None, transform=Transform()):
+    return SceneObject("thing", mesh, transform, material, back, sources, texture)
+
+
+def _sphere(files, **kwargs):
+    return sphere_scene(objects=(_object(FileMesh(files["sphere"]), **kwargs),))
+
+
+def _plane(files, **kwargs):
+    """The wide-UV plane, seen from above at an angle."""
+    return sphere_scene(camera=Camera(eye=(0.4, 2.2, 1.6), target=(0.0, 0.0, 0.0), fov_y_deg=50.0, near=0.5, far=20.0),
+                        lights=(SUN, replace(LAMP, vector=(0.5, 1.0, 0.5))),
+                        objects=(_object(FileMesh(files["plane"]), **kwargs),))
+
+
+def _map(files, name, filter="bilinear", wrap=("repeat", "repeat")):
+    return TextureMap(files[name], filter, wrap)
+
+
+CASES = {
+    "every colour term from the vertex": lambda f: _sphere(f, sources=MaterialSources(*("vertex",) * 4)),
+    "shininess from the vertex gloss": lambda f: _sphere(f, sources=MaterialSources(shininess="vertex")),
+    "diffuse from the vertex, GL_COLOR_MATERIAL style": lambda f: _sphere(
+        f, sources=MaterialSources(ambient="vertex", diffuse="vertex"), material=replace(FACTORS, ambient=WHITE,
+                                                                                         diffuse=WHITE)),
+    "diffuse map, bilinear": lambda f: _sphere(f, sources=MaterialSources(diffuse=_map(f, "noise"))),
+    "diffuse map, nearest": lambda f: _sphere(f, sources=MaterialSources(diffuse=_map(f, "checker", "nearest"))),
+    "emission, ambient and specular maps": lambda f: _sphere(f, sources=MaterialSources(
+        emission=_map(f, "noise_rgb"), ambient=_map(f, "noise", "nearest"), specular=_map(f, "noise_rgb", "nearest"))),
+    "gloss map": lambda f: _sphere(f, sources=MaterialSources(shininess=_map(f, "gloss"))),
+    "repeat, nearest": lambda f: _plane(f, sources=MaterialSources(diffuse=_map(f, "noise", "nearest"))),
+    "clamp, bilinear": lambda f: _plane(f, sources=MaterialSources(diffuse=_map(f, "noise", wrap=("clamp", "clamp")))),
+    "mirror, bilinear": lambda f: _plane(f, sources=MaterialSources(diffuse=_map(f, "noise", wrap=("mirror", "mirror")))),
+    "mirror and clamp, nearest": lambda f: _plane(f, sources=MaterialSources(
+        diffuse=_map(f, "noise", "nearest", ("mirror", "clamp")))),
+    "modulating texture": lambda f: _sphere(f, texture=_map(f, "checker")),
+    "modulating texture, separate specular": lambda f: replace(_sphere(f, texture=_map(f, "checker")),
+                                                               separate_specular=True),
+    "separate specular without a texture": lambda f: replace(_sphere(f), separate_specular=True),
+    "everything at once": lambda f: replace(_sphere(f, sources=MaterialSources(
+        emission="vertex", ambient=_map(f, "noise_rgb"), diffuse="vertex", specular=_map(f, "noise"),
+        shininess=_map(f, "gloss", "nearest")), texture=_map(f, "checker", "nearest")), separate_specular=True),
+    "two-sided with sources": lambda f: replace(_plane(
+        f, sources=MaterialSources(diffuse=_map(f, "noise"), shininess="object"),
+        back=Material(diffuse=(0.2, 0.9, 0.3, 1.0), specular=(0.5, 0.5, 0.5, 1.0), shininess=10.0),
+        transform=Transform(rotate_deg=(160.0, 0.0, 10.0))), two_sided=True),
+    "primitive with a map": lambda f: sphere_scene(objects=(
+        _object(PrimitiveMesh("torus"), MaterialSources(diffuse=_map(f, "checker"), specular=_map(f, "noise")),
+                transform=Transform(rotate_deg=(50.0, 20.0, 0.0))),)),
+}
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("name", CASES)
+def test_sources_match_the_oracle(renderer, files, name, shading):
+    scene = replace(CASES[name](files), shading=shading)
+    report = check_scene(renderer, scene, SIZE).report
+    assert report.covered_pixels > 0.05 * SIZE[0] * SIZE[1], "the scene should cover part of the image"
+    assert report.passed, report.format()
+
+
+@pytest.mark.parametrize("change", ["texel", "filter", "wrap", "separate"])
+def test_a_wrong_source_is_caught(renderer, files, change):
+    """The comparison must see each of these mistakes, so it can fail for sources too."""
+    scene = replace(_plane(files, sources=MaterialSources(diffuse=_map(files, "noise", "nearest", ("mirror", "repeat"))),
+                           texture=_map(files, "checker")), separate_specular=True)
+    obj = scene.objects[0]
+    wrong = {
+        "texel": lambda: replace(obj, sources=MaterialSources(diffuse=_map(files, "noise_rgb", "nearest", ("mirror", "repeat")))),
+        "filter": lambda: replace(obj, sources=MaterialSources(diffuse=_map(files, "noise", "bilinear", ("mirror", "repeat")))),
+        "wrap": lambda: replace(obj, sources=MaterialSources(diffuse=_map(files, "noise", "nearest", ("repeat", "repeat")))),
+        "separate": lambda: obj,
+    }[change]()
+    wrong_scene = replace(scene, objects=(wrong,), separate_specular=change != "separate")
+    frame = renderer.render(scene, SIZE, "f4", ids=True)
+    from pygl_lighting.compare import compare
+
+    report = compare(frame.color, reference_image(wrong_scene, frame.ids), frame.ids, scene.background)
+    assert not report.passed and report.pixels_beyond_allowance > 50, report.format()
+
+
+def test_the_validated_variants_include_every_case(files):
+    """What variant_for returns for these scenes, its lights set to the material family's one of
+    each type, is among the variants test_shaders compiles."""
+    from pygl_lighting.variant import all_variants, variant_for
+
+    compiled = set(all_variants())
+    for name, make in CASES.items():
+        for shading in ("fragment", "vertex"):
+            scene = replace(make(files), shading=shading, lights=(SUN, LAMP, replace(LAMP, spot_cutoff_deg=30.0)))
+            for output_id in (False, True):
+                assert variant_for(scene, scene.objects[0], output_id) in compiled, (name, shading)
