@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from .model import Camera, Light, Material, PrimitiveMesh, Scene, SceneObject, Transform
+from .model import (Camera, FileMesh, Light, Material, MaterialSources, PrimitiveMesh, Scene, SceneObject, TextureMap,
+                    Transform)
 
 BLACK = (0.0, 0.0, 0.0, 1.0)
 WHITE = (1.0, 1.0, 1.0, 1.0)
@@ -24,6 +26,12 @@ _COARSE_SPHERE = PrimitiveMesh("sphere", (("rings", 8.0), ("segments", 12.0)))
 _RED = Material(ambient=(0.6, 0.1, 0.1, 1.0), diffuse=(0.8, 0.15, 0.1, 1.0), specular=BLACK)
 _SHINY = replace(_RED, specular=(0.9, 0.9, 0.9, 1.0), shininess=30.0)
 _KEY = Light("directional", (-0.5, 0.6, 0.8), ambient=BLACK, diffuse=WHITE, specular=WHITE)
+
+
+def data_file(name: str) -> Path:
+    """A file shipped in ``pygl_lighting/data``: ``coloured_sphere.ply`` (a sphere whose vertex
+    colours follow its position, with a gloss per vertex) and ``checker.png`` (8 x 8 cells)."""
+    return Path(str(resources.files("pygl_lighting") / "data" / name))
 
 
 def _sphere_scene(material: Material = _RED, lights: tuple[Light, ...] = (_KEY,), **changes) -> Scene:
@@ -77,10 +85,28 @@ def lecture_panels() -> list[tuple[str, Scene]]:
         ("directional light", _sphere_scene(_SHINY, lights=(replace(_KEY, vector=(0.9, 0.6, 1.6)),))),
         ("positional light", _sphere_scene(_SHINY, lights=(lamp,), attenuation="clamped")),
         ("material per object", _two_materials()),
+        ("material per vertex", _sphere_scene(_WHITE_SHINY, objects=(
+            SceneObject("sphere", FileMesh(data_file("coloured_sphere.ply")), material=_WHITE_SHINY,
+                        sources=MaterialSources(ambient="vertex", diffuse="vertex")),))),
+        ("material per texel", _textured(sources=MaterialSources(diffuse=_CHECKER))),
+        ("texture: single colour", _textured(texture=_CHECKER)),
+        ("texture: separate specular", _textured(texture=_CHECKER, separate_specular=True)),
         ("per vertex, coarse", _coarse(shading="vertex")),
         ("per fragment, coarse", _coarse(shading="fragment")),
     ]
     return panels
+
+
+_WHITE_SHINY = replace(_SHINY, ambient=(0.3, 0.3, 0.3, 1.0), diffuse=WHITE)
+_CHECKER = TextureMap(data_file("checker.png"), "nearest")
+
+
+def _textured(sources: MaterialSources = MaterialSources(), texture: TextureMap | None = None, **changes) -> Scene:
+    """A shiny white sphere turned so its checker map shows, its terms from ``sources``, modulated by
+    ``texture``."""
+    obj = SceneObject("sphere", _SPHERE, Transform(rotate_deg=(20.0, 30.0, 0.0)), _WHITE_SHINY, sources=sources,
+                      texture=texture)
+    return _sphere_scene(_WHITE_SHINY, objects=(obj,), **changes)
 
 
 def _two_materials() -> Scene:

@@ -36,6 +36,14 @@ def test_the_figures_differ_where_the_lecture_says_they_do(renderer):
     assert all(p > 0.9 for p in peaks)  # every highlight reaches white in green...
     spread = [(images[f"glossiness n = {n}"][..., 1] > 0.5).sum() for n in ("1", "5", "10", "100")]
     assert spread[0] > spread[1] > spread[2] > spread[3]  # ...and shrinks as n grows
+    per_vertex, per_texel = images["material per vertex"], images["material per texel"]
+    for image in (per_vertex, per_texel):  # the colour varies over the surface, not just the shade
+        covered = image[..., 3] > 0
+        hue = image[..., :3][covered] / np.maximum(image[..., :3][covered].sum(-1, keepdims=True), 1e-9)
+        assert np.ptp(hue, axis=0).max() > 0.2
+    single, separate = images["texture: single colour"], images["texture: separate specular"]
+    assert (separate >= single - 1e-6).all()  # the highlight is no longer darkened by the texture
+    assert (separate[..., 1] - single[..., 1]).max() > 0.3  # on the red cells it is white instead of red
 
 
 def test_contact_sheet_matches_its_golden(renderer, pgl_golden):
@@ -43,6 +51,19 @@ def test_contact_sheet_matches_its_golden(renderer, pgl_golden):
     rows = -(-len(PANELS) // 4)
     assert sheet.shape == (rows * (SMALL[1] + 18), 4 * SMALL[0], 4)
     pgl_golden.check("gallery", sheet, directory=GOLDENS)
+
+
+def test_shipped_data_files_are_what_the_test_assets_make(tmp_path):
+    """pygl_lighting/data/coloured_sphere.ply and checker.png were written by tests/assets.py."""
+    from pygl_lighting.gallery import data_file
+
+    from . import assets
+
+    ply = assets.coloured_sphere_ply(tmp_path / "sphere.ply", rings=16, segments=32)
+    assert ply.read_text() == data_file("coloured_sphere.ply").read_text()
+    checker = assets.checker_image(tmp_path / "checker.png", 8, 8, (200, 40, 30), (235, 225, 200))
+    with Image.open(checker) as made, Image.open(data_file("checker.png")) as shipped:
+        assert np.array_equal(np.asarray(made), np.asarray(shipped))
 
 
 def test_attenuation_plot(tmp_path):
