@@ -29,21 +29,27 @@ def checker_image(path: Path, cells: int, cell_px: int, a: tuple[int, ...], b: t
     return write_image(path, np.where(index[..., None] == 0, np.array(a), np.array(b)).astype(np.uint8))
 
 
-def coloured_sphere_ply(path: Path, rings: int = 16, segments: int = 32) -> Path:
+def coloured_sphere_ply(path: Path, rings: int = 16, segments: int = 32, color: tuple[int, ...] | None = None,
+                        gloss: float | None = None) -> Path:
     """A sphere (ASCII PLY) with normals, texture coordinates, vertex colours that vary with the
-    position, and a gloss that grows from the south pole to the north."""
+    position, and a gloss that grows from the south pole to the north; or the one RGBA8 ``color``
+    and ``gloss`` everywhere, where given."""
     mesh = build_mesh(PrimitiveMesh("sphere", (("rings", float(rings)), ("segments", float(segments)))))
     p = mesh.positions
     colors = np.round(np.clip(np.stack([0.5 + 0.5 * p[:, 0], 0.5 + 0.5 * p[:, 1], 0.5 - 0.5 * p[:, 2],
                                         0.6 + 0.4 * p[:, 1]], 1), 0, 1) * 255).astype(int)
-    gloss = 0.5 + 0.5 * p[:, 1]
+    glosses = 0.5 + 0.5 * p[:, 1]
+    if color is not None:
+        colors[:] = color
+    if gloss is not None:
+        glosses[:] = gloss
     lines = ["ply", "format ascii 1.0", f"element vertex {len(p)}",
              *(f"property float {n}" for n in ("x", "y", "z", "nx", "ny", "nz", "s", "t")),
              *(f"property uchar {n}" for n in ("red", "green", "blue", "alpha")), "property float gloss",
              f"element face {len(mesh.indices)}", "property list uchar int vertex_indices", "end_header"]
     for v in range(len(p)):
         lines.append(" ".join([*(f"{x:.9g}" for x in (*p[v], *mesh.normals[v], *mesh.texcoords[v])),
-                               *(str(c) for c in colors[v]), f"{gloss[v]:.9g}"]))
+                               *(str(c) for c in colors[v]), f"{glosses[v]:.9g}"]))
     lines += [f"3 {a} {b} {c}" for a, b, c in mesh.indices]
     path.write_text("\n".join(lines) + "\n")
     return path
