@@ -6,7 +6,8 @@ Measured (run as ``.venv/bin/python benchmarks/bench_frame.py [--size 1920x1080]
    default scene lit by its 2 lights, by its directional light only, and the same geometry with every
    material turned into emission only, which compiles the flat-colour variant (no lights, no
    varyings). lit/flat is the cost of the lighting itself; the rest (clears, rasterising, depth, the
-   vertex stage) is common to both.
+   vertex stage) is common to both. And the 2-light scene with every diffuse term from a bilinear
+   map and the same map modulating the result: textured/lit is the cost of the two samples.
 2. readback: ``Renderer.render`` (draw + read colour and ids) against ``draw`` + finish, f4 with ids.
 3. the float64 oracle ``reference_image``, single-threaded, as pixel-lights per second
    (covered pixels * lights / seconds), for 2 lights and 1 light, at the full and at half size.
@@ -33,7 +34,8 @@ import moderngl  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
-from pygl_lighting.model import Material, Scene  # noqa: E402
+from pygl_lighting.gallery import data_file  # noqa: E402
+from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402
 from pygl_lighting.scene_file import load_scene  # noqa: E402
 from pygl_lighting.variant import variant_for  # noqa: E402
@@ -56,6 +58,13 @@ def flat_twin(scene: Scene) -> Scene:
         return Material(emission=m.diffuse, ambient=(0.0, 0.0, 0.0, 1.0),
                         diffuse=(0.0, 0.0, 0.0, m.diffuse[3]), specular=(0.0, 0.0, 0.0, 1.0))
     return dataclasses.replace(scene, objects=tuple(dataclasses.replace(o, material=flat(o.material)) for o in scene.objects))
+
+
+def textured_twin(scene: Scene) -> Scene:
+    """Same scene; every diffuse term from the checker map, which also modulates the result."""
+    checker = TextureMap(data_file("checker.png"))
+    return dataclasses.replace(scene, objects=tuple(dataclasses.replace(
+        o, sources=MaterialSources(diffuse=checker), texture=checker) for o in scene.objects))
 
 
 def one_light(scene: Scene) -> Scene:
@@ -116,7 +125,7 @@ def main() -> None:
     ctx = create_context()
     renderer = Renderer(ctx)
     lit2 = load_scene()
-    lit1, flat = one_light(lit2), flat_twin(lit2)
+    lit1, flat, textured = one_light(lit2), flat_twin(lit2), textured_twin(lit2)
     print(f"GL_RENDERER: {ctx.info['GL_RENDERER']}  (backend {ctx.extra['backend']}); os.cpu_count() = {os.cpu_count()}")
     print(f"size {size[0]}x{size[1]}, {args.frames} frames per case after {WARMUP} warm-up rounds, interleaved\n")
     print("Variants (fragment defines per object):")
@@ -128,6 +137,7 @@ def main() -> None:
         "(a) lit, 2 lights": draw_case(renderer, ctx, lit2, size, False),
         "(b) flat (emission only)": draw_case(renderer, ctx, flat, size, False),
         "(c) lit, 1 light (directional)": draw_case(renderer, ctx, lit1, size, False),
+        "(d) lit, 2 lights, 2 maps": draw_case(renderer, ctx, textured, size, False),
     }, args.frames)
     print("\n1. draw + finish, f4, no ids          median ms    min ms")
     for name, values in frames.items():
@@ -135,7 +145,8 @@ def main() -> None:
     med = {name: statistics.median(v) for name, v in frames.items()}
     flat_ms = med["(b) flat (emission only)"]
     print(f"  ratio lit/flat, 2 lights: {med['(a) lit, 2 lights'] / flat_ms:.2f}   "
-          f"1 light: {med['(c) lit, 1 light (directional)'] / flat_ms:.2f}")
+          f"1 light: {med['(c) lit, 1 light (directional)'] / flat_ms:.2f}   "
+          f"textured/lit, 2 lights: {med['(d) lit, 2 lights, 2 maps'] / med['(a) lit, 2 lights']:.2f}")
 
     readback = interleaved({
         "draw + finish": draw_case(renderer, ctx, lit2, size, True),

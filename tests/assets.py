@@ -73,3 +73,15 @@ def wide_uv_plane_obj(path: Path, low: float = -1.25, high: float = 2.25, divisi
             lines += [f"f {a}/{a}/1 {b}/{b}/1 {d}/{d}/1", f"f {a}/{a}/1 {d}/{d}/1 {c}/{c}/1"]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def source_case_files(folder: Path) -> dict[str, Path]:
+    """The maps and meshes of tests/test_material_sources.py's cases, written to ``folder``."""
+    return {
+        "noise": noise_image(folder / "noise.png", 7, 5),
+        "noise_rgb": noise_image(folder / "noise_rgb.png", 6, 9, channels=3, seed=1),
+        "gloss": noise_image(folder / "gloss.png", 5, 4, channels=1, seed=2),
+        "checker": checker_image(folder / "checker.png", 4, 3, (230, 40, 20), (20, 60, 220)),
+        "sphere": coloured_sphere_ply(folder / "sphere.ply"),
+        "plane": wide_uv_plane_obj(folder / "plane.obj"),
+    }

@@ -24,15 +24,7 @@ FACTORS = Material(emission=(0.1, 0.05, 0.0, 1.0), ambient=(0.6, 0.5, 0.4, 1.0),
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
-    d = tmp_path_factory.mktemp("sources")
-    return {
-        "noise": assets.noise_image(d / "noise.png", 7, 5),
-        "noise_rgb": assets.noise_image(d / "noise_rgb.png", 6, 9, channels=3, seed=1),
-        "gloss": assets.noise_image(d / "gloss.png", 5, 4, channels=1, seed=2),
-        "checker": assets.checker_image(d / "checker.png", 4, 3, (230, 40, 20), (20, 60, 220)),
-        "sphere": assets.coloured_sphere_ply(d / "sphere.ply"),
-        "plane": assets.wide_uv_plane_obj(d / "plane.obj"),
-    }
+    return assets.source_case_files(tmp_path_factory.mktemp("sources"))
 
 
 def _object(mesh, sources=MaterialSources(), material=FACTORS, texture=None, back=None, transform=Transform()):
