@@ -21,6 +21,9 @@ if TYPE_CHECKING:
     import trimesh
 
 Attribute = Literal["texcoords", "colors", "gloss"]
+# The largest texture coordinate a mesh file may hold, as scene files limit their numbers. Beyond a
+# few thousand, float32 cannot place a sample within a texel of a large map: expect failed checks.
+MAX_TEXCOORD = 1e6
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,6 +191,9 @@ def _file_texcoords(path: Path, geometry: trimesh.Trimesh, count: int) -> np.nda
                         f"got shape {uv.shape} for {count} vertices")
     if not np.isfinite(uv).all():
         raise MeshError(f"{path}: texture coordinates of vertex {_first(~np.isfinite(uv))} are not finite")
+    if (np.abs(uv) > MAX_TEXCOORD).any():
+        raise MeshError(f"{path}: texture coordinates of vertex {_first(np.abs(uv) > MAX_TEXCOORD)} exceed "
+                        f"{MAX_TEXCOORD:g} in magnitude (the shader computes in float32)")
     face = geometry.metadata.get("_ply_raw", {}).get("face")
     if face is not None and "texcoord" in face["properties"]:
         _check_ply_corner_texcoords(path, face["data"]["texcoord"], np.asarray(geometry.faces), uv)

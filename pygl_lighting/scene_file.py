@@ -355,13 +355,14 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
 
 def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: TextureMap | None, where: str) -> None:
     """The mesh must carry what the sources read: vertex colours, gloss, texture coordinates."""
-    needs = [(f"{where}.material.{term}", _ATTRIBUTE[term if source == "vertex" else "texture"], term)
+    needs = [(f"{where}.material.{term}", _ATTRIBUTE[term if source == "vertex" else "texture"],
+              f"the {term} term's source")
              for term in MATERIAL_TERMS if (source := sources.of(term)) != "object"]
     if texture is not None:
-        needs.append((f"{where}.texture", "texcoords", "texture"))
-    for path, attribute, term in needs:
+        needs.append((f"{where}.texture", "texcoords", "the object's texture"))
+    for path, attribute, needed_for in needs:
         try:
-            require(mesh, attribute, f"the {term}'s source")
+            require(mesh, attribute, needed_for)
         except MeshError as exc:
             raise SceneError(path, str(exc)) from None
 

@@ -1,7 +1,7 @@
 """Texture images, and OpenGL's sampling of them in float64. No OpenGL here.
 
-``load_texture`` reads an image's texels as stored: c / 255, no sRGB decoding, as fixed-function
-OpenGL used them, bottom row first (t = 0). ``sample`` is the GL 4.5 specification's level-0
+``load_texture`` reads an image's texels as stored: c / 255 (in float32, exactly what the host
+uploads), no sRGB decoding, as fixed-function OpenGL used them, bottom row first (t = 0). ``sample`` is the GL 4.5 specification's level-0
 sampling (§8.14.2: GL_NEAREST and GL_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
 GL_MIRRORED_REPEAT), which the oracle uses. The host uploads textures as float32 (RGBA32F):
 llvmpipe filters those exactly (within 1e-6 of ``sample``), while it blends RGBA8 textures with
@@ -21,7 +21,8 @@ from .errors import TextureError
 from .model import Filter, Wrap
 
 # The largest width or height accepted: GL_MAX_TEXTURE_SIZE of most GPUs and of llvmpipe. Pillow's
-# decompression-bomb check also refuses images of more than 2 * Image.MAX_IMAGE_PIXELS pixels.
+# decompression-bomb check also refuses images of more than 2 * Image.MAX_IMAGE_PIXELS pixels
+# (about 179 M, e.g. 13,000 x 13,000); each texel takes 16 bytes in memory (float32 RGBA).
 MAX_TEXTURE_SIZE = 16384
 
 # Pillow modes of 8-bit images, all of which convert to RGBA exactly: L -> (L, L, L, 1),
@@ -30,8 +31,8 @@ _MODES = ("L", "LA", "RGB", "RGBA", "P")
 
 
 def load_texture(path: Path) -> np.ndarray:
-    """The texels of an image file as (H, W, 4) float64 RGBA in [0, 1], row 0 the image's bottom
-    row (t = 0 in OpenGL), values exactly c / 255 (no sRGB decoding).
+    """The texels of an image file as (H, W, 4) float32 RGBA in [0, 1], row 0 the image's bottom
+    row (t = 0 in OpenGL), values c / 255 rounded to float32 (no sRGB decoding), as the GPU gets them.
 
     Any format Pillow reads, in an 8-bit mode: L, LA, RGB, RGBA or palette; at most
     MAX_TEXTURE_SIZE texels a side. Each file is read once until it changes (the cache key has its
@@ -49,7 +50,7 @@ def load_texture(path: Path) -> np.ndarray:
     return _load(path, status.st_mtime_ns, status.st_size)
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=16)
 def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
     """``load_texture``'s work, cached by the file's identity as well as its path."""
     try:
@@ -64,7 +65,7 @@ def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
             rgba = np.asarray(image.convert("RGBA"))  # decodes the pixels: a truncated file fails here
     except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:  # Pillow's ways to fail
         raise TextureError(f"{path}: cannot read the image ({type(exc).__name__}: {exc})") from None
-    texels = rgba[::-1] / 255.0  # the file's first row is the image's top row
+    texels = np.ascontiguousarray((rgba[::-1] / 255.0).astype(np.float32))  # the file's first row is the top
     texels.flags.writeable = False  # shared by every caller through the cache
     return texels
 

@@ -73,6 +73,18 @@ CASES = {
         f, sources=MaterialSources(diffuse=_map(f, "noise"), shininess="object"),
         back=Material(diffuse=(0.2, 0.9, 0.3, 1.0), specular=(0.5, 0.5, 0.5, 1.0), shininess=10.0),
         transform=Transform(rotate_deg=(160.0, 0.0, 10.0))), two_sided=True),
+    "two-sided, separate specular, modulated": lambda f: replace(_plane(
+        f, sources=MaterialSources(specular=_map(f, "noise_rgb")), texture=_map(f, "checker"),
+        back=Material(diffuse=(0.2, 0.9, 0.3, 1.0), specular=(0.9, 0.2, 0.2, 1.0), shininess=6.0),
+        transform=Transform(rotate_deg=(160.0, 0.0, 10.0))), two_sided=True, separate_specular=True),
+    "specular sums over 1, separate, coarse": lambda f: replace(sphere_scene(
+        lights=(replace(SUN, specular=(3.0, 3.0, 3.0, 1.0)), replace(LAMP, specular=(2.0, 2.0, 2.0, 1.0))),
+        objects=(_object(PrimitiveMesh("sphere", (("rings", 6.0), ("segments", 10.0))),
+                         material=replace(FACTORS, shininess=4.0), texture=_map(f, "checker")),)),
+        separate_specular=True),
+    "RGBA modulating map": lambda f: _sphere(f, texture=_map(f, "noise", "nearest")),
+    "gloss map from an RGB image (red channel)": lambda f: _sphere(f, sources=MaterialSources(
+        shininess=_map(f, "noise_rgb", "nearest"))),
     "primitive with a map": lambda f: sphere_scene(objects=(
         _object(PrimitiveMesh("torus"), MaterialSources(diffuse=_map(f, "checker"), specular=_map(f, "noise")),
                 transform=Transform(rotate_deg=(50.0, 20.0, 0.0))),)),
@@ -119,3 +131,33 @@ def test_the_validated_variants_include_every_case(files):
             scene = replace(make(files), shading=shading, lights=(SUN, LAMP, replace(LAMP, spot_cutoff_deg=30.0)))
             for output_id in (False, True):
                 assert variant_for(scene, scene.objects[0], output_id) in compiled, (name, shading)
+
+
+def test_a_quarter_texel_shift_is_beyond_the_allowance(renderer, files):
+    """The float32 allowance for texture samples is a few ulps of the texel coordinate: a sample a
+    quarter of a texel off must still fail."""
+    from pygl_lighting.compare import compare
+    from pygl_lighting.oracle import float32_allowance
+
+    for texture in (_map(files, "noise", "nearest"), _map(files, "noise")):
+        scene = _plane(files, sources=MaterialSources(diffuse=texture))
+        frame = renderer.render(scene, SIZE, "f4", ids=True)
+        covered = frame.ids[..., 0] > 0
+        shifted = reference_image(scene, frame.ids, texel_bias=0.25 / (1.0 + 2.25 * 7 + 2.25 * 5))
+        report = compare(frame.color, shifted, frame.ids, scene.background,
+                         allowance=float32_allowance(scene, frame.ids, covered))
+        assert report.pixels_beyond_allowance > 50, (texture.filter, report.format())
+
+
+def test_a_map_that_changes_on_disk_is_uploaded_again(renderer, tmp_path):
+    path = assets.noise_image(tmp_path / "map.png", 4, 4, seed=5)
+    scene = sphere_scene(objects=(_object(PrimitiveMesh("sphere"), MaterialSources(diffuse=TextureMap(path))),))
+    assert check_scene(renderer, scene, SIZE).report.passed
+    before = renderer.render(scene, SIZE, "f4").color.copy()
+    assets.noise_image(path, 4, 4, seed=6)
+    import os
+
+    os.utime(path, ns=(os.stat(path).st_atime_ns, os.stat(path).st_mtime_ns + 10**9))  # a new mtime, surely
+    report = check_scene(renderer, scene, SIZE).report
+    assert report.passed, report.format()
+    assert not np.array_equal(renderer.render(scene, SIZE, "f4").color, before)

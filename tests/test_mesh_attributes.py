@@ -354,3 +354,8 @@ def test_a_files_own_normals_are_kept(tmp_path, binary):
     document["nodes"][0]["rotation"] = [0.0, 0.0, np.sqrt(0.5), np.sqrt(0.5)]  # 90 degrees about +Z
     gltf = load(write_gltf(tmp_path / "n.glb", document, blob))
     np.testing.assert_allclose(gltf.normals, normals[:, [1, 0, 2]] * [-1, 1, 1], atol=1e-6)
+
+
+def test_texture_coordinates_beyond_float32_range_are_refused(obj_mesh):
+    with pytest.raises(MeshError, match=r"texture coordinates of vertex 1 exceed 1e\+06 in magnitude"):
+        obj_mesh("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1e7 0\nvt 0 1\nf 1/1 2/2 3/3\n")

@@ -49,9 +49,10 @@ def test_modes_give_exact_rgba_bottom_row_first(tmp_path, mode):
     image = Image.fromarray(stored)
     assert image.mode == mode
     texels = load_texture(save(image, tmp_path / "t.png"))
-    assert texels.shape == (2, 3, 4) and texels.dtype == np.float64
-    np.testing.assert_array_equal(texels, expected[::-1])  # exactly c / 255, the file's last row first
-    np.testing.assert_array_equal(texels[0, 0], expected[1, 0])
+    assert texels.shape == (2, 3, 4) and texels.dtype == np.float32
+    # c / 255 as the float32 texture holds it, the file's last row first
+    np.testing.assert_array_equal(texels, expected[::-1].astype(np.float32))
+    np.testing.assert_array_equal(texels[0, 0], expected[1, 0].astype(np.float32))
 
 
 def test_palette_image_keeps_its_colours_and_transparency(tmp_path):
@@ -60,7 +61,7 @@ def test_palette_image_keeps_its_colours_and_transparency(tmp_path):
     image.putdata([0, 1, 2, 3, 3, 0])
     texels = load_texture(save(image, tmp_path / "p.png", transparency=1))
     np.testing.assert_array_equal(texels[1], [[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 1]])  # the top row
-    np.testing.assert_array_equal(texels[0], [[0.2, 0.4, 0.6, 1], [0.2, 0.4, 0.6, 1], [1, 0, 0, 1]])
+    np.testing.assert_array_equal(texels[0], np.float32([[0.2, 0.4, 0.6, 1], [0.2, 0.4, 0.6, 1], [1, 0, 0, 1]]))
 
 
 @pytest.mark.parametrize(("mode", "colour", "rgb"), [("RGB", (200, 120, 40), (200, 120, 40)), ("L", 90, (90, 90, 90))])

@@ -76,7 +76,7 @@ class Renderer:
         self._meshes: dict[MeshSource, _GpuMesh] = {}
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
         self._targets: dict[tuple[tuple[int, int], str, bool], _Target] = {}
-        self._textures: dict[TextureMap, moderngl.Texture] = {}
+        self._textures: dict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = {}
         self._lights = ctx.buffer(reserve=MAX_LIGHTS * LIGHT_DTYPE.itemsize)
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
 
@@ -188,14 +188,16 @@ class Renderer:
         return buffer
 
     def _texture(self, texture: TextureMap) -> moderngl.Texture:
-        """The map uploaded once, as float32 texels: llvmpipe filters 8-bit textures with 8-bit weights
-        (off by up to 5e-3), float32 ones exactly."""
-        gl_texture = self._textures.get(texture)
-        if gl_texture is None:
-            texels = load_texture(texture.path)
+        """The map uploaded once (again when its file changes, as the oracle rereads it), as float32
+        texels: llvmpipe filters 8-bit textures with 8-bit weights (off by up to 5e-3), float32 exactly."""
+        texels = load_texture(texture.path)
+        uploaded, gl_texture = self._textures.get(texture, (None, None))
+        if uploaded is not texels:
+            if gl_texture is not None:
+                gl_texture.release()
             height, width = texels.shape[:2]
             try:
-                gl_texture = self.ctx.texture((width, height), 4, texels.astype("f4").tobytes(), dtype="f4")
+                gl_texture = self.ctx.texture((width, height), 4, texels, dtype="f4")
             except moderngl.Error as exc:
                 raise RenderError(f"{texture.path}: cannot create a {width}x{height} texture: {exc}") from None
             gl_texture.filter = (moderngl.NEAREST,) * 2 if texture.filter == "nearest" else (moderngl.LINEAR,) * 2
@@ -206,7 +208,7 @@ class Renderer:
                 for axis, mode in zip((_GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T), texture.wrap):
                     if mode == "mirror":
                         parameter(_GL_TEXTURE_2D, axis, _GL_MIRRORED_REPEAT)
-            self._textures[texture] = gl_texture
+            self._textures[texture] = (texels, gl_texture)
         return gl_texture
 
     def _target(self, size: tuple[int, int], dtype: str, ids: bool) -> _Target:

@@ -15,7 +15,7 @@
 //   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
 //
 // With PGL_SEPARATE_SPECULAR the specular terms form a second sum, clamped on its own and added
-// after the texture environment (pgl_material.glsl); otherwise they are part of the one sum.
+// after the texture environment (pgl_texture_env.glsl); otherwise they are part of the one sum.
 //
 // All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
 // at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
