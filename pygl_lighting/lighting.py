@@ -130,10 +130,11 @@ def spot_factor(L: np.ndarray, axis: np.ndarray, light: Light, bias: float = 0.0
 
 
 def shade(P: np.ndarray, normals: np.ndarray, material: SurfaceMaterial, lighting: Lighting,
-          separate_specular: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """The primary RGBA colour (4, k) and the secondary RGB colour (3, k), each clamped to [0, 1],
-    at surface points ``P`` (3, k) with (not necessarily unit) ``normals`` (3, k), all in the space of
-    ``lighting``. The secondary colour holds the specular terms with ``separate_specular``, else 0."""
+          separate_specular: bool = False) -> np.ndarray:
+    """The RGBA colour (4, k), clamped to [0, 1], at surface points ``P`` (3, k) with (not
+    necessarily unit) ``normals`` (3, k), all in the space of ``lighting``. With
+    ``separate_specular``, (7, k): the primary colour without the specular terms, then the
+    secondary RGB colour, their sum clamped on its own."""
     k = P.shape[1]
     N = safe_normalize(normals)
     if lighting.view_direction is None:
@@ -159,7 +160,7 @@ def shade(P: np.ndarray, normals: np.ndarray, material: SurfaceMaterial, lightin
         s = np.where(n_dot_l > lighting.gate_bias,
                      specular_factor(N, L, V, material.shininess, lighting.specular_model), 0.0)
         color += att * (_rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0))
-        specular += att * _rgb(light.specular) * k_s * s
+        specular += _rgb(light.specular) * k_s * (att * s)  # (k,) products first: one pass over (3, k)
     alpha = np.broadcast_to(material.diffuse[3:], (1, k))
-    secondary = np.clip(specular, 0.0, 1.0) if separate_specular else np.zeros((3, k))
-    return np.concatenate([np.clip(color, 0.0, 1.0), alpha]), secondary
+    parts = [color, alpha, specular] if separate_specular else [color, alpha]
+    return np.clip(np.concatenate(parts), 0.0, 1.0)

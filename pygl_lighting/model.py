@@ -19,7 +19,7 @@ AttenuationForm = Literal["clamped", "unclamped"]
 Shading = Literal["fragment", "vertex"]  # where the equation is evaluated: Phong or Gouraud shading
 ProfileName = Literal["lecture", "gl21"]  # whose defaults and ranges a scene file follows
 Filter = Literal["nearest", "bilinear"]  # GL_NEAREST, GL_LINEAR; level 0 only, no mipmaps
-Wrap = Literal["repeat", "clamp", "mirror"]  # GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT
+Wrap = Literal["repeat", "clamp", "mirror", "border"]  # GL_REPEAT, _CLAMP_TO_EDGE, _MIRRORED_REPEAT, _CLAMP_TO_BORDER
 MaterialTerm = Literal["emission", "ambient", "diffuse", "specular", "shininess"]
 MATERIAL_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular", "shininess")
 
@@ -66,12 +66,14 @@ class Material:
 @dataclass(frozen=True)
 class TextureMap:
     """An image file sampled with texture coordinates (u, v), (0, 0) at the image's bottom-left
-    corner as in OpenGL; ``wrap`` is (along u, along v). Texel values are used as stored (c / 255,
+    corner as in OpenGL; ``wrap`` is (along u, along v); ``border_color`` is what "border" gives
+    outside the image (GL's default: transparent black). Texel values are used as stored (c / 255,
     no sRGB decoding), as fixed-function OpenGL did, and only level 0 is sampled (no mipmaps)."""
 
     path: Path
     filter: Filter = "bilinear"
     wrap: tuple[Wrap, Wrap] = ("repeat", "repeat")
+    border_color: Color = (0.0, 0.0, 0.0, 0.0)
 
 
 # Where a material term comes from: the object's constant alone ("object"), or the constant times

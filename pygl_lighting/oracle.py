@@ -164,17 +164,19 @@ def reference_image(
 
         def lit(P: np.ndarray, N: np.ndarray, points: dict[str, np.ndarray],
                 facing_front: np.ndarray | bool = True) -> np.ndarray:
-            """Primary and secondary colours (7, k): front faces with the material; with two-sided
+            """``shade``'s colours (4 or 7, k): front faces with the material; with two-sided
             lighting, back faces with the back material and the normal reversed."""
-            facing_front = np.broadcast_to(facing_front, P.shape[1])
-            out = np.empty((7, P.shape[1]))
-            sides = ((facing_front, front, 1.0), (~facing_front, back, -1.0)) if scene.two_sided else (
-                (slice(None), front, 1.0),)
-            for where, material, sign in sides:
+            def side(material: Material, where: np.ndarray | slice, sign: float) -> np.ndarray:
                 surface = surface_material(material, obj.sources, _points({k: v[:, where] for k, v in points.items()}),
                                            texel_bias)
-                primary, secondary = shade(P[:, where], sign * N[:, where], surface, lighting, scene.separate_specular)
-                out[:4, where], out[4:, where] = primary, secondary
+                return shade(P[:, where], sign * N[:, where], surface, lighting, scene.separate_specular)
+
+            if not scene.two_sided:
+                return side(front, slice(None), 1.0)
+            facing_front = np.broadcast_to(facing_front, P.shape[1])
+            out = np.empty((7 if scene.separate_specular else 4, P.shape[1]))
+            out[:, facing_front] = side(front, facing_front, 1.0)
+            out[:, ~facing_front] = side(back, ~facing_front, -1.0)
             return out
 
         covering = np.zeros(len(mesh.indices), bool)  # set up only the triangles that cover a pixel
@@ -190,7 +192,7 @@ def reference_image(
         per_vertex = scene.shading == "vertex"
         vertex_points = {name: attributes[name].T for name in names}
         if per_vertex:  # the vertices lit and clamped, as fixed-function GL did; then blended
-            colors = lit(positions.T, normals.T, vertex_points).T[faces]  # (t, 3 vertices, 7)
+            colors = lit(positions.T, normals.T, vertex_points).T[faces]  # (t, 3 vertices, 4 or 7)
             if scene.two_sided:
                 back_colors = lit(positions.T, normals.T, vertex_points, False).T[faces]
                 colors = np.where(front_facing[:, None, None], colors, back_colors)
@@ -221,7 +223,7 @@ def reference_image(
                 points = dict(zip(names, split))
                 blended = lit(interpolated[:3], interpolated[3:6], points, front_facing[triangle])
                 pixel_uv = points.get("uv")
-            image[chunk] = texture_environment(blended[:4], blended[4:], obj.texture, pixel_uv, texel_bias).T
+            image[chunk] = texture_environment(blended, obj.texture, pixel_uv, texel_bias).T
     return image.reshape(height, width, 4)
 
 

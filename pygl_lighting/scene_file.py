@@ -482,7 +482,7 @@ def _back_material(data: Any, where: str, profile: Profile, sources: MaterialSou
     return Material(**values)
 
 
-_TEXTURE_FIELDS = ("map", "filter", "wrap")
+_TEXTURE_FIELDS = ("map", "filter", "wrap", "border_color")
 
 
 def _texture_fields(f: _Fields, base_dir: Path) -> TextureMap:
@@ -496,12 +496,15 @@ def _texture_fields(f: _Fields, base_dir: Path) -> TextureMap:
         raise SceneError(where, str(exc)) from None
     filter_ = f.take("filter", _choice(("bilinear", "nearest")), "bilinear")
     wrap = f.take("wrap", _wrap, ("repeat", "repeat"))
-    return TextureMap(path, filter_, wrap)  # type: ignore[arg-type]
+    border = f.take("border_color", _unit_color, None)
+    if border is not None and "border" not in wrap:
+        raise SceneError(f.path("border_color"), "is only used with the wrap mode 'border'")
+    return TextureMap(path, filter_, wrap, border or TextureMap(path).border_color)  # type: ignore[arg-type]
 
 
 def _wrap(value: Any, where: str) -> tuple[str, str]:
     """One wrap mode for both axes, or [along u, along v]."""
-    modes = _choice(("repeat", "clamp", "mirror"))
+    modes = _choice(("repeat", "clamp", "mirror", "border"))
     if isinstance(value, list):
         if len(value) != 2:
             raise SceneError(where, "must be a wrap mode or an array of 2 (along u, along v)")

@@ -41,7 +41,7 @@ def sample_map(texture: TextureMap, uv: np.ndarray, texel_bias: float = 0.0) -> 
     if texel_bias:
         height, width = texels.shape[:2]
         shift = texel_bias * (1.0 + np.abs(uv[0]) * width + np.abs(uv[1]) * height)
-    return sample(texels, uv, texture.filter, texture.wrap, shift)
+    return sample(texels, uv, texture.filter, texture.wrap, shift, texture.border_color)
 
 
 def surface_material(material: Material, sources: MaterialSources, points: PointAttributes,
@@ -69,10 +69,13 @@ def surface_material(material: Material, sources: MaterialSources, points: Point
     return SurfaceMaterial(shininess=shininess, **colors)
 
 
-def texture_environment(primary: np.ndarray, secondary: np.ndarray, texture: TextureMap | None,
-                        uv: np.ndarray | None, texel_bias: float = 0.0) -> np.ndarray:
-    """The fragment colour (4, k) from the primary (4, k) and secondary (3, k) colours: modulated by
-    ``texture``'s texels at ``uv`` (GL_MODULATE), then the secondary added and clamped."""
-    if texture is not None:
-        primary = primary * sample_map(texture, uv, texel_bias)
-    return np.concatenate([np.minimum(primary[:3] + secondary, 1.0), primary[3:]])
+def texture_environment(lit: np.ndarray, texture: TextureMap | None, uv: np.ndarray | None,
+                        texel_bias: float = 0.0) -> np.ndarray:
+    """The fragment colour (4, k) from ``lighting.shade``'s colours ``lit``, (4, k) or with the
+    secondary colour (7, k): modulated by ``texture``'s texels at ``uv`` (GL_MODULATE), then the
+    secondary added and clamped."""
+    primary = lit[:4] if texture is None else lit[:4] * sample_map(texture, uv, texel_bias)
+    # The clamp matters even with neither: per vertex, a pixel centre a hair outside its triangle
+    # extrapolates the clamped vertex colours past 1.
+    rgb = primary[:3] if len(lit) == 4 else primary[:3] + lit[4:]
+    return np.concatenate([np.minimum(rgb, 1.0), primary[3:]])

@@ -71,7 +71,7 @@ def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
 
 
 def sample(texels: np.ndarray, uv: np.ndarray, filter: Filter, wrap: tuple[Wrap, Wrap],
-           shift: float | np.ndarray = 0.0) -> np.ndarray:
+           shift: float | np.ndarray = 0.0, border_color: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
     """The (4, k) RGBA samples of ``texels`` (H, W, 4, bottom row first) at texture coordinates
     ``uv`` (2, k), exactly as OpenGL samples level 0 (GL 4.5 §8.14.2), in float64.
 
@@ -81,7 +81,8 @@ def sample(texels: np.ndarray, uv: np.ndarray, filter: Filter, wrap: tuple[Wrap,
     with weights frac(x - 1/2), frac(y - 1/2). ``wrap`` is (along u, along v), applied to integer
     texel coordinates c of a size-N axis: ``"repeat"`` c mod N; ``"clamp"`` (GL_CLAMP_TO_EDGE)
     clamp(c, 0, N - 1); ``"mirror"`` (GL_MIRRORED_REPEAT) (N - 1) - m((c mod 2N) - N), where
-    m(a) = a if a >= 0 else -(1 + a). Raises ValueError for a non-finite sample position.
+    m(a) = a if a >= 0 else -(1 + a); ``"border"`` (GL_CLAMP_TO_BORDER) c inside [0, N), and
+    ``border_color`` for a texel outside. Raises ValueError for a non-finite sample position.
     """
     texels = np.asarray(texels)
     if texels.ndim != 3 or texels.shape[2] != 4 or not texels.shape[0] or not texels.shape[1]:
@@ -91,25 +92,33 @@ def sample(texels: np.ndarray, uv: np.ndarray, filter: Filter, wrap: tuple[Wrap,
         raise ValueError(f"uv must be a (2, k) array, got shape {uv.shape}")
     height, width = texels.shape[:2]
     x, y = uv[0] * width + shift, uv[1] * height + shift
+    if "border" in wrap:  # a frame of the border colour around the image; the indices move by one
+        framed = np.empty((height + 2, width + 2, 4), texels.dtype)
+        framed[:] = border_color
+        framed[1:-1, 1:-1] = texels
+        texels = framed
     if not (np.isfinite(x).all() and np.isfinite(y).all()):
         bad = np.count_nonzero(~(np.isfinite(x) & np.isfinite(y)))
         raise ValueError(f"{bad} of {uv.shape[1]} texture sample positions are not finite (NaN or infinity)")
+    def index(c: np.ndarray, size: int, mode: Wrap) -> np.ndarray:
+        return _wrap(c, size, mode) + ("border" in wrap)
+
     if filter == "nearest":
-        return texels[_wrap(np.floor(y), height, wrap[1]), _wrap(np.floor(x), width, wrap[0])].T
+        return texels[index(np.floor(y), height, wrap[1]), index(np.floor(x), width, wrap[0])].T
     if filter != "bilinear":
         raise ValueError(f"unknown texture filter {filter!r}")
     x0, y0 = np.floor(x - 0.5), np.floor(y - 0.5)
     alpha, beta = (x - 0.5 - x0)[:, None], (y - 0.5 - y0)[:, None]
-    i0, i1 = _wrap(x0, width, wrap[0]), _wrap(x0 + 1.0, width, wrap[0])
-    j0, j1 = _wrap(y0, height, wrap[1]), _wrap(y0 + 1.0, height, wrap[1])
+    i0, i1 = index(x0, width, wrap[0]), index(x0 + 1.0, width, wrap[0])
+    j0, j1 = index(y0, height, wrap[1]), index(y0 + 1.0, height, wrap[1])
     blended = ((1.0 - alpha) * (1.0 - beta) * texels[j0, i0] + alpha * (1.0 - beta) * texels[j0, i1]
                + (1.0 - alpha) * beta * texels[j1, i0] + alpha * beta * texels[j1, i1])
     return blended.T
 
 
 def _wrap(c: np.ndarray, size: int, wrap: Wrap) -> np.ndarray:
-    """Indices in [0, size) of the integer texel coordinates ``c``, wrapped as ``sample`` says;
-    ``c`` is held in floats, so huge coordinates wrap without overflowing."""
+    """Indices in [0, size) of the integer texel coordinates ``c``, wrapped as ``sample`` says, or -1
+    and ``size`` for the border; ``c`` is held in floats, so huge coordinates wrap without overflowing."""
     if wrap == "repeat":
         wrapped = np.mod(c, size)
     elif wrap == "clamp":
@@ -117,6 +126,8 @@ def _wrap(c: np.ndarray, size: int, wrap: Wrap) -> np.ndarray:
     elif wrap == "mirror":
         a = np.mod(c, 2 * size) - size
         wrapped = (size - 1) - np.where(a >= 0, a, -(1 + a))
+    elif wrap == "border":
+        wrapped = np.clip(c, -1, size)
     else:
         raise ValueError(f"unknown texture wrap mode {wrap!r}")
     return wrapped.astype(np.intp)

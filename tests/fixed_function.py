@@ -39,8 +39,9 @@ GL = {  # the enums used, from GL/gl.h
     "TEXTURE_WRAP_T": 0x2803, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F, "MIRRORED_REPEAT": 0x8370,
     "TEXTURE_ENV": 0x2300, "TEXTURE_ENV_MODE": 0x2200, "MODULATE": 0x2100,
     "LIGHT_MODEL_COLOR_CONTROL": 0x81F8, "SINGLE_COLOR": 0x81F9, "SEPARATE_SPECULAR_COLOR": 0x81FA,
+    "CLAMP_TO_BORDER": 0x812D, "TEXTURE_BORDER_COLOR": 0x1004,
 }
-WRAP = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT"}
+WRAP = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT", "border": "CLAMP_TO_BORDER"}
 
 
 def render(scene_path: str, width: int, height: int) -> np.ndarray:
@@ -63,6 +64,7 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
     color_pointer, texcoord_pointer = gl("glColorPointer", i, u, i, p), gl("glTexCoordPointer", i, u, i, p)
     tex_image, tex_parameter = gl("glTexImage2D", u, i, i, i, i, i, u, u, p), gl("glTexParameteri", u, u, i)
     tex_env, gen_textures, bind_texture = gl("glTexEnvi", u, u, i), gl("glGenTextures", i, p), gl("glBindTexture", u, u)
+    tex_parameter_fv = gl("glTexParameterfv", u, u, p)
 
     def floats(*values) -> ctypes.Array:
         return (ctypes.c_float * len(values))(*values)
@@ -137,6 +139,7 @@ def render(scene_path: str, width: int, height: int) -> np.ndarray:
                                      ("TEXTURE_WRAP_S", GL[WRAP[obj.texture.wrap[0]]]),
                                      ("TEXTURE_WRAP_T", GL[WRAP[obj.texture.wrap[1]]])):
                 tex_parameter(GL["TEXTURE_2D"], GL[parameter], value)
+            tex_parameter_fv(GL["TEXTURE_2D"], GL["TEXTURE_BORDER_COLOR"], floats(*obj.texture.border_color))
             enable(GL["TEXTURE_2D"])
             client_state(GL["TEXTURE_COORD_ARRAY"])
             texcoord_pointer(2, GL["FLOAT"], 0, texcoords.ctypes.data)

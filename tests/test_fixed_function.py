@@ -70,6 +70,8 @@ def _textured(separate_specular: bool, filter: str, wrap: str) -> dict:
     floor["mesh"] = {"file": "floor.obj"}
     floor["transform"] = {"translate": [0, -1, 0], "scale": [2.5, 1, 2.5]}
     floor["texture"] = {"map": "noise.png", "filter": filter, "wrap": wrap}
+    if wrap == "border":
+        floor["texture"]["border_color"] = [0.9, 0.7, 0.2, 0.6]
     return scene
 
 
@@ -81,6 +83,7 @@ SCENES |= {
     "texture, single colour, bilinear mirror": _textured(False, "bilinear", "mirror"),
     "texture, separate specular, nearest clamp": _textured(True, "nearest", "clamp"),
     "texture, separate specular, bilinear repeat": _textured(True, "bilinear", "repeat"),
+    "texture, single colour, bilinear border": _textured(False, "bilinear", "border"),
 }
 
 

@@ -22,9 +22,8 @@ def _shade_one(material, lights, point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), 
                 for l in lights],
         global_ambient=global_ambient, specular_model=model, attenuation_form=form,
         eye=np.asarray(eye, np.float64), view_direction=None if view_direction is None else np.asarray(view_direction))
-    primary, _ = shade(np.array([point], np.float64).T, np.array([normal], np.float64).T,
-                       SurfaceMaterial.constant(material), lighting)
-    return primary[:, 0]
+    return shade(np.array([point], np.float64).T, np.array([normal], np.float64).T,
+                 SurfaceMaterial.constant(material), lighting)[:, 0]
 
 
 def _directional(theta_deg: float, **colors) -> Light:

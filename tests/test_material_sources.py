@@ -62,6 +62,8 @@ CASES = {
     "mirror, bilinear": lambda f: _plane(f, sources=MaterialSources(diffuse=_map(f, "noise", wrap=("mirror", "mirror")))),
     "mirror and clamp, nearest": lambda f: _plane(f, sources=MaterialSources(
         diffuse=_map(f, "noise", "nearest", ("mirror", "clamp")))),
+    "border, bilinear, modulating": lambda f: _plane(f, texture=TextureMap(
+        f["noise"], "bilinear", ("border", "repeat"), (0.9, 0.6, 0.2, 0.5))),
     "modulating texture": lambda f: _sphere(f, texture=_map(f, "checker")),
     "modulating texture, separate specular": lambda f: replace(_sphere(f, texture=_map(f, "checker")),
                                                                separate_specular=True),

@@ -44,7 +44,8 @@ def test_every_form_of_a_term(folder):
                     "wrap": ["mirror", "clamp"]},
         "specular": {"source": "vertex", "factor": [0.3, 0.3, 0.3]},
         "shininess": {"source": "texture", "map": "noise.png"},
-    }, texture={"map": "noise.png", "wrap": "clamp"}, mesh={"file": "ball.ply"})
+    }, texture={"map": "noise.png", "wrap": ["border", "clamp"], "border_color": [0.5, 0.5, 1]},
+        mesh={"file": "ball.ply"})
     data["separate_specular"] = True
     scene = parse_scene(data, folder, SOURCE)
     obj = scene.objects[0]
@@ -55,7 +56,7 @@ def test_every_form_of_a_term(folder):
                                     shininess=DEFAULT_GLOSS_SHININESS)
     assert obj.sources == MaterialSources("object", "vertex", TextureMap(noise, "nearest", ("mirror", "clamp")),
                                           "vertex", TextureMap(noise))
-    assert obj.texture == TextureMap(noise, "bilinear", ("clamp", "clamp"))
+    assert obj.texture == TextureMap(noise, "bilinear", ("border", "clamp"), (0.5, 0.5, 1.0, 1.0))
     assert scene.separate_specular
 
 
@@ -79,8 +80,16 @@ BAD = {
                                "objects[0].material.diffuse.map", "unknown field (expected one of: source, factor)"),
     "bad filter": ({"diffuse": {"source": "texture", "map": "noise.png", "filter": "trilinear"}}, None,
                    "objects[0].material.diffuse.filter", "must be one of 'bilinear', 'nearest', not 'trilinear'"),
-    "bad wrap": ({"diffuse": {"source": "texture", "map": "noise.png", "wrap": ["repeat", "border"]}}, None,
-                 "objects[0].material.diffuse.wrap[1]", "must be one of 'repeat', 'clamp', 'mirror', not 'border'"),
+    "bad wrap": ({"diffuse": {"source": "texture", "map": "noise.png", "wrap": ["repeat", "edge"]}}, None,
+                 "objects[0].material.diffuse.wrap[1]",
+                 "must be one of 'repeat', 'clamp', 'mirror', 'border', not 'edge'"),
+    "border colour without a border": ({"diffuse": {"source": "texture", "map": "noise.png",
+                                                    "border_color": [1, 0, 0]}}, None,
+                                       "objects[0].material.diffuse.border_color",
+                                       "is only used with the wrap mode 'border'"),
+    "border colour over 1": ({"diffuse": {"source": "texture", "map": "noise.png", "wrap": "border",
+                                          "border_color": [2, 0, 0]}}, None,
+                             "objects[0].material.diffuse.border_color", "colour channels must be in [0, 1]"),
     "wrap of 3": ({"diffuse": {"source": "texture", "map": "noise.png", "wrap": ["repeat"] * 3}}, None,
                   "objects[0].material.diffuse.wrap", "must be a wrap mode or an array of 2 (along u, along v)"),
     "diffuse factor over 1": ({"diffuse": {"source": "vertex", "factor": [2, 1, 1]}}, "ball.ply",

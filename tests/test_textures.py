@@ -4,7 +4,6 @@ the OpenGL driver's own sampler."""
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import re
 
 import moderngl
@@ -14,6 +13,7 @@ from PIL import Image
 
 from pygl_lighting import textures
 from pygl_lighting.errors import TextureError
+from pygl_lighting.gl.context import gl_function
 from pygl_lighting.textures import load_texture, sample
 
 # A 2 x 3 image, top row first as in the file, with distinct values in every channel.
@@ -122,7 +122,7 @@ def test_too_large(tmp_path, monkeypatch):
 
 # ---- sampling on the CPU -----------------------------------------------------------------------
 
-WRAPS = ["repeat", "clamp", "mirror"]
+WRAPS = ["repeat", "clamp", "mirror", "border"]
 FILTERS = ["nearest", "bilinear"]
 TEXELS = np.random.default_rng(7).random((3, 5, 4))  # H = 3, W = 5: not powers of two
 H, W = TEXELS.shape[:2]
@@ -174,6 +174,20 @@ def test_clamp_beyond_the_edges_gives_the_edge_texels(filter):
                                atol=1e-15)
 
 
+@pytest.mark.parametrize("filter", FILTERS)
+def test_border_is_the_border_colour_a_texel_beyond_the_edge(filter):
+    """Nearest: every sample outside the image is the border colour; bilinear: half a texel outside
+    the edge, the edge texel and the border are blended half and half."""
+    border = (0.25, 0.5, 0.75, 0.125)
+    outside = np.array([[-0.5, 1.5, 0.3, 0.3, -2.0], [0.5, 0.5, -0.2, 1.7, 3.0]])
+    np.testing.assert_array_equal(sample(TEXELS, outside, filter, ("border", "border"), border_color=border).T,
+                                  [border] * 5)
+    edge = np.array([[0.0], [1.5 / H]])  # on the left edge of row 1
+    expected = (TEXELS[1, 0] + np.array(border)) / 2 if filter == "bilinear" else TEXELS[1, 0]
+    np.testing.assert_allclose(sample(TEXELS, edge, filter, ("border", "repeat"), border_color=border)[:, 0],
+                               expected, rtol=0, atol=1e-15)
+
+
 def test_shift_moves_the_sample_position_in_texels():
     uv = np.array([[0.5 / W, 0.5 / W], [0.5 / H, 0.5 / H]])
     shifted = sample(TEXELS, uv, "nearest", ("clamp", "clamp"), shift=np.array([0.0, 1.0]))
@@ -187,28 +201,12 @@ def test_non_finite_coordinates_are_refused():
 
 # ---- against the OpenGL driver -----------------------------------------------------------------
 
-_GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_MIRRORED_REPEAT = 0x0DE1, 0x2802, 0x2803, 0x8370
+_GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_TEXTURE_BORDER_COLOR = 0x0DE1, 0x2802, 0x2803, 0x1004
+_GL_WRAPS = {"mirror": 0x8370, "border": 0x812D}  # moderngl 5.13 sets only GL_REPEAT and GL_CLAMP_TO_EDGE
+BORDER = (0.25, 0.5, 0.75, 0.125)
 _GPU_SIZE = 64  # pixels a side of the render
 _UV_RANGE = (-1.3, 2.2)  # beyond [0, 1] on both sides, so every wrap mode shows
 _GPU_TOLERANCE = 2e-6
-
-
-def _gl_tex_parameteri(ctx: moderngl.Context):
-    """glTexParameteri of the test context, through its backend's loader. moderngl 5.13 cannot set
-    GL_MIRRORED_REPEAT: Texture.repeat_x/repeat_y take only True (GL_REPEAT) and False
-    (GL_CLAMP_TO_EDGE)."""
-    backend = ctx.extra["backend"]
-    if backend == "egl":
-        egl = ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")
-        egl.eglGetProcAddress.restype = ctypes.c_void_p
-        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-        address = egl.eglGetProcAddress(b"glTexParameteri")
-    elif backend == "osmesa":
-        address = ctx.extra["osmesa"].proc("glTexParameteri")
-    else:
-        pytest.skip(f"no GL function loader for the {backend!r} backend")
-    assert address, "the driver has no glTexParameteri"
-    return ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int, ctypes.c_int)(address)
 
 
 def _render_texture_lookups(ctx: moderngl.Context, texture: moderngl.Texture, corners: np.ndarray) -> np.ndarray:
@@ -239,8 +237,8 @@ def _render_texture_lookups(ctx: moderngl.Context, texture: moderngl.Texture, co
 
 
 @pytest.mark.parametrize("filter", FILTERS)
-@pytest.mark.parametrize("wrap", [(w, w) for w in WRAPS] + [("mirror", "clamp"), ("clamp", "repeat")],
-                         ids=lambda w: "-".join(w))
+@pytest.mark.parametrize("wrap", [(w, w) for w in WRAPS] + [("mirror", "clamp"), ("clamp", "repeat"),
+                                                             ("border", "mirror")], ids=lambda w: "-".join(w))
 def test_sample_matches_the_driver(ctx, filter, wrap):
     texels = TEXELS.astype(np.float32).astype(np.float64)  # what the float32 texture holds
     texture = ctx.texture((W, H), 4, texels.astype(np.float32).tobytes(), dtype="f4")  # row 0 is t = 0
@@ -249,9 +247,13 @@ def test_sample_matches_the_driver(ctx, filter, wrap):
         texture.filter = (gl_filter, gl_filter)
         texture.repeat_x, texture.repeat_y = (w == "repeat" for w in wrap)
         texture.use(0)
+        integer = gl_function(ctx, "glTexParameteri", [ctypes.c_uint, ctypes.c_uint, ctypes.c_int])
         for parameter, mode in zip((_GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T), wrap):
-            if mode == "mirror":
-                _gl_tex_parameteri(ctx)(_GL_TEXTURE_2D, parameter, _GL_MIRRORED_REPEAT)
+            if mode in _GL_WRAPS:
+                integer(_GL_TEXTURE_2D, parameter, _GL_WRAPS[mode])
+        border = (ctypes.c_float * 4)(*BORDER)
+        gl_function(ctx, "glTexParameterfv", [ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p])(
+            _GL_TEXTURE_2D, _GL_TEXTURE_BORDER_COLOR, ctypes.addressof(border))
         corners = np.array([[_UV_RANGE[0]] * 2, [_UV_RANGE[1]] * 2], np.float32).astype(np.float64)
         rendered = _render_texture_lookups(ctx, texture, corners)
     finally:
@@ -259,7 +261,8 @@ def test_sample_matches_the_driver(ctx, filter, wrap):
     # The rasteriser interpolates uv linearly in screen space, evaluated at the pixel centres.
     centres = (np.arange(_GPU_SIZE) + 0.5) / _GPU_SIZE
     v, u = np.meshgrid(*(corners[0, k] + (corners[1, k] - corners[0, k]) * centres for k in (1, 0)), indexing="ij")
-    expected = sample(texels, np.stack([u.ravel(), v.ravel()]), filter, wrap).T.reshape(rendered.shape)
+    expected = sample(texels, np.stack([u.ravel(), v.ravel()]), filter, wrap, border_color=BORDER).T.reshape(
+        rendered.shape)
     error = np.abs(rendered - expected).max(axis=-1)
     if filter == "nearest":
         # Where the exact position is within 1e-4 texel of a texel boundary, float32 may pick either side.

@@ -25,8 +25,9 @@ LIGHT_BLOCK_BINDING = 0
 TEXTURE_UNITS = {term: unit for unit, term in enumerate((*MATERIAL_TERMS, "modulate"))}
 # The optional vertex attributes: (Mesh field, shader attribute, moderngl format).
 _ATTRIBUTES = {"colors": ("a_color", "4f"), "texcoords": ("a_texcoord", "2f"), "gloss": ("a_gloss", "1f")}
-# moderngl sets repeat and clamp-to-edge itself, not GL_MIRRORED_REPEAT.
-_GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_MIRRORED_REPEAT = 0x0DE1, 0x2802, 0x2803, 0x8370
+# moderngl sets repeat and clamp-to-edge itself; these wraps are set through glTexParameter.
+_GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_TEXTURE_BORDER_COLOR = 0x0DE1, 0x2802, 0x2803, 0x1004
+_GL_WRAPS = {"mirror": 0x8370, "border": 0x812D}  # GL_MIRRORED_REPEAT, GL_CLAMP_TO_BORDER
 
 
 @dataclass(frozen=True)
@@ -202,14 +203,21 @@ class Renderer:
                 raise RenderError(f"{texture.path}: cannot create a {width}x{height} texture: {exc}") from None
             gl_texture.filter = (moderngl.NEAREST,) * 2 if texture.filter == "nearest" else (moderngl.LINEAR,) * 2
             gl_texture.repeat_x, gl_texture.repeat_y = (mode == "repeat" for mode in texture.wrap)
-            if "mirror" in texture.wrap:
-                parameter = gl_function(self.ctx, "glTexParameteri", [ctypes.c_uint, ctypes.c_uint, ctypes.c_int])
-                gl_texture.use(0)
-                for axis, mode in zip((_GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T), texture.wrap):
-                    if mode == "mirror":
-                        parameter(_GL_TEXTURE_2D, axis, _GL_MIRRORED_REPEAT)
+            if set(texture.wrap) & set(_GL_WRAPS):
+                self._set_wrap(gl_texture, texture)
             self._textures[texture] = (texels, gl_texture)
         return gl_texture
+
+    def _set_wrap(self, gl_texture: moderngl.Texture, texture: TextureMap) -> None:
+        """The wraps moderngl cannot set, and the border colour, through glTexParameter."""
+        integer = gl_function(self.ctx, "glTexParameteri", [ctypes.c_uint, ctypes.c_uint, ctypes.c_int])
+        floats = gl_function(self.ctx, "glTexParameterfv", [ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p])
+        gl_texture.use(0)
+        for axis, mode in zip((_GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T), texture.wrap):
+            if mode in _GL_WRAPS:
+                integer(_GL_TEXTURE_2D, axis, _GL_WRAPS[mode])
+        color = (ctypes.c_float * 4)(*texture.border_color)
+        floats(_GL_TEXTURE_2D, _GL_TEXTURE_BORDER_COLOR, ctypes.addressof(color))
 
     def _target(self, size: tuple[int, int], dtype: str, ids: bool) -> _Target:
         key = (size, dtype, ids)
