@@ -140,6 +140,19 @@ def test_half_vector_of_zero_length_gives_no_blinn_highlight():
     np.testing.assert_allclose(_shade_one(_specular_material(0.0), [light], eye=eye)[:3], [1.0, 0.5, 0.25])
 
 
+@pytest.mark.parametrize("n", [0.0, 8.0])
+def test_a_point_at_the_eye_has_a_zero_view_vector(n):
+    """With a local viewer, V = normalize(eye - P) = normalize(0) = 0 at the eye: Blinn-Phong's
+    H is then L, so S = (N.L)^n; Phong's R.V is 0, so S = 0^n (1 for n = 0). (On screen such a point
+    never covers a pixel: every triangle through the eye is seen edge-on.)"""
+    light = _directional(40.0, specular=WHITE)
+    k_s = np.array([1.0, 0.5, 0.25])
+    blinn = _shade_one(_specular_material(n), [light], eye=(0.0, 0.0, 0.0), model="blinn-phong")
+    np.testing.assert_allclose(blinn[:3], k_s * math.cos(math.radians(40.0)) ** n, rtol=1e-12)
+    phong = _shade_one(_specular_material(n), [light], eye=(0.0, 0.0, 0.0), model="phong")
+    np.testing.assert_allclose(phong[:3], k_s * (1.0 if n == 0.0 else 0.0), rtol=0, atol=0)
+
+
 def test_zero_normal_gets_no_diffuse_or_specular():
     m = Material(emission=BLACK, ambient=(0.5, 0.5, 0.5, 1.0), diffuse=WHITE, specular=WHITE, shininess=0.0)
     light = _directional(0.0, ambient=(0.2, 0.2, 0.2, 1.0), diffuse=WHITE, specular=WHITE)
