@@ -61,7 +61,10 @@ def require(source: MeshSource, attribute: Attribute, needed_for: str) -> np.nda
     values = getattr(build_mesh(source), attribute)
     if values is None:
         what, carriers = _ATTRIBUTE_NAMES[attribute]
-        raise MeshError(f"{describe(source)}: {needed_for} needs per-vertex {what}, and the mesh has none ({carriers})")
+        # A file of several parts has an attribute only if every part has it (see _concatenate).
+        parts = "; a file of several parts needs them on every part" if isinstance(source, FileMesh) else ""
+        raise MeshError(f"{describe(source)}: {needed_for} needs per-vertex {what}, and the mesh has none "
+                        f"({carriers}{parts})")
     return values
 
 

@@ -118,7 +118,7 @@ def test_require_returns_the_array_or_says_what_is_missing(tmp_path):
     path = tmp_path / "x.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     with pytest.raises(MeshError, match=rf"^the mesh file {re.escape(str(path))}: the texture needs per-vertex "
-                                        r"texture coordinates, and the mesh has none \(OBJ vt"):
+                                        r"texture coordinates, and the mesh has none \(OBJ vt.*; a file of several parts needs them on every part\)$"):
         require(FileMesh(path), "texcoords", "the texture")
 
 
@@ -359,3 +359,12 @@ def test_a_files_own_normals_are_kept(tmp_path, binary):
 def test_texture_coordinates_beyond_float32_range_are_refused(obj_mesh):
     with pytest.raises(MeshError, match=r"texture coordinates of vertex 1 exceed 1e\+06 in magnitude"):
         obj_mesh("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1e7 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+
+
+def test_texture_coordinates_on_only_some_parts_of_a_file_are_named_as_such(obj_mesh, tmp_path):
+    path = tmp_path / "two.obj"
+    path.write_text("o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n"
+                    "o b\nv 2 0 0\nv 3 0 0\nv 2 1 0\nf 4 5 6\n")
+    assert len(build_mesh(FileMesh(path)).positions) == 6 and build_mesh(FileMesh(path)).texcoords is None
+    with pytest.raises(MeshError, match=r"a file of several parts needs them on every part\)$"):
+        require(FileMesh(path), "texcoords", "the texture")
