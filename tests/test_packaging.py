@@ -1,4 +1,5 @@
-"""A non-editable install (a built wheel) carries the shader pack and the default scene."""
+"""A non-editable install (a built wheel) carries the shader pack, the default scene and the
+gallery's mesh and map."""
 
 from __future__ import annotations
 
@@ -27,7 +28,8 @@ def test_wheel_contains_the_shaders_and_default_scene(wheel):
     assert any(p.parent.name == "src" for p in shaders)
     for shader in shaders:
         assert f"pygl_lighting/shaders/{shader.relative_to(ROOT / 'shaders').as_posix()}" in names
-    assert "pygl_lighting/data/default_scene.json" in names
+    for data in ("default_scene.json", "coloured_sphere.ply", "checker.png"):
+        assert f"pygl_lighting/data/{data}" in names
 
 
 def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
@@ -37,7 +39,9 @@ def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
     probe = (
         "import pygl_lighting, pygl_lighting.shaders as s, sys;"
         "print(pygl_lighting.__file__); print(s.shader_dir());"
-        "from pygl_lighting.cli import main; sys.exit(main(['check', '--size', '64x48']))"
+        "from pygl_lighting.cli import main;"
+        "main(['gallery', '-o', 'gallery', '--size', '32x24']) == 0 or sys.exit('gallery failed');"
+        "sys.exit(main(['check', '--size', '64x48']))"
     )
     # Run outside the source tree, with the installed copy first on the path.
     result = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True,
@@ -46,3 +50,4 @@ def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
     package_file, shader_dir = result.stdout.splitlines()[:2]
     assert Path(package_file).is_relative_to(target) and Path(shader_dir).is_relative_to(target)
     assert "PASS" in result.stdout
+    assert (tmp_path / "gallery" / "panels" / "18_material_per_vertex.png").is_file()  # the shipped PLY was read
