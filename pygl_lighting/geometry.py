@@ -10,17 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .errors import MeshError
-from .model import FileMesh, MeshSource, PrimitiveMesh
+from .model import Attribute, FileMesh, MeshSource
 
 if TYPE_CHECKING:
     import trimesh
 
-Attribute = Literal["texcoords", "colors", "gloss"]
 # The largest texture coordinate a mesh file may hold, as scene files limit their numbers. Beyond a
 # few thousand, float32 cannot place a sample within a texel of a large map: expect failed checks.
 MAX_TEXCOORD = 1e6

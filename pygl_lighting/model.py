@@ -22,6 +22,7 @@ Filter = Literal["nearest", "bilinear"]  # GL_NEAREST, GL_LINEAR; level 0 only, 
 Wrap = Literal["repeat", "clamp", "mirror", "border"]  # GL_REPEAT, _CLAMP_TO_EDGE, _MIRRORED_REPEAT, _CLAMP_TO_BORDER
 MaterialTerm = Literal["emission", "ambient", "diffuse", "specular", "shininess"]
 MATERIAL_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular", "shininess")
+Attribute = Literal["colors", "gloss", "texcoords"]  # the optional per-vertex attributes of a mesh
 
 MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
 
@@ -96,6 +97,16 @@ class MaterialSources:
     def of(self, term: MaterialTerm) -> Source:
         return getattr(self, term)
 
+    def attribute(self, term: MaterialTerm) -> Attribute | None:
+        """The per-vertex attribute ``term``'s source reads: the vertex colours (gloss, for
+        shininess), texture coordinates for a map, None for the object's constant."""
+        source = self.of(term)
+        if source == "object":
+            return None
+        if source == "vertex":
+            return "gloss" if term == "shininess" else "colors"
+        return "texcoords"
+
 
 @dataclass(frozen=True)
 class Camera:
@@ -151,6 +162,13 @@ class SceneObject:
     back_material: Material | None = None
     sources: MaterialSources = MaterialSources()
     texture: TextureMap | None = None
+
+    @property
+    def attributes(self) -> tuple[Attribute, ...]:
+        """The per-vertex attributes the sources and the texture read, each once."""
+        wanted = [self.sources.attribute(term) for term in MATERIAL_TERMS]
+        wanted.append("texcoords" if self.texture is not None else None)
+        return tuple(dict.fromkeys(a for a in wanted if a is not None))
 
 
 @dataclass(frozen=True)

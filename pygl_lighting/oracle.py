@@ -16,7 +16,7 @@ import numpy as np
 
 from .geometry import build_mesh, require
 from .lighting import Lighting, SpaceLight, shade
-from .model import MATERIAL_TERMS, Material, Scene, SceneObject, lit_materials
+from .model import Material, Scene, SceneObject, lit_materials
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -84,26 +84,15 @@ def interpolation_planes(clip_xyw: np.ndarray, values: np.ndarray) -> np.ndarray
 
 
 def _material_attributes(obj: SceneObject) -> dict[str, np.ndarray]:
-    """The per-vertex arrays (n, c) ``obj``'s material sources and texture read, by PointAttributes
-    field; the mesh must have them (MeshError otherwise)."""
-    sources = {term: obj.sources.of(term) for term in MATERIAL_TERMS}
-    wanted = {
-        "colors": any(s == "vertex" for t, s in sources.items() if t != "shininess"),
-        "gloss": sources["shininess"] == "vertex",
-        "uv": obj.texture is not None or any(not isinstance(s, str) for s in sources.values()),
-    }
-    arrays = {}
-    for field, attribute in (("colors", "colors"), ("gloss", "gloss"), ("uv", "texcoords")):
-        if wanted[field]:
-            values = require(obj.mesh, attribute, f"object {obj.name!r}'s material")  # type: ignore[arg-type]
-            arrays[field] = values.reshape(len(values), -1)
-    return arrays
+    """The per-vertex arrays (n, c) that ``obj``'s material sources and texture read, by attribute;
+    the mesh must have them (MeshError otherwise)."""
+    arrays = {attribute: require(obj.mesh, attribute, f"object {obj.name!r}'s material") for attribute in obj.attributes}
+    return {attribute: values.reshape(len(values), -1) for attribute, values in arrays.items()}
 
 
 def _points(arrays: dict[str, np.ndarray]) -> PointAttributes:
-    """PointAttributes from component-first arrays (c, k) by field; gloss becomes (k,)."""
-    return PointAttributes(colors=arrays.get("colors"), uv=arrays.get("uv"),
-                           gloss=arrays["gloss"][0] if "gloss" in arrays else None)
+    """PointAttributes from component-first arrays (c, k) by attribute; gloss becomes (k,)."""
+    return PointAttributes(**{a: v[0] if a == "gloss" else v for a, v in arrays.items()})
 
 
 def reference_image(
@@ -197,7 +186,7 @@ def reference_image(
                 back_colors = lit(positions.T, normals.T, vertex_points, False).T[faces]
                 colors = np.where(front_facing[:, None, None], colors, back_colors)
             planes = perspective_planes(clip_xyw)
-            uv = attributes["uv"][faces] if obj.texture is not None else None  # for the texture environment
+            uv = attributes["texcoords"][faces] if obj.texture is not None else None  # for the texture environment
         else:  # position, normal and material attributes interpolated, then lit
             values = np.concatenate([positions, normals, *attributes.values()], axis=1)
             planes = interpolation_planes(clip_xyw, values[faces])
@@ -222,7 +211,7 @@ def reference_image(
                 split = np.split(interpolated[6:], np.cumsum([attributes[n].shape[1] for n in names])[:-1])
                 points = dict(zip(names, split))
                 blended = lit(interpolated[:3], interpolated[3:6], points, front_facing[triangle])
-                pixel_uv = points.get("uv")
+                pixel_uv = points.get("texcoords")
             image[chunk] = texture_environment(blended, obj.texture, pixel_uv, texel_bias).T
     return image.reshape(height, width, 4)
 

@@ -355,9 +355,8 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
 
 def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: TextureMap | None, where: str) -> None:
     """The mesh must carry what the sources read: vertex colours, gloss, texture coordinates."""
-    needs = [(f"{where}.material.{term}", _ATTRIBUTE[term if source == "vertex" else "texture"],
-              f"the {term} term's source")
-             for term in MATERIAL_TERMS if (source := sources.of(term)) != "object"]
+    needs = [(f"{where}.material.{term}", attribute, f"the {term} term's source")
+             for term in MATERIAL_TERMS if (attribute := sources.attribute(term)) is not None]
     if texture is not None:
         needs.append((f"{where}.texture", "texcoords", "the object's texture"))
     for path, attribute, needed_for in needs:
@@ -365,10 +364,6 @@ def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: 
             require(mesh, attribute, needed_for)
         except MeshError as exc:
             raise SceneError(path, str(exc)) from None
-
-
-_ATTRIBUTE = {"emission": "colors", "ambient": "colors", "diffuse": "colors", "specular": "colors",
-              "shininess": "gloss", "texture": "texcoords"}
 
 
 def _name(value: Any, where: str) -> str:
@@ -442,7 +437,7 @@ def _material(data: Any, where: str, profile: Profile, base_dir: Path) -> tuple[
     f = _Fields(data, where)
     defaults, values, sources = Material(), {}, {}
     for term in MATERIAL_TERMS:
-        constant = _exponent(profile) if term == "shininess" else _unit_color if term == "diffuse" else _color
+        constant = _constant(term, profile)
         value = f.data.get(term)
         if isinstance(value, dict):
             values[term], sources[term] = f.take(term, lambda v, w: _sourced_term(v, w, term, constant, base_dir))
@@ -453,11 +448,22 @@ def _material(data: Any, where: str, profile: Profile, base_dir: Path) -> tuple[
     return Material(**values), MaterialSources(**sources)
 
 
+def _constant(term: str, profile: Profile) -> Callable[[Any, str], Any]:
+    """The parser of a term's constant: shininess a number in the profile's range, diffuse a
+    colour in [0, 1] (its alpha is the result's), the others colours >= 0."""
+    return _exponent(profile) if term == "shininess" else _unit_color if term == "diffuse" else _color
+
+
+def _default_factor(term: str) -> Any:
+    """A sourced term's factor when none is given: the source alone, or for shininess a gloss of 1."""
+    return DEFAULT_GLOSS_SHININESS if term == "shininess" else WHITE
+
+
 def _sourced_term(data: Any, where: str, term: str, constant: Callable[[Any, str], Any],
                   base_dir: Path) -> tuple[Any, Source]:
     f = _Fields(data, where)
     kind = f.take("source", _choice(("vertex", "texture")))
-    factor = f.take("factor", constant, DEFAULT_GLOSS_SHININESS if term == "shininess" else WHITE)
+    factor = f.take("factor", constant, _default_factor(term))
     if kind == "vertex":
         f.finish(["source", "factor"])
         return factor, "vertex"
@@ -474,10 +480,8 @@ def _back_material(data: Any, where: str, profile: Profile, sources: MaterialSou
         if isinstance(f.data.get(term), dict):
             raise SceneError(f.path(term), f"must be a {'number' if term == 'shininess' else 'colour'}: a term's "
                              "source (vertex or texture) is set in 'material' and shared by both sides")
-    defaults = Material(**{term: DEFAULT_GLOSS_SHININESS if term == "shininess" else WHITE
-                           for term in MATERIAL_TERMS if sources.of(term) != "object"})
-    values = {term: f.take(term, _exponent(profile) if term == "shininess" else _unit_color if term == "diffuse"
-                           else _color, getattr(defaults, term)) for term in MATERIAL_TERMS}
+    defaults = Material(**{term: _default_factor(term) for term in MATERIAL_TERMS if sources.of(term) != "object"})
+    values = {term: f.take(term, _constant(term, profile), getattr(defaults, term)) for term in MATERIAL_TERMS}
     f.finish(list(MATERIAL_TERMS))
     return Material(**values)
 

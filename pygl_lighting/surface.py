@@ -25,12 +25,12 @@ _FLOAT32_TINY = float(np.finfo(np.float32).tiny)
 
 @dataclass(frozen=True)
 class PointAttributes:
-    """The material attributes at k points, each None where the mesh has none: RGBA ``colors``
-    (4, k), ``gloss`` (k,), texture coordinates ``uv`` (2, k)."""
+    """The material attributes at k points (geometry.Mesh's names), each None where not read: RGBA
+    ``colors`` (4, k), ``gloss`` (k,), ``texcoords`` (2, k)."""
 
     colors: np.ndarray | None = None
     gloss: np.ndarray | None = None
-    uv: np.ndarray | None = None
+    texcoords: np.ndarray | None = None
 
 
 def sample_map(texture: TextureMap, uv: np.ndarray, texel_bias: float = 0.0) -> np.ndarray:
@@ -55,7 +55,7 @@ def surface_material(material: Material, sources: MaterialSources, points: Point
             return None
         if source == "vertex":
             return points.gloss if term == "shininess" else points.colors
-        texels = sample_map(source, points.uv, texel_bias)
+        texels = sample_map(source, points.texcoords, texel_bias)
         return texels[0] if term == "shininess" else texels
 
     colors = {}

@@ -81,7 +81,7 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path
 def test_every_host_variant_compiles(tmp_path):
     """Each stage of every variant of both families (every light structure; every material and
     texture configuration), compiled by glslangValidator in batches (one process compiles many
-    files, each on its own), so that all 114,512 take about a minute and a half."""
+    files, each on its own), so that all 114,512 take under two minutes (107 s measured)."""
     variants = list(all_variants())
     # The README quotes these counts.
     assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)

@@ -11,7 +11,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pygl_lighting.model import FileMesh, Material, MaterialSources, TextureMap
+from pygl_lighting.model import FileMesh, MaterialSources, TextureMap
 from pygl_lighting.uniforms import gpu_float
 
 from . import assets
