@@ -38,6 +38,7 @@ from pygl_lighting.gallery import data_file  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402
 from pygl_lighting.scene_file import load_scene  # noqa: E402
+from pygl_lighting.interface import defines as variant_defines  # noqa: E402
 from pygl_lighting.variant import variant_for  # noqa: E402
 
 Size = tuple[int, int]
@@ -75,7 +76,7 @@ def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
     """Print each object's fragment defines; for a flat scene, assert it really is the flat variant."""
     for obj in scene.objects:
         variant = variant_for(scene, obj)
-        defines = variant.defines()
+        defines = variant_defines(variant)
         print(f"  {label:8s} {obj.name:7s} {defines} normal={variant.needs_normal} position={variant.needs_position}")
         if flat:
             for name in ("PGL_USE_AMBIENT", "PGL_USE_DIFFUSE", "PGL_USE_SPECULAR",

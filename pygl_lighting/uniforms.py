@@ -1,30 +1,8 @@
-"""Uniform data laid out as the shaders declare it. No OpenGL here.
-
-LIGHT_DTYPE mirrors ``pgl_LightSourceParameters`` in the std140 block ``pgl_LightBlock``; its size
-is checked against the driver's block size in the tests.
-"""
+"""Values as the shaders receive them (float32, subnormals flushed). No OpenGL here."""
 
 from __future__ import annotations
 
 import numpy as np
-
-from .model import Light
-from .transforms import light_vector
-
-LIGHT_DTYPE = np.dtype(
-    [
-        ("ambient", "<f4", 4),
-        ("diffuse", "<f4", 4),
-        ("specular", "<f4", 4),
-        ("position", "<f4", 4),
-        ("spotDirection", "<f4", 3),
-        ("spotExponent", "<f4"),
-        ("spotCosCutoff", "<f4"),
-        ("constantAttenuation", "<f4"),
-        ("linearAttenuation", "<f4"),
-        ("quadraticAttenuation", "<f4"),
-    ]
-)
 
 
 def gpu_float(value: float) -> float:
@@ -38,21 +16,3 @@ def spot_cos_cutoff(cutoff_deg: float) -> float:
     """cos(cutoff) as the shader receives it; exactly 0 at 90 degrees (cos(pi/2) is 6e-17 in
     floating point), so that a half-space spotlight lights the plane through its axis."""
     return 0.0 if cutoff_deg == 90.0 else gpu_float(np.cos(np.radians(cutoff_deg)))
-
-
-def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
-    """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix."""
-    block = np.zeros(len(lights), LIGHT_DTYPE)
-    for i, light in enumerate(lights):
-        vector = light_vector(view, light)
-        if light.type == "directional":
-            vector = vector / np.linalg.norm(vector)  # in float64, so no float32 underflow
-        block[i]["position"] = (*vector, float(light.type == "positional"))
-        spot = view[:3, :3] @ np.asarray(light.spot_direction, np.float64)
-        block[i]["spotDirection"] = spot / np.linalg.norm(spot)
-        block[i]["spotExponent"] = gpu_float(light.spot_exponent)
-        block[i]["spotCosCutoff"] = spot_cos_cutoff(light.spot_cutoff_deg)
-        block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
-        c0, c1, c2 = light.attenuation
-        block[i]["constantAttenuation"], block[i]["linearAttenuation"], block[i]["quadraticAttenuation"] = c0, c1, c2
-    return block.tobytes()

@@ -1,24 +1,31 @@
-"""Which shader a scene object needs: the variant key and its #defines. No OpenGL here.
+"""Which shader a scene object needs: the variant key. No OpenGL here.
 
 A variant holds exactly what changes the compiled program: light counts per type, the specular
-model, the attenuation form, which terms of the equation are non-zero, where each material term
-comes from, the texture environment. Everything a term does not use is left out, so a scene's
-program contains nothing the scene does not use.
+model, the attenuation form, which terms of the equation are on and where each comes from, the
+texture environment. Everything a term does not use is left out (None), so a scene's program
+contains nothing the scene does not use, and equal programs have equal keys. ``normalized`` is
+the one place that says what a term or a light count leaves out; ``variant_for`` and the
+enumerators of every variant both go through it. The #defines a variant compiles with are in
+``interface.py``.
+
+Light vocabulary (as OpenGL's): a *positional* light has a position (w = 1); it is a *spot*
+light when it has a cone, a *point* light otherwise. A *directional* light has w = 0.
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
-
+from functools import cache
 from typing import Literal
 
-from .model import (MAX_LIGHTS, Color, Light, MaterialTerm, Scene, SceneObject, Shading, Source, SpecularModel,
-                    lit_materials)
+from .model import (MATERIAL_TERMS, MAX_LIGHTS, Color, Light, MaterialTerm, Scene, SceneObject, Shading, Source,
+                    SpecularModel, lit_materials)
 
 SourceKind = Literal["object", "vertex", "texture"]
-_SOURCE_DEFINES = {"object": "PGL_FROM_OBJECT", "vertex": "PGL_FROM_VERTEX", "texture": "PGL_FROM_TEXTURE"}
+SOURCE_KINDS: tuple[SourceKind, ...] = ("object", "vertex", "texture")
+COLOR_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular")
 
 
 def _nonzero(color: Color) -> bool:
@@ -28,40 +35,45 @@ def _nonzero(color: Color) -> bool:
 @dataclass(frozen=True)
 class ShaderVariant:
     """The compile-time configuration of a shader pair: which pair (``shading``) and its knobs.
-    Fields a variant does not use are None, so equal programs have equal keys."""
+    A term is on where its source is not None. Fields a variant does not use are None. Build
+    variants with ``normalized`` (the defaults here are the shader files' own defaults)."""
 
     shading: Shading = "fragment"
     num_directional: int = 1
-    num_positional: int = 1
-    use_emission: bool = True
-    use_ambient: bool = True
-    use_diffuse: bool = True
-    use_specular: bool = True
-    specular_model: SpecularModel | None = "blinn-phong"
-    attenuation_clamp: bool | None = True
-    output_id: bool = False
+    num_point: int = 1
     num_spot: int = 0
-    local_viewer: bool | None = True
-    two_sided: bool = False
     emission_source: SourceKind | None = "object"
     ambient_source: SourceKind | None = "object"
     diffuse_source: SourceKind | None = "object"
     specular_source: SourceKind | None = "object"
     shininess_source: SourceKind | None = "object"
+    specular_model: SpecularModel | None = "blinn-phong"
+    attenuation_clamp: bool | None = True
+    local_viewer: bool | None = True
+    two_sided: bool = False
+    output_id: bool = False
     modulate: bool = False  # an object texture multiplies the lit colour (GL_MODULATE)
     separate_specular: bool = False  # True only where it changes the result
 
     def source(self, term: MaterialTerm) -> SourceKind | None:
         """Where ``term`` comes from; None when the variant leaves the term out."""
-        return getattr(self, f"{term}_source")
+        return getattr(self, f"{term}_source")  # type: ignore[no-any-return]
 
-    def _terms_from(self, kind: SourceKind) -> bool:
-        return any(self.source(t) == kind for t in ("emission", "ambient", "diffuse", "specular", "shininess"))
+    def uses(self, term: MaterialTerm) -> bool:
+        """Whether ``term`` is part of the program."""
+        return self.source(term) is not None
+
+    def _terms_from(self, kind: SourceKind, terms: Iterable[MaterialTerm] = MATERIAL_TERMS) -> bool:
+        return any(self.source(t) == kind for t in terms)
+
+    @property
+    def num_lights(self) -> int:
+        return self.num_directional + self.num_point + self.num_spot
 
     @property
     def needs_color(self) -> bool:
         """Whether a colour term comes from the vertex colour (attribute a_color)."""
-        return any(self.source(t) == "vertex" for t in ("emission", "ambient", "diffuse", "specular"))
+        return self._terms_from("vertex", COLOR_TERMS)
 
     @property
     def needs_gloss(self) -> bool:
@@ -75,61 +87,69 @@ class ShaderVariant:
 
     @property
     def needs_normal(self) -> bool:
-        """Whether the fragment stage reads v_normal (and the vertex stage a_normal)."""
-        return self.use_diffuse or self.use_specular
+        """Whether the lighting reads the normal (attribute a_normal)."""
+        return self.uses("diffuse") or self.uses("specular")
 
     @property
     def needs_position(self) -> bool:
-        """Whether the fragment stage reads v_position."""
-        return bool(self.use_specular and self.local_viewer) or self.num_positional > 0 or self.num_spot > 0
+        """Whether the lighting reads the eye-space position (per fragment: v_position)."""
+        return bool(self.uses("specular") and self.local_viewer) or self.num_point + self.num_spot > 0
 
-    def defines(self) -> dict[str, int | str]:
-        """The #defines for both stages of the pair (every knob, explicitly)."""
-        return {
-            "PGL_NUM_DIRECTIONAL_LIGHTS": self.num_directional,
-            "PGL_NUM_POSITIONAL_LIGHTS": self.num_positional,
-            "PGL_NUM_SPOT_LIGHTS": self.num_spot,
-            "PGL_LOCAL_VIEWER": int(self.local_viewer is not False),
-            "PGL_SPECULAR_MODEL": "PGL_PHONG" if self.specular_model == "phong" else "PGL_BLINN_PHONG",
-            "PGL_ATTENUATION_CLAMP": int(self.attenuation_clamp is not False),
-            "PGL_USE_EMISSION": int(self.use_emission),
-            "PGL_USE_AMBIENT": int(self.use_ambient),
-            "PGL_USE_DIFFUSE": int(self.use_diffuse),
-            "PGL_USE_SPECULAR": int(self.use_specular),
-            "PGL_TWO_SIDED": int(self.two_sided),
-            "PGL_OUTPUT_ID": int(self.output_id),
-            "PGL_EMISSION_SOURCE": _SOURCE_DEFINES[self.emission_source or "object"],
-            "PGL_AMBIENT_SOURCE": _SOURCE_DEFINES[self.ambient_source or "object"],
-            "PGL_DIFFUSE_SOURCE": _SOURCE_DEFINES[self.diffuse_source or "object"],
-            "PGL_SPECULAR_SOURCE": _SOURCE_DEFINES[self.specular_source or "object"],
-            "PGL_SHININESS_SOURCE": _SOURCE_DEFINES[self.shininess_source or "object"],
-            "PGL_MODULATE_TEXTURE": int(self.modulate),
-            "PGL_SEPARATE_SPECULAR": int(self.separate_specular),
-        }
+    @property
+    def split_specular(self) -> bool:
+        """Whether the specular sum is kept apart (GL_SEPARATE_SPECULAR_COLOR with specular on)."""
+        return self.separate_specular and self.uses("specular")
 
 
-def _terms(scene: Scene, obj: SceneObject) -> tuple[bool, bool, bool]:
-    """(ambient, diffuse, specular): whether each term can be non-zero on ``obj``."""
+def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
+               specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
+               modulate: bool, separate_specular: bool, output_id: bool) -> ShaderVariant:
+    """The variant for these settings with everything that cannot change the result left out:
+    diffuse and specular need a light; lights need a term that uses them; shininess, the specular
+    model and the viewer exist only with specular, the attenuation form only with positional
+    lights; separate sums differ from one sum only where something comes between the sum and its
+    clamp (the texture's modulation, or per-vertex clamping followed by interpolation).
+    ``lights`` = (directional, point, spot) counts; ``sources`` a term's source or None (off)."""
+    on = dict(sources)
+    if not sum(lights):
+        on["diffuse"] = on["specular"] = None
+    if not (on["ambient"] or on["diffuse"] or on["specular"]):
+        lights = (0, 0, 0)
+    specular = on["specular"] is not None
+    if not specular:
+        on["shininess"] = None
+    nd, np_, ns = lights
+    return ShaderVariant(
+        shading=shading, num_directional=nd, num_point=np_, num_spot=ns,
+        **{f"{term}_source": on[term] for term in MATERIAL_TERMS},
+        specular_model=specular_model if specular else None,
+        attenuation_clamp=attenuation_clamp if np_ + ns else None,
+        local_viewer=local_viewer if specular else None,
+        two_sided=two_sided, output_id=output_id, modulate=modulate,
+        separate_specular=separate_specular and specular and (modulate or shading == "vertex"),
+    )
+
+
+def _terms(scene: Scene, obj: SceneObject) -> dict[MaterialTerm, bool]:
+    """Whether each term can be non-zero on ``obj`` (lights aside for emission)."""
     lights = scene.lights
     materials = lit_materials(scene, obj)
-    ambient = any(_nonzero(m.ambient) for m in materials) and (
-        _nonzero(scene.global_ambient) or any(_nonzero(l.ambient) for l in lights)
-    )
-    diffuse = any(_nonzero(m.diffuse) for m in materials) and any(_nonzero(l.diffuse) for l in lights)
-    specular = any(_nonzero(m.specular) for m in materials) and any(_nonzero(l.specular) for l in lights)
-    return ambient, diffuse, specular
+
+    def both(term: str, light_terms: Iterable[Color]) -> bool:
+        return any(_nonzero(getattr(m, term)) for m in materials) and any(_nonzero(c) for c in light_terms)
+
+    ambient = both("ambient", (scene.global_ambient, *(l.ambient for l in lights)))
+    specular = both("specular", (l.specular for l in lights))
+    return {"emission": any(_nonzero(m.emission) for m in materials), "ambient": ambient,
+            "diffuse": both("diffuse", (l.diffuse for l in lights)), "specular": specular, "shininess": specular}
 
 
 def active_lights(scene: Scene, obj: SceneObject) -> tuple[Light, ...]:
     """The lights that can light ``obj``, in the shader's order: directional, point, spot."""
-    ambient, diffuse, specular = _terms(scene, obj)
+    on = _terms(scene, obj)
 
     def contributes(light: Light) -> bool:
-        return (
-            (ambient and _nonzero(light.ambient))
-            or (diffuse and _nonzero(light.diffuse))
-            or (specular and _nonzero(light.specular))
-        )
+        return any(on[term] and _nonzero(getattr(light, term)) for term in ("ambient", "diffuse", "specular"))
 
     used = [l for l in scene.lights if contributes(l)]
     return (tuple(l for l in used if l.type == "directional")
@@ -142,90 +162,59 @@ def source_kind(source: Source) -> SourceKind:
     return source if isinstance(source, str) else "texture"  # type: ignore[return-value]
 
 
+def light_counts(lights: tuple[Light, ...]) -> tuple[int, int, int]:
+    """(directional, point, spot) counts of ``lights``."""
+    positional = sum(l.type == "positional" for l in lights)
+    spot = sum(l.is_spot for l in lights)
+    return len(lights) - positional, positional - spot, spot
+
+
 def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> ShaderVariant:
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly."""
-    ambient, diffuse, specular = _terms(scene, obj)
-    emission = any(_nonzero(m.emission) for m in lit_materials(scene, obj))
-    used = {"emission": emission, "ambient": ambient, "diffuse": diffuse, "specular": specular, "shininess": specular}
-    sources = {f"{term}_source": source_kind(obj.sources.of(term)) if on else None for term, on in used.items()}
-    modulate = obj.texture is not None
-    # Separate sums differ from one sum only where something comes between the sum and the clamp:
-    # the texture's modulation, or per-vertex clamping followed by interpolation.
-    separate = scene.separate_specular and specular and (modulate or scene.shading == "vertex")
-    lights = active_lights(scene, obj)
-    num_spot = sum(l.is_spot for l in lights)
-    num_point = sum(l.type == "positional" for l in lights) - num_spot
-    return ShaderVariant(
-        shading=scene.shading,
-        num_directional=len(lights) - num_point - num_spot,
-        num_positional=num_point,
-        num_spot=num_spot,
-        use_emission=emission,
-        use_ambient=ambient,
-        use_diffuse=diffuse,
-        use_specular=specular,
-        specular_model=scene.specular_model if specular else None,
-        attenuation_clamp=(scene.attenuation == "clamped") if num_point + num_spot else None,
-        output_id=output_id,
-        local_viewer=scene.local_viewer if specular else None,
-        two_sided=scene.two_sided,
-        modulate=modulate,
-        separate_specular=separate,
-        **sources,
-    )
+    on = _terms(scene, obj)
+    return normalized(
+        scene.shading, light_counts(active_lights(scene, obj)),
+        {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
+        scene.specular_model, scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
+        modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id)
 
 
-def light_structure_variants() -> Iterator[ShaderVariant]:
+def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
+    return tuple(dict.fromkeys(variants))
+
+
+@cache
+def light_structure_variants() -> tuple[ShaderVariant, ...]:
     """Every light structure ``variant_for`` can return, with every material term from the object:
     all light counts, specular models, viewers, attenuation forms and term subsets."""
     counts = [c for c in itertools.product(range(MAX_LIGHTS + 1), repeat=3) if sum(c) <= MAX_LIGHTS]
-    for shading, two_sided, (nd, np_, ns) in itertools.product(("fragment", "vertex"), (False, True), counts):
-        for emission, ambient, diffuse, specular, output_id in itertools.product((False, True), repeat=5):
-            lights = nd + np_ + ns
-            if lights and not (ambient or diffuse or specular):
-                continue  # lights that no term uses are dropped
-            if not lights and (diffuse or specular):
-                continue  # these terms need a light
-            terms = dict(zip(("emission", "ambient", "diffuse", "specular"), (emission, ambient, diffuse, specular)))
-            for model, local in itertools.product(("phong", "blinn-phong"), (True, False)) if specular else [(None, None)]:
-                for clamp in (True, False) if np_ + ns else (None,):
-                    yield ShaderVariant(
-                        shading=shading, num_directional=nd, num_positional=np_, num_spot=ns,
-                        **{f"use_{t}": on for t, on in terms.items()},
-                        **{f"{t}_source": "object" if on else None for t, on in terms.items()},
-                        shininess_source="object" if specular else None,
-                        specular_model=model, attenuation_clamp=clamp, output_id=output_id, local_viewer=local,
-                        two_sided=two_sided)
+    return _distinct(
+        normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model, clamp, local,
+                   two_sided, modulate=False, separate_specular=False, output_id=output_id)
+        for shading, two_sided, lights, output_id in itertools.product(
+            ("fragment", "vertex"), (False, True), counts, (False, True))
+        for terms in itertools.product((None, "object"), repeat=4)
+        for model, local, clamp in itertools.product(("phong", "blinn-phong"), (True, False), (True, False)))
 
 
-def material_variants() -> Iterator[ShaderVariant]:
+@cache
+def material_variants() -> tuple[ShaderVariant, ...]:
     """Every combination of material sources and texture environment ``variant_for`` can return
     that ``light_structure_variants`` lacks, for each shading, sidedness and coverage output, with no
     lights and with one light of each type.
 
     The material code and the light loops are separate blocks of the shader, so these two families
     together cover what their full product would (tens of millions of variants)."""
-    kinds: tuple[SourceKind, ...] = ("object", "vertex", "texture")
-    for shading, two_sided, output_id, lights in itertools.product(
-            ("fragment", "vertex"), (False, True), (False, True), (0, 1)):
-        for emission, ambient, diffuse, specular in itertools.product((None, *kinds), repeat=4):  # None: off
-            if lights and not (ambient or diffuse or specular):
-                continue
-            if not lights and (diffuse or specular):
-                continue
-            terms = {"emission": emission, "ambient": ambient, "diffuse": diffuse, "specular": specular}
-            for shininess, modulate in itertools.product(kinds if specular else (None,), (False, True)):
-                for separate in (False, True) if specular and (modulate or shading == "vertex") else (False,):
-                    if not (modulate or separate) and {*terms.values(), shininess} <= {None, "object"}:
-                        continue  # a light structure variant
-                    yield ShaderVariant(
-                        shading=shading, num_directional=lights, num_positional=lights, num_spot=lights,
-                        **{f"use_{t}": kind is not None for t, kind in terms.items()},
-                        **{f"{t}_source": kind for t, kind in terms.items()}, shininess_source=shininess,
-                        specular_model="blinn-phong" if specular else None,
-                        attenuation_clamp=True if lights else None, output_id=output_id,
-                        local_viewer=True if specular else None, two_sided=two_sided,
-                        modulate=modulate, separate_specular=separate)
+    structures = set(light_structure_variants())
+    return _distinct(
+        variant
+        for shading, two_sided, output_id, lights in itertools.product(
+            ("fragment", "vertex"), (False, True), (False, True), ((0, 0, 0), (1, 1, 1)))
+        for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
+        for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True))
+        if (variant := normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
+                                  "blinn-phong", True, True, two_sided, modulate, separate, output_id))
+        not in structures)
 
 
 def all_variants() -> Iterator[ShaderVariant]:

@@ -22,9 +22,12 @@ def gl_context() -> moderngl.Context:
 
 @pytest.fixture
 def ctx(gl_context: moderngl.Context):
-    assert gl_context.error == "GL_NO_ERROR"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
+    # Made current for the test: a test that creates another context (the CLI does) makes that one
+    # current, and GL calls go to whichever context is current, not to the one they name.
+    with gl_context:
+        assert gl_context.error == "GL_NO_ERROR"
+        yield gl_context
+        assert gl_context.error == "GL_NO_ERROR"
 
 
 @pytest.fixture(scope="session")

@@ -12,12 +12,15 @@ import pytest
 
 from pygl_lighting.errors import ShaderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
-from pygl_lighting.gl.renderer import LIGHT_BLOCK, Renderer
-from pygl_lighting.model import Light
+from pygl_lighting.gl.renderer import MAX_TARGETS, Renderer
+from pygl_lighting.interface import LIGHT_BLOCK, LIGHT_DTYPE
+from pygl_lighting.model import Camera, FileMesh, Light, Material, MaterialSources, SceneObject, TextureMap
 from pygl_lighting.shaders import SHADER_PAIRS, read_shader, with_defines
-from pygl_lighting.uniforms import LIGHT_DTYPE
 from pygl_lighting.variant import ShaderVariant, active_lights, variant_for
 
+from pygl_lighting.verify import check_scene
+
+from . import assets
 from .scenes import LAMP, SUN, sphere_scene, with_material
 
 
@@ -39,13 +42,12 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
     scene = sphere_scene(lights=(SUN, LAMP, Light("positional", (0.0, 5.0, 0.0), diffuse=(0, 0, 0, 1),
                                                  specular=(0, 0, 0, 1))))
     full = variant_for(scene, scene.objects[0])
-    assert (full.num_directional, full.num_positional) == (1, 1)  # the black light is dropped
+    assert (full.num_directional, full.num_point) == (1, 1)  # the black light is dropped
     matte = variant_for(scene, with_material(scene, specular=(0, 0, 0, 1), emission=(0, 0, 0, 1)).objects[0])
-    assert not matte.use_specular and not matte.use_emission and matte.specular_model is None
+    assert not matte.uses("specular") and not matte.uses("emission") and matte.specular_model is None
     emissive = with_material(scene, ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0, 0, 0, 1))
     flat = variant_for(emissive, emissive.objects[0])
-    assert flat == ShaderVariant(shading="fragment", num_directional=0, num_positional=0, use_emission=True,
-                                 use_ambient=False, use_diffuse=False, use_specular=False, specular_model=None,
+    assert flat == ShaderVariant(shading="fragment", num_directional=0, num_point=0, specular_model=None,
                                  attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None,
                                  ambient_source=None, diffuse_source=None, specular_source=None,
                                  shininess_source=None)
@@ -59,12 +61,14 @@ def test_light_order_is_directional_then_point_then_spot():
     ordered = active_lights(scene, scene.objects[0])
     assert ordered == (SUN, LAMP, LAMP, spot)
     variant = variant_for(scene, scene.objects[0])
-    assert (variant.num_directional, variant.num_positional, variant.num_spot) == (1, 2, 1)
+    assert (variant.num_directional, variant.num_point, variant.num_spot) == (1, 2, 1)
 
 
 def test_compiled_program_holds_only_what_the_variant_uses(ctx):
     cache = ProgramCache(ctx)
-    flat = cache.get(ShaderVariant("fragment", 0, 0, True, False, False, False, None, None, False))
+    flat = cache.get(ShaderVariant(num_directional=0, num_point=0, ambient_source=None, diffuse_source=None,
+                                   specular_source=None, shininess_source=None, specular_model=None,
+                                   attenuation_clamp=None, local_viewer=None))
     assert "u_material.emission" in flat and "u_material.diffuse" in flat  # diffuse alpha is the alpha
     # (u_material is one struct passed whole, so all of its fields stay active.)
     for absent in ("u_light_model_ambient", "u_normal_matrix", LIGHT_BLOCK, "a_normal"):
@@ -77,7 +81,7 @@ def test_compiled_program_holds_only_what_the_variant_uses(ctx):
 @pytest.mark.parametrize("count", [1, 3, 8])
 def test_light_block_layout_matches_numpy_dtype(ctx, count):
     assert LIGHT_DTYPE.itemsize == 96
-    program = ProgramCache(ctx).get(ShaderVariant(num_directional=count, num_positional=0))
+    program = ProgramCache(ctx).get(ShaderVariant(num_directional=count, num_point=0))
     assert program[LIGHT_BLOCK].size == count * LIGHT_DTYPE.itemsize
 
 
@@ -140,3 +144,29 @@ def test_missing_libraries_name_what_to_install():
     )
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60).stdout
     assert "egl:" in out and "osmesa:" in out and "apt-get install libosmesa6" in out
+
+
+@pytest.mark.parametrize("wrap", ["mirror", "border"])
+def test_a_new_map_with_a_gl_set_wrap_keeps_the_other_maps_bound(ctx, tmp_path, wrap):
+    """An emission map on unit 0 and a diffuse map whose wrap is set through glTexParameter (which
+    binds it to a unit to do so): the first render of a fresh renderer is already right, because
+    every map is uploaded before any is bound for drawing."""
+    files = assets.source_case_files(tmp_path)
+    sources = MaterialSources(emission=TextureMap(files["noise_rgb"]),
+                              diffuse=TextureMap(files["checker"], "nearest", (wrap, wrap)))
+    obj = SceneObject("thing", FileMesh(files["plane"]), material=Material(emission=(1, 1, 1, 1)), sources=sources)
+    scene = sphere_scene(camera=Camera(eye=(0.4, 2.2, 1.6), fov_y_deg=50.0, near=0.5, far=20.0), objects=(obj,))
+    report = check_scene(Renderer(ctx), scene, (64, 48)).report
+    assert report.covered_pixels > 1000 and report.passed, report.format()
+
+
+def test_render_targets_are_bounded_and_released(ctx):
+    scene = sphere_scene()
+    with Renderer(ctx) as renderer:
+        for width in range(16, 16 + 3 * MAX_TARGETS):
+            renderer.render(scene, (width, 24))
+        assert len(renderer._targets) == MAX_TARGETS
+        image = renderer.render(scene, (40, 30)).color.copy()
+    assert len(renderer._targets) == 0 and renderer.programs.compilations == 1
+    with Renderer(ctx) as again:  # a released renderer's context renders on, unchanged
+        assert np.array_equal(again.render(scene, (40, 30)).color, image)

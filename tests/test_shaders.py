@@ -10,8 +10,11 @@ from pathlib import Path
 import pytest
 
 from pygl_lighting.gl.programs import ProgramCache
+from pygl_lighting.interface import defines
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, flatten, read_shader, shader_dir, with_defines
 from pygl_lighting.variant import ShaderVariant, all_variants, light_structure_variants, material_variants
+
+from .variants import stage_interface_variants
 
 GLSLANG = shutil.which("glslangValidator")
 pytestmark = pytest.mark.skipif(GLSLANG is None, reason="glslangValidator missing: scripts/setup.sh installs glslang-tools")
@@ -72,7 +75,7 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path
     files = []
     for name in SHADER_PAIRS[variant.shading]:
         path = directory / f"{stem}{Path(name).suffix}"
-        path.write_text(with_defines(read_shader(name), variant.defines()))
+        path.write_text(with_defines(read_shader(name), defines(variant)))
         files.append(path)
     return files
 
@@ -105,14 +108,9 @@ def test_every_host_variant_compiles(tmp_path):
 def test_every_stage_interface_links(tmp_path):
     """The stages of a pair agree when compiled with the same defines: link one variant for each
     distinct interface between them (which varyings and outputs exist)."""
-    representatives = {}
-    for variant in all_variants():
-        key = (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id, variant.two_sided,
-               variant.needs_color, variant.needs_gloss, variant.needs_texcoord, variant.modulate,
-               variant.separate_specular)
-        representatives.setdefault(key, variant)
+    representatives = stage_interface_variants()
     assert len(representatives) == 264
-    for i, variant in enumerate(representatives.values()):
+    for i, variant in enumerate(representatives):
         assert _validate(*_write_pair(tmp_path, str(i), variant)) == "", variant
 
 

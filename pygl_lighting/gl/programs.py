@@ -8,6 +8,7 @@ import moderngl
 
 from ..errors import ShaderError
 from ..shaders import SHADER_PAIRS, format_compile_log, read_shader, with_defines
+from ..interface import defines
 from ..variant import ShaderVariant
 
 # moderngl's error text: "GLSL Compiler failed\n\nvertex_shader\n=============\n<driver log>"
@@ -44,8 +45,14 @@ class ProgramCache:
         program = self._programs.get(variant)
         if program is None:
             names = SHADER_PAIRS[variant.shading]
-            vertex, fragment = (with_defines(read_shader(name), variant.defines(), name) for name in names)
+            vertex, fragment = (with_defines(read_shader(name), defines(variant), name) for name in names)
             program = compile_program(self.ctx, vertex, fragment, names)
             self._programs[variant] = program
             self.compilations += 1
         return program
+
+    def release(self) -> None:
+        """Free every program compiled so far."""
+        for program in self._programs.values():
+            program.release()
+        self._programs.clear()

@@ -1,30 +1,28 @@
-"""Rendering a scene with the shader pack, and reading the images back."""
+"""Rendering a scene with the shader pack, and reading the images back: the renderer executes a
+render plan (``pygl_lighting.plan``), binding exactly what the interface tables say."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import ctypes
+from collections import OrderedDict
+from dataclasses import dataclass
+from typing import cast
 
 import moderngl
 import numpy as np
 
 from ..errors import RenderError
 from ..geometry import build_mesh, require
-from ..model import MATERIAL_TERMS, MAX_LIGHTS, MeshSource, Scene, SceneObject, TextureMap, lit_materials
+from ..interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, MeshField, ProgramInterface, interface_of
+from ..model import Attribute, MeshSource, Scene, TextureMap
+from ..plan import DrawItem, RenderPlan, plan_render
 from ..textures import load_texture
-from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
-from ..uniforms import LIGHT_DTYPE, gpu_float, pack_lights
-from ..variant import ShaderVariant, active_lights, variant_for
+from ..variant import ShaderVariant
 from .context import gl_function
 from .programs import ProgramCache
 
-LIGHT_BLOCK = "pgl_LightBlock"
-LIGHT_BLOCK_BINDING = 0
-# Texture units: one per material map, then the texture environment's map.
-TEXTURE_UNITS = {term: unit for unit, term in enumerate((*MATERIAL_TERMS, "modulate"))}
-# The optional vertex attributes: (Mesh field, shader attribute, moderngl format).
-_ATTRIBUTES = {"colors": ("a_color", "4f"), "texcoords": ("a_texcoord", "2f"), "gloss": ("a_gloss", "1f")}
+MAX_TARGETS = 4  # render targets kept (by size, format and coverage); older ones are released
+
 # moderngl sets repeat and clamp-to-edge itself; these wraps are set through glTexParameter.
 _GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_TEXTURE_BORDER_COLOR = 0x0DE1, 0x2802, 0x2803, 0x1004
 _GL_WRAPS = {"mirror": 0x8370, "border": 0x812D}  # GL_MIRRORED_REPEAT, GL_CLAMP_TO_BORDER
@@ -42,30 +40,26 @@ class Frame:
 
 @dataclass
 class _GpuMesh:
-    positions: moderngl.Buffer
-    normals: moderngl.Buffer
     indices: moderngl.Buffer
-    attributes: dict[str, moderngl.Buffer]  # the optional ones, uploaded on first use
+    attributes: dict[MeshField, moderngl.Buffer]  # positions and normals; the others on first use
 
 
 @dataclass
 class _Target:
     color: moderngl.Texture
     ids: moderngl.Texture | None
+    depth: moderngl.Renderbuffer
     draw: moderngl.Framebuffer  # colour (+ ids) + depth
     color_only: moderngl.Framebuffer  # for clearing colour and depth
     ids_only: moderngl.Framebuffer | None  # for clearing the ids to integer 0
 
-
-def _front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
-    """Object indices, nearest origin first (eye-space depth): the depth test then rejects hidden
-    fragments before they are shaded. Only the speed depends on the order."""
-    depth = [-(view @ model_matrix(o.transform))[2, 3] for o in scene.objects]
-    return sorted(range(len(scene.objects)), key=depth.__getitem__)
-
-
-def _mat_bytes(m: np.ndarray) -> bytes:
-    return np.ascontiguousarray(m.T, dtype=np.float32).tobytes()  # GLSL matrices are column-major
+    def release(self) -> None:
+        for framebuffer in (self.draw, self.color_only, self.ids_only):
+            if framebuffer is not None:
+                framebuffer.release()
+        for image in (self.color, self.ids, self.depth):
+            if image is not None:
+                image.release()
 
 
 class Renderer:
@@ -76,9 +70,11 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._meshes: dict[MeshSource, _GpuMesh] = {}
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
-        self._targets: dict[tuple[tuple[int, int], str, bool], _Target] = {}
+        self._targets: OrderedDict[tuple[tuple[int, int], str, bool], _Target] = OrderedDict()
         self._textures: dict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = {}
-        self._lights = ctx.buffer(reserve=MAX_LIGHTS * LIGHT_DTYPE.itemsize)
+        self._lights: moderngl.Buffer | None = None  # every draw's light block, at aligned offsets
+        self._active: dict[ShaderVariant, frozenset[str]] = {}  # checked against the tables
+        self._last_plan: tuple[tuple[Scene, tuple[int, int], str, bool], RenderPlan] | None = None
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
 
     def render(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> Frame:
@@ -99,92 +95,132 @@ class Renderer:
 
     def draw(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> moderngl.Framebuffer:
         """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back;
-        returns that framebuffer (e.g. to blit it to a window)."""
-        target = self._target(size, dtype, ids)
+        returns that framebuffer (e.g. to blit it to a window). The plan of the last scene drawn
+        is kept, so redrawing an unchanged scene plans nothing."""
+        key = (scene, size, dtype, ids)
+        if self._last_plan is None or self._last_plan[0] != key:
+            self._last_plan = (key, plan_render(scene, size, dtype, ids))
+        return self.execute(self._last_plan[1])
+
+    def execute(self, plan: RenderPlan) -> moderngl.Framebuffer:
+        """Carry out ``plan``: first create and upload everything it needs (programs, meshes,
+        attributes, maps, light blocks), then bind and draw item by item, so that no upload
+        disturbs a binding a draw relies on. Returns the target's framebuffer."""
+        programs = [self._program(item.variant) for item in plan.items]
+        vaos = [self._vao(item, program) for item, (program, _) in zip(plan.items, programs)]
+        textures = [[(unit, self._texture(texture)) for unit, texture in item.maps] for item in plan.items]
+        light_ranges = self._upload_lights([item.lights for item in plan.items])
+        target = self._target(plan.size, plan.dtype, plan.ids)
+
         ctx = self.ctx
         target.color_only.use()
-        ctx.clear(*scene.background, depth=1.0)
+        ctx.clear(*plan.background, depth=1.0)
         if target.ids_only is not None:
             target.ids_only.use()
             ctx.clear(0.0, 0.0, 0.0, 0.0)  # all-zero bits: integer 0 = background
         target.draw.use()
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
-        view = view_matrix(scene.camera)
-        projection = projection_matrix(scene.camera, size[0] / size[1])
-        for index in _front_to_back(scene, view):
-            obj = scene.objects[index]
-            variant = variant_for(scene, obj, output_id=ids)
-            program = self.programs.get(variant)
-            model_view = view @ model_matrix(obj.transform)
-            uniforms: dict[str, object] = {
-                "u_model_view": _mat_bytes(model_view),
-                "u_projection": _mat_bytes(projection),
-                "u_normal_matrix": _mat_bytes(normal_matrix(model_view)),
-                "u_light_model_ambient": scene.global_ambient,
-                "u_object_id": index + 1,
-            }
-            for name, material in zip(("u_material", "u_back_material"), lit_materials(scene, obj)):
-                uniforms |= {
-                    f"{name}.emission": material.emission,
-                    f"{name}.ambient": material.ambient,
-                    f"{name}.diffuse": material.diffuse,
-                    f"{name}.specular": material.specular,
-                    f"{name}.shininess": gpu_float(material.shininess),
-                }
-            for map_name, texture in _maps(obj, variant).items():
-                unit = TEXTURE_UNITS[map_name]
-                self._texture(texture).use(unit)
-                uniforms[f"u_{map_name}_map"] = unit
-            for name, value in uniforms.items():
-                if name in program:  # a variant leaves out the uniforms its terms do not use
-                    if isinstance(value, bytes):
-                        program[name].write(value)
-                    else:
-                        program[name].value = value
-            lights = active_lights(scene, obj)
-            if lights:
-                self._lights.write(pack_lights(lights, view))
+        for item, (program, active), vao, units, light_range in zip(plan.items, programs, vaos, textures,
+                                                                    light_ranges):
+            for name, value in item.uniforms:
+                if name not in active:
+                    continue  # declared, not needed, and dropped by the driver (check_interface said so)
+                if isinstance(value, bytes):
+                    program[name].write(value)
+                else:
+                    program[name].value = value
+            for unit, gl_texture in units:
+                gl_texture.use(unit)
+            if light_range is not None:
+                assert self._lights is not None
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
-                self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
-            self._vao(variant, program, obj).render(moderngl.TRIANGLES)
+                self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING, offset=light_range[0], size=light_range[1])
+            vao.render(moderngl.TRIANGLES)
         return target.draw
+
+    def release(self) -> None:
+        """Free every GL object this renderer made (programs, meshes, maps, targets)."""
+        for vao in self._vaos.values():
+            vao.release()
+        for gpu in self._meshes.values():
+            for buffer in (gpu.indices, *gpu.attributes.values()):
+                buffer.release()
+        for _, gl_texture in self._textures.values():
+            gl_texture.release()
+        self._bind_default_framebuffer()
+        for target in self._targets.values():
+            target.release()
+        if self._lights is not None:
+            self._lights.release()
+        self.programs.release()
+        for cache in (self._vaos, self._meshes, self._textures, self._targets):
+            cache.clear()
+        self._active.clear()
+        self._lights = self._last_plan = None
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+    def _program(self, variant: ShaderVariant) -> tuple[moderngl.Program, frozenset[str]]:
+        """The variant's program and its active uniforms, its interface checked once."""
+        program = self.programs.get(variant)
+        active = self._active.get(variant)
+        if active is None:
+            active = self._active[variant] = check_interface(program, variant)
+        return program, active
+
+    def _upload_lights(self, blocks: list[bytes]) -> list[tuple[int, int] | None]:
+        """Write every draw's light block into one buffer, each at an offset the driver accepts
+        for a uniform block; (offset, size) per draw, None for a draw without lights."""
+        align = self.ctx.info["GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT"]
+        ranges: list[tuple[int, int] | None] = []
+        data = bytearray()
+        for block in blocks:
+            if not block:
+                ranges.append(None)
+                continue
+            data += bytes(-len(data) % align)
+            ranges.append((len(data), len(block)))
+            data += block
+        if data:
+            if self._lights is None or self._lights.size < len(data):
+                if self._lights is not None:
+                    self._lights.release()
+                self._lights = self.ctx.buffer(reserve=len(data))
+            self._lights.write(bytes(data))
+        return ranges
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
         gpu = self._meshes.get(source)
         if gpu is None:
             mesh = build_mesh(source)
-            gpu = _GpuMesh(
-                self.ctx.buffer(mesh.positions.astype("f4").tobytes()),
-                self.ctx.buffer(mesh.normals.astype("f4").tobytes()),
-                self.ctx.buffer(mesh.indices.astype("u4").tobytes()),
-                {},
-            )
+            gpu = _GpuMesh(self.ctx.buffer(mesh.indices.astype("u4").tobytes()), {
+                "positions": self.ctx.buffer(mesh.positions.astype("f4").tobytes()),
+                "normals": self.ctx.buffer(mesh.normals.astype("f4").tobytes()),
+            })
             self._meshes[source] = gpu
             self.uploads += 1
         return gpu
 
-    def _vao(self, variant: ShaderVariant, program: moderngl.Program, obj: SceneObject) -> moderngl.VertexArray:
-        key = (variant, obj.mesh)
+    def _vao(self, item: DrawItem, program: moderngl.Program) -> moderngl.VertexArray:
+        key = (item.variant, item.mesh)
         vao = self._vaos.get(key)
         if vao is None:
-            gpu = self._mesh(obj.mesh)
-            content = [(gpu.positions, "3f", "a_position")]
-            if variant.needs_normal:
-                content.append((gpu.normals, "3f", "a_normal"))
-            needed = {"colors": variant.needs_color, "texcoords": variant.needs_texcoord, "gloss": variant.needs_gloss}
-            for field, (attribute, layout) in _ATTRIBUTES.items():
-                if needed[field]:
-                    content.append((self._attribute(gpu, obj, field), layout, attribute))
+            gpu = self._mesh(item.mesh)
+            content = [(self._attribute(gpu, item, a.mesh_field), a.format, a.name) for a in item.attributes]
             vao = self.ctx.vertex_array(program, content, gpu.indices, index_element_size=4)
             self._vaos[key] = vao
         return vao
 
-    def _attribute(self, gpu: _GpuMesh, obj: SceneObject, field: str) -> moderngl.Buffer:
-        """The buffer of an optional vertex attribute; MeshError if the mesh has none."""
+    def _attribute(self, gpu: _GpuMesh, item: DrawItem, field: MeshField) -> moderngl.Buffer:
+        """The buffer of a vertex attribute; MeshError if the mesh has none of an optional one."""
         buffer = gpu.attributes.get(field)
         if buffer is None:
-            values = require(obj.mesh, field, f"object {obj.name!r}'s material")  # type: ignore[arg-type]
+            values = require(item.mesh, cast(Attribute, field), f"object {item.name!r}'s material")
             buffer = gpu.attributes[field] = self.ctx.buffer(values.astype("f4").tobytes())
         return buffer
 
@@ -220,31 +256,61 @@ class Renderer:
         floats(_GL_TEXTURE_2D, _GL_TEXTURE_BORDER_COLOR, ctypes.addressof(color))
 
     def _target(self, size: tuple[int, int], dtype: str, ids: bool) -> _Target:
+        """The render target for (size, dtype, ids); the least recently used beyond MAX_TARGETS
+        is released, so a renderer that sees many sizes holds a bounded amount of memory."""
         key = (size, dtype, ids)
         target = self._targets.get(key)
-        if target is None:
-            ctx = self.ctx
-            try:
-                color = ctx.texture(size, 4, dtype=dtype)
-                depth = ctx.depth_renderbuffer(size)
-                id_texture = ctx.texture(size, 2, dtype="i4") if ids else None
-                attachments = [color] + ([id_texture] if id_texture else [])
-                target = _Target(
-                    color=color,
-                    ids=id_texture,
-                    draw=ctx.framebuffer(attachments, depth),
-                    color_only=ctx.framebuffer([color], depth),
-                    ids_only=ctx.framebuffer([id_texture]) if id_texture else None,
-                )
-            except moderngl.Error as exc:
-                raise RenderError(f"cannot create a {size[0]}x{size[1]} render target: {exc}") from None
-            self._targets[key] = target
+        if target is not None:
+            self._targets.move_to_end(key)
+            return target
+        ctx = self.ctx
+        try:
+            color = ctx.texture(size, 4, dtype=dtype)
+            depth = ctx.depth_renderbuffer(size)
+            id_texture = ctx.texture(size, 2, dtype="i4") if ids else None
+            attachments = [color] + ([id_texture] if id_texture else [])
+            target = _Target(
+                color=color,
+                ids=id_texture,
+                depth=depth,
+                draw=ctx.framebuffer(attachments, depth),
+                color_only=ctx.framebuffer([color], depth),
+                ids_only=ctx.framebuffer([id_texture]) if id_texture else None,
+            )
+        except moderngl.Error as exc:
+            raise RenderError(f"cannot create a {size[0]}x{size[1]} render target: {exc}") from None
+        self._targets[key] = target
+        if len(self._targets) > MAX_TARGETS:
+            self._bind_default_framebuffer()
+            while len(self._targets) > MAX_TARGETS:
+                self._targets.popitem(last=False)[1].release()
         return target
 
+    def _bind_default_framebuffer(self) -> None:
+        """Bind framebuffer 0 before deleting targets: moderngl rebinds the last framebuffer used
+        after creating one, and binding a deleted one is GL_INVALID_OPERATION."""
+        self.ctx.detect_framebuffer(0).use()
 
-def _maps(obj: SceneObject, variant: ShaderVariant) -> dict[str, TextureMap]:
-    """The maps ``variant`` samples, by unit name: material terms from a map, and "modulate"."""
-    maps = {term: obj.sources.of(term) for term in MATERIAL_TERMS if variant.source(term) == "texture"}
-    if variant.modulate:
-        maps["modulate"] = obj.texture
-    return maps  # type: ignore[return-value]
+
+def check_interface(program: moderngl.Program, variant: ShaderVariant) -> frozenset[str]:
+    """The program's active uniforms, after checking its interface against the tables: every
+    name the variant needs must be active, and every active name must be one the tables declare
+    for the variant (a driver may drop a declared member it does not read). RenderError, naming
+    the variant, otherwise."""
+    members = {name: program[name] for name in program}
+    active = ProgramInterface(
+        frozenset(n for n, m in members.items() if isinstance(m, moderngl.Attribute)),
+        frozenset(n for n, m in members.items() if isinstance(m, moderngl.Uniform)),
+        frozenset(n for n, m in members.items() if isinstance(m, moderngl.UniformBlock)),
+    )
+    declared, needed = interface_of(variant), interface_of(variant, needed_only=True)
+    problems = []
+    for kind in ("attributes", "uniforms", "blocks"):
+        have = getattr(active, kind)
+        if missing := getattr(needed, kind) - have:
+            problems.append(f"{kind} the variant needs but the program lacks: {', '.join(sorted(missing))}")
+        if unknown := have - getattr(declared, kind):
+            problems.append(f"active {kind} the tables do not declare: {', '.join(sorted(unknown))}")
+    if problems:
+        raise RenderError(f"the program of {variant} does not match pygl_lighting.interface: " + "; ".join(problems))
+    return active.uniforms

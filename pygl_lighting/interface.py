@@ -1,0 +1,354 @@
+"""The contract between the host and the shader pack, as data. No OpenGL here.
+
+Every name that crosses between Python and GLSL is declared here once: the knobs (``#define``s
+with their defaults), the vertex attributes and their locations, the uniforms with where their
+values come from, the samplers and their texture units, and the light block with its std140 byte
+layout and light order. A variant's defines come from ``KNOBS``; the render plan computes exactly
+the uniforms this table says a variant needs, and the renderer refuses a program whose active
+interface differs from it; ``shaders/README.md``'s tables are generated from it
+(``python -m pygl_lighting.interface``). The tests compile every distinct stage interface and
+compare the driver's active names with these tables.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal, Union
+
+import numpy as np
+
+from .model import MATERIAL_TERMS, Color, Material, MaterialTerm
+from .transforms import normal_matrix
+from .uniforms import gpu_float
+from .variant import COLOR_TERMS, ShaderVariant, SourceKind
+
+Predicate = Callable[[ShaderVariant], bool]
+DefineValue = Union[int, str]
+
+
+def _always(variant: ShaderVariant) -> bool:
+    return True
+
+
+# ---- knobs ---------------------------------------------------------------------------------
+
+SOURCE_DEFINES: dict[SourceKind, str] = {"object": "PGL_FROM_OBJECT", "vertex": "PGL_FROM_VERTEX",
+                                         "texture": "PGL_FROM_TEXTURE"}
+
+
+@dataclass(frozen=True)
+class Knob:
+    """A ``#define`` of the shader pack: its default in ``pgl_config.glsl`` and its value for a variant."""
+
+    define: str
+    default: DefineValue
+    value: Callable[[ShaderVariant], DefineValue]
+    doc: str
+
+
+def _source_knob(term: MaterialTerm) -> Knob:
+    return Knob(f"PGL_{term.upper()}_SOURCE", "PGL_FROM_OBJECT",
+                lambda v: SOURCE_DEFINES[v.source(term) or "object"],
+                f"where {term} comes from: PGL_FROM_OBJECT, PGL_FROM_VERTEX or PGL_FROM_TEXTURE")
+
+
+def _use_knob(term: MaterialTerm) -> Knob:
+    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)), f"0 removes the {term} term")
+
+
+KNOBS: tuple[Knob, ...] = (
+    Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "directional lights (w = 0)"),
+    Knob("PGL_NUM_POSITIONAL_LIGHTS", 1, lambda v: v.num_point, "point lights (positional, no cone)"),
+    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot, "spotlights (positional, with a cone)"),
+    Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
+         "1: V = normalize(eye - P); 0: V = (0, 0, 1) in eye space (OpenGL's default)"),
+    Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
+         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG", "PGL_PHONG or PGL_BLINN_PHONG"),
+    Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
+         "1: min(1, 1/(c0 + c1 d + c2 d^2)) (the lecture); 0: unclamped (OpenGL 2.1)"),
+    *(_use_knob(term) for term in COLOR_TERMS),
+    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided), "1: back faces lit with u_back_material, normal reversed"),
+    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id), "1: the coverage output o_id the oracle reads"),
+    *(_source_knob(term) for term in MATERIAL_TERMS),
+    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate), "1: u_modulate_map multiplies the lit colour"),
+    Knob("PGL_SEPARATE_SPECULAR", 0, lambda v: int(v.separate_specular),
+         "1: the specular sum is added after the texture (GL_SEPARATE_SPECULAR_COLOR)"),
+)
+
+
+def defines(variant: ShaderVariant) -> dict[str, DefineValue]:
+    """The #defines for both stages of ``variant``'s pair, every knob explicitly."""
+    return {knob.define: knob.value(variant) for knob in KNOBS}
+
+
+# ---- vertex attributes -----------------------------------------------------------------------
+
+MeshField = Literal["positions", "normals", "colors", "texcoords", "gloss"]
+
+
+@dataclass(frozen=True)
+class VertexAttribute:
+    """An ``in`` of the vertex stage at a fixed location, fed from a field of the mesh."""
+
+    name: str
+    location: int
+    glsl_type: str
+    format: str  # the buffer layout, as moderngl writes it
+    mesh_field: MeshField
+    needed: Predicate
+    condition: str  # when it is declared, as the shader's preprocessor says it
+    doc: str
+
+
+ATTRIBUTES: tuple[VertexAttribute, ...] = (
+    VertexAttribute("a_position", 0, "vec3", "3f", "positions", _always, "always", "object-space position"),
+    VertexAttribute("a_normal", 1, "vec3", "3f", "normals", lambda v: v.needs_normal, "PGL_NEEDS_NORMAL",
+                    "object-space normal"),
+    VertexAttribute("a_color", 2, "vec4", "4f", "colors", lambda v: v.needs_color, "PGL_NEEDS_COLOR",
+                    "vertex colour (a colour term from the vertex)"),
+    VertexAttribute("a_texcoord", 3, "vec2", "2f", "texcoords", lambda v: v.needs_texcoord, "PGL_NEEDS_TEXCOORD",
+                    "texture coordinates, (0, 0) at the image's bottom left"),
+    VertexAttribute("a_gloss", 4, "float", "1f", "gloss", lambda v: v.needs_gloss, "PGL_NEEDS_GLOSS",
+                    "gloss in [0, 1], scales the shininess"),
+)
+
+
+# ---- uniforms -------------------------------------------------------------------------------
+
+UniformValue = Union[bytes, float, int, tuple[float, ...]]
+
+
+@dataclass(frozen=True)
+class DrawInputs:
+    """What one draw's uniform values are computed from (matrices in float64, eye space)."""
+
+    model_view: np.ndarray
+    projection: np.ndarray
+    material: Material
+    back_material: Material
+    global_ambient: Color
+    object_id: int  # the object's index + 1 (0 is the background in the coverage output)
+
+
+def matrix_bytes(m: np.ndarray) -> bytes:
+    """A matrix as a GLSL uniform receives it: float32, column-major."""
+    return np.ascontiguousarray(m.T, dtype=np.float32).tobytes()
+
+
+Stage = Literal["vertex", "fragment", "lighting"]  # "lighting": the stage that evaluates the equation
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """A uniform of the pair (struct members by their full name, as the driver lists them).
+    ``declared``: when the source declares it; ``needed``: when the result depends on its value
+    (a driver may drop a declared member it does not read, never a needed one)."""
+
+    name: str
+    glsl_type: str
+    stage: Stage
+    declared: Predicate
+    needed: Predicate
+    value: Callable[[DrawInputs], UniformValue]
+    condition: str
+    doc: str
+
+
+def _uniform(name: str, glsl_type: str, stage: Stage, needed: Predicate, value: Callable[[DrawInputs], UniformValue],
+             condition: str, doc: str) -> Uniform:
+    """A uniform that is declared exactly where it is needed."""
+    return Uniform(name, glsl_type, stage, needed, needed, value, condition, doc)
+
+
+# The members of pgl_MaterialParameters: (field, GLSL type, when the shader reads it).
+_MATERIAL_FIELDS: tuple[tuple[str, str, Predicate, str], ...] = (
+    ("emission", "vec4", lambda v: v.uses("emission"), "PGL_USE_EMISSION"),
+    ("ambient", "vec4", lambda v: v.uses("ambient"), "PGL_USE_AMBIENT"),
+    ("diffuse", "vec4", _always, "always (its alpha is the result's alpha)"),
+    ("specular", "vec4", lambda v: v.uses("specular"), "PGL_USE_SPECULAR"),
+    ("shininess", "float", lambda v: v.uses("specular"), "PGL_USE_SPECULAR"),
+)
+
+
+def _material_value(side: str, field: str) -> Callable[[DrawInputs], UniformValue]:
+    def value(d: DrawInputs) -> UniformValue:
+        v = getattr(getattr(d, side), field)
+        return gpu_float(v) if field == "shininess" else tuple(v)  # the exponent as the oracle uses it
+    return value
+
+
+def _material_uniforms(name: str, side: str, two_sided: bool) -> tuple[Uniform, ...]:
+    """The members of a pgl_MaterialParameters uniform: the struct is declared whole (the back one
+    only with PGL_TWO_SIDED); each member is needed where its term is on."""
+    def on_side(predicate: Predicate) -> Predicate:
+        return (lambda v: v.two_sided and predicate(v)) if two_sided else predicate
+
+    suffix = " (with PGL_TWO_SIDED)" if two_sided else ""
+    return tuple(Uniform(f"{name}.{field}", glsl_type, "lighting", on_side(_always), on_side(predicate),
+                         _material_value(side, field), f"read when {condition}{suffix}",
+                         f"k_{field} of the {'back' if two_sided else 'front'} material")
+                 for field, glsl_type, predicate, condition in _MATERIAL_FIELDS)
+
+
+UNIFORMS: tuple[Uniform, ...] = (
+    _uniform("u_model_view", "mat4", "vertex", _always, lambda d: matrix_bytes(d.model_view), "always",
+             "object -> eye space"),
+    _uniform("u_projection", "mat4", "vertex", _always, lambda d: matrix_bytes(d.projection), "always",
+             "eye -> clip space"),
+    _uniform("u_normal_matrix", "mat3", "vertex", lambda v: v.needs_normal,
+             lambda d: matrix_bytes(normal_matrix(d.model_view)), "PGL_NEEDS_NORMAL",
+             "inverse transpose of mat3(u_model_view)"),
+    *_material_uniforms("u_material", "material", two_sided=False),
+    *_material_uniforms("u_back_material", "back_material", two_sided=True),
+    _uniform("u_light_model_ambient", "vec4", "lighting", lambda v: v.uses("ambient"),
+             lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT", "a_global (GL_LIGHT_MODEL_AMBIENT)"),
+    _uniform("u_object_id", "int", "fragment", lambda v: v.output_id, lambda d: d.object_id, "PGL_OUTPUT_ID",
+             "object index + 1, written to o_id"),
+)
+
+
+# ---- samplers -------------------------------------------------------------------------------
+
+MapName = Literal["emission", "ambient", "diffuse", "specular", "shininess", "modulate"]
+
+
+@dataclass(frozen=True)
+class Sampler:
+    """A ``sampler2D`` and the texture unit the host binds its map to."""
+
+    name: str
+    map: MapName  # a material term's map, or "modulate" (the texture environment's)
+    unit: int
+    stage: Stage
+    needed: Predicate
+    condition: str
+    doc: str
+
+
+def _term_sampler(unit: int, term: MaterialTerm) -> Sampler:
+    source = f"PGL_{term.upper()}_SOURCE == PGL_FROM_TEXTURE"
+    condition = source if term != "shininess" else source + " and PGL_USE_SPECULAR"
+    return Sampler(f"u_{term}_map", term, unit, "lighting", lambda v: v.source(term) == "texture", condition,
+                   "the gloss map (red channel)" if term == "shininess" else f"the {term} map")
+
+
+SAMPLERS: tuple[Sampler, ...] = (
+    *(_term_sampler(unit, term) for unit, term in enumerate(MATERIAL_TERMS)),
+    Sampler("u_modulate_map", "modulate", len(MATERIAL_TERMS), "fragment", lambda v: v.modulate,
+            "PGL_MODULATE_TEXTURE", "the object's texture (GL_MODULATE)"),
+)
+
+
+# ---- the light block ------------------------------------------------------------------------
+
+LIGHT_BLOCK = "pgl_LightBlock"  # std140, one pgl_LightSourceParameters u_light[] array
+LIGHT_BLOCK_BINDING = 0
+LIGHT_ORDER = ("directional", "point", "spot")  # u_light[]'s order: PGL_NUM_*_LIGHTS of each
+
+# Mirrors pgl_LightSourceParameters (GL's gl_LightSourceParameters field names); std140 with no
+# hidden padding, 96 bytes a light (the tests compare it with the driver's block size).
+LIGHT_DTYPE = np.dtype(
+    [
+        ("ambient", "<f4", 4),
+        ("diffuse", "<f4", 4),
+        ("specular", "<f4", 4),
+        ("position", "<f4", 4),
+        ("spotDirection", "<f4", 3),
+        ("spotExponent", "<f4"),
+        ("spotCosCutoff", "<f4"),
+        ("constantAttenuation", "<f4"),
+        ("linearAttenuation", "<f4"),
+        ("quadraticAttenuation", "<f4"),
+    ]
+)
+
+
+def light_block_needed(variant: ShaderVariant) -> bool:
+    return variant.num_lights > 0
+
+
+# ---- a variant's whole interface ------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ProgramInterface:
+    """Names of a program's attributes, uniforms (samplers included) and uniform blocks."""
+
+    attributes: frozenset[str]
+    uniforms: frozenset[str]
+    blocks: frozenset[str]
+
+
+def interface_of(variant: ShaderVariant, needed_only: bool = False) -> ProgramInterface:
+    """The names the tables say ``variant``'s program declares (with ``needed_only``: the ones
+    whose values the result depends on, which every driver keeps active)."""
+    def wanted(u: Uniform) -> bool:
+        return u.needed(variant) if needed_only else u.declared(variant)
+
+    return ProgramInterface(
+        frozenset(a.name for a in ATTRIBUTES if a.needed(variant)),
+        frozenset(u.name for u in UNIFORMS if wanted(u)) | frozenset(s.name for s in SAMPLERS if s.needed(variant)),
+        frozenset({LIGHT_BLOCK}) if light_block_needed(variant) else frozenset(),
+    )
+
+
+# ---- shaders/README.md's tables -------------------------------------------------------------
+
+def _table(header: tuple[str, ...], rows: list[tuple[object, ...]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _stage(stage: Stage) -> str:
+    return "vertex (per vertex) / fragment (per fragment)" if stage == "lighting" else stage
+
+
+def markdown_tables() -> dict[str, str]:
+    """The interface tables of shaders/README.md, by section name."""
+    light_fields = [(name, LIGHT_DTYPE.fields[name][1], LIGHT_DTYPE.fields[name][0].str[1:]
+                     + (f" x {LIGHT_DTYPE.fields[name][0].shape[0]}" if LIGHT_DTYPE.fields[name][0].shape else ""))
+                    for name in LIGHT_DTYPE.names]
+    return {
+        "knobs": _table(("define", "default", "meaning"), [(f"`{k.define}`", f"`{k.default}`", k.doc) for k in KNOBS]),
+        "attributes": _table(("location", "attribute", "type", "declared when", "meaning"),
+                             [(a.location, f"`{a.name}`", f"`{a.glsl_type}`", a.condition, a.doc) for a in ATTRIBUTES]),
+        "uniforms": _table(("uniform", "type", "stage", "declared and used when", "value"),
+                           [(f"`{u.name}`", f"`{u.glsl_type}`", _stage(u.stage), u.condition, u.doc) for u in UNIFORMS]),
+        "samplers": _table(("unit", "sampler", "stage", "declared when", "map"),
+                           [(s.unit, f"`{s.name}`", _stage(s.stage), s.condition, s.doc) for s in SAMPLERS]),
+        "light-block": _table(("byte offset", "field", "type"),
+                              [(offset, f"`{name}`", kind) for name, offset, kind in light_fields]),
+    }
+
+
+README = Path(__file__).resolve().parent.parent / "shaders" / "README.md"
+
+
+def _marker(name: str, end: bool = False) -> str:
+    return f"<!-- {'end' if end else 'begin'} generated: {name} (python -m pygl_lighting.interface) -->"
+
+
+def with_generated_tables(text: str) -> str:
+    """``text`` with each generated section (between its begin/end markers) replaced by the table."""
+    for name, table in markdown_tables().items():
+        begin, end = _marker(name), _marker(name, end=True)
+        if begin not in text or end not in text:
+            raise ValueError(f"shaders/README.md: the markers of the {name!r} table are missing: {begin}")
+        head, rest = text.split(begin, 1)
+        _, tail = rest.split(end, 1)
+        text = f"{head}{begin}\n{table}\n{end}{tail}"
+    return text
+
+
+def main() -> None:
+    """Regenerate the tables of shaders/README.md from this module."""
+    README.write_text(with_generated_tables(README.read_text(encoding="utf-8")), encoding="utf-8")
+    print(f"wrote the interface tables of {README}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
+

@@ -1,0 +1,31 @@
+"""Representative shader variants for the tests that compile them."""
+
+from __future__ import annotations
+
+from pygl_lighting.interface import SAMPLERS
+from pygl_lighting.variant import ShaderVariant, all_variants
+
+
+def stage_interface_variants() -> list[ShaderVariant]:
+    """One variant for each distinct interface between the two stages of a pair (which varyings
+    and outputs exist)."""
+    representatives: dict[tuple, ShaderVariant] = {}
+    for variant in all_variants():
+        representatives.setdefault(_stages(variant), variant)
+    return list(representatives.values())
+
+
+def host_interface_variants() -> list[ShaderVariant]:
+    """The stage interfaces, and one variant for each set of samplers in each shading: together
+    they give every row of the interface tables both values, in every stage that declares it."""
+    representatives: dict[tuple, ShaderVariant] = {}
+    for variant in all_variants():
+        representatives.setdefault(_stages(variant), variant)
+        representatives.setdefault((variant.shading, frozenset(s.name for s in SAMPLERS if s.needed(variant))), variant)
+    return list(dict.fromkeys(representatives.values()))
+
+
+def _stages(variant: ShaderVariant) -> tuple:
+    return (variant.shading, variant.needs_normal, variant.needs_position, variant.output_id, variant.two_sided,
+            variant.needs_color, variant.needs_gloss, variant.needs_texcoord, variant.modulate,
+            variant.separate_specular)
