@@ -50,7 +50,7 @@ def test_every_form_of_a_term(folder):
     scene = parse_scene(data, folder, SOURCE)
     obj = scene.objects[0]
     noise = (folder / "noise.png").resolve()
-    assert DEFAULT_GLOSS_SHININESS == 128.0  # the README's documented default factor
+    assert DEFAULT_GLOSS_SHININESS == 128.0  # the default factor docs/scene-format.md documents
     assert obj.material == Material(emission=(0.1, 0.0, 0.0, 1.0), ambient=(1.0, 1.0, 1.0, 1.0),
                                     diffuse=(0.5, 1.0, 1.0, 0.8), specular=(0.3, 0.3, 0.3, 1.0),
                                     shininess=DEFAULT_GLOSS_SHININESS)

@@ -83,7 +83,7 @@ def test_every_host_variant_compiles(tmp_path):
     texture configuration), compiled by glslangValidator in batches (one process compiles many
     files, each on its own), so that all 114,512 take under two minutes (107 s measured)."""
     variants = list(all_variants())
-    # The README quotes these counts.
+    # shaders/README.md quotes these counts.
     assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)
     assert len(set(variants)) == len(variants) == 97312 + 17200
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
