@@ -12,6 +12,7 @@ compare the driver's active names with these tables.
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -52,30 +53,32 @@ class Knob:
 def _source_knob(term: MaterialTerm) -> Knob:
     return Knob(f"PGL_{term.upper()}_SOURCE", "PGL_FROM_OBJECT",
                 lambda v: SOURCE_DEFINES[v.source(term) or "object"],
-                f"where {term} comes from: PGL_FROM_OBJECT, PGL_FROM_VERTEX or PGL_FROM_TEXTURE")
+                f"where {term} comes from: `PGL_FROM_OBJECT` (0), `u_material`'s constant; `PGL_FROM_VERTEX` (1), "
+                + ("× `a_gloss`" if term == "shininess" else "× `a_color`")
+                + f"; `PGL_FROM_TEXTURE` (2), × the texel of `u_{term}_map`" + (" (red channel)" if term == "shininess" else ""))
 
 
 def _use_knob(term: MaterialTerm) -> Knob:
-    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)), f"0 removes the {term} term")
+    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)), f"0 removes the {term} term, and the attributes, varyings and uniforms only it needs")
 
 
 KNOBS: tuple[Knob, ...] = (
-    Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "directional lights (w = 0)"),
-    Knob("PGL_NUM_POSITIONAL_LIGHTS", 1, lambda v: v.num_point, "point lights (positional, no cone)"),
-    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot, "spotlights (positional, with a cone)"),
+    Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "0–8 directional lights (w = 0)"),
+    Knob("PGL_NUM_POSITIONAL_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
+    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot, "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
-         "1: V = normalize(eye - P); 0: V = (0, 0, 1) in eye space (OpenGL's default)"),
+         "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
     Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
-         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG", "PGL_PHONG or PGL_BLINN_PHONG"),
+         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG", "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
     Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
-         "1: min(1, 1/(c0 + c1 d + c2 d^2)) (the lecture); 0: unclamped (OpenGL 2.1)"),
+         "1: `min(1, 1/(c0 + c1·d + c2·d²))` (the lecture); 0: OpenGL 2.1's unclamped form"),
     *(_use_knob(term) for term in COLOR_TERMS),
-    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided), "1: back faces lit with u_back_material, normal reversed"),
-    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id), "1: the coverage output o_id the oracle reads"),
+    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided), "1: back faces (`!gl_FrontFacing`) use `u_back_material` and the reversed normal"),
+    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id), "1 adds `layout(location = 1) out ivec2 o_id` = (`u_object_id`, `gl_PrimitiveID`), the coverage the oracle reads"),
     *(_source_knob(term) for term in MATERIAL_TERMS),
-    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate), "1: u_modulate_map multiplies the lit colour"),
+    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate), "1: `u_modulate_map` multiplies the lit colour (GL_MODULATE)"),
     Knob("PGL_SEPARATE_SPECULAR", 0, lambda v: int(v.separate_specular),
-         "1: the specular sum is added after the texture (GL_SEPARATE_SPECULAR_COLOR)"),
+         "1: the specular sum is clamped on its own and added after the modulation (GL_SEPARATE_SPECULAR_COLOR)"),
 )
 
 
@@ -165,11 +168,11 @@ def _uniform(name: str, glsl_type: str, stage: Stage, needed: Predicate, value: 
 
 # The members of pgl_MaterialParameters: (field, GLSL type, when the shader reads it).
 _MATERIAL_FIELDS: tuple[tuple[str, str, Predicate, str], ...] = (
-    ("emission", "vec4", lambda v: v.uses("emission"), "PGL_USE_EMISSION"),
-    ("ambient", "vec4", lambda v: v.uses("ambient"), "PGL_USE_AMBIENT"),
+    ("emission", "vec4", lambda v: v.uses("emission"), "when PGL_USE_EMISSION"),
+    ("ambient", "vec4", lambda v: v.uses("ambient"), "when PGL_USE_AMBIENT"),
     ("diffuse", "vec4", _always, "always (its alpha is the result's alpha)"),
-    ("specular", "vec4", lambda v: v.uses("specular"), "PGL_USE_SPECULAR"),
-    ("shininess", "float", lambda v: v.uses("specular"), "PGL_USE_SPECULAR"),
+    ("specular", "vec4", lambda v: v.uses("specular"), "when PGL_USE_SPECULAR"),
+    ("shininess", "float", lambda v: v.uses("specular"), "when PGL_USE_SPECULAR"),
 )
 
 
@@ -186,10 +189,10 @@ def _material_uniforms(name: str, side: str, two_sided: bool) -> tuple[Uniform, 
     def on_side(predicate: Predicate) -> Predicate:
         return (lambda v: v.two_sided and predicate(v)) if two_sided else predicate
 
-    suffix = " (with PGL_TWO_SIDED)" if two_sided else ""
+    declared = "with PGL_TWO_SIDED" if two_sided else "always"
     return tuple(Uniform(f"{name}.{field}", glsl_type, "lighting", on_side(_always), on_side(predicate),
-                         _material_value(side, field), f"read when {condition}{suffix}",
-                         f"k_{field} of the {'back' if two_sided else 'front'} material")
+                         _material_value(side, field), f"{declared}; read {condition}",
+                         f"{'n' if field == 'shininess' else 'k_' + field} of the {'back' if two_sided else 'front'} material")
                  for field, glsl_type, predicate, condition in _MATERIAL_FIELDS)
 
 
@@ -229,8 +232,8 @@ class Sampler:
 
 
 def _term_sampler(unit: int, term: MaterialTerm) -> Sampler:
-    source = f"PGL_{term.upper()}_SOURCE == PGL_FROM_TEXTURE"
-    condition = source if term != "shininess" else source + " and PGL_USE_SPECULAR"
+    use = "PGL_USE_SPECULAR" if term == "shininess" else f"PGL_USE_{term.upper()}"
+    condition = f"{use} and PGL_{term.upper()}_SOURCE == PGL_FROM_TEXTURE"
     return Sampler(f"u_{term}_map", term, unit, "lighting", lambda v: v.source(term) == "texture", condition,
                    "the gloss map (red channel)" if term == "shininess" else f"the {term} map")
 
@@ -264,6 +267,20 @@ LIGHT_DTYPE = np.dtype(
         ("quadraticAttenuation", "<f4"),
     ]
 )
+
+
+LIGHT_FIELD_DOCS: dict[str, str] = {
+    "ambient": "I_a, the light's ambient colour (alpha unused)",
+    "diffuse": "I_d, the light's diffuse colour",
+    "specular": "I_s, the light's specular colour",
+    "position": "eye space; w = 0: `xyz` points towards a directional light; w = 1: a positional light's position",
+    "spotDirection": "D, the cone's axis from the light, eye space, unit length (spotlights)",
+    "spotExponent": "e (spotlights)",
+    "spotCosCutoff": "cos(cutoff) (spotlights; exactly 0 at 90 degrees)",
+    "constantAttenuation": "c0",
+    "linearAttenuation": "c1",
+    "quadraticAttenuation": "c2",
+}
 
 
 def light_block_needed(variant: ShaderVariant) -> bool:
@@ -303,24 +320,35 @@ def _table(header: tuple[str, ...], rows: list[tuple[object, ...]]) -> str:
 
 
 def _stage(stage: Stage) -> str:
-    return "vertex (per vertex) / fragment (per fragment)" if stage == "lighting" else stage
+    return "lit stage" if stage == "lighting" else stage
+
+
+def _code(condition: str) -> str:
+    """A condition with its macro names as code."""
+    return re.sub(r"\b(PGL_\w+)", r"`\1`", condition)
 
 
 def markdown_tables() -> dict[str, str]:
     """The interface tables of shaders/README.md, by section name."""
-    light_fields = [(name, LIGHT_DTYPE.fields[name][1], LIGHT_DTYPE.fields[name][0].str[1:]
-                     + (f" x {LIGHT_DTYPE.fields[name][0].shape[0]}" if LIGHT_DTYPE.fields[name][0].shape else ""))
-                    for name in LIGHT_DTYPE.names]
+    light_fields = []
+    for name in LIGHT_DTYPE.names:
+        kind, offset = LIGHT_DTYPE.fields[name][:2]
+        light_fields.append((offset, f"`{name}`", f"`vec{kind.shape[0]}`" if kind.shape else "`float`",
+                             LIGHT_FIELD_DOCS[name]))
     return {
         "knobs": _table(("define", "default", "meaning"), [(f"`{k.define}`", f"`{k.default}`", k.doc) for k in KNOBS]),
         "attributes": _table(("location", "attribute", "type", "declared when", "meaning"),
-                             [(a.location, f"`{a.name}`", f"`{a.glsl_type}`", a.condition, a.doc) for a in ATTRIBUTES]),
-        "uniforms": _table(("uniform", "type", "stage", "declared and used when", "value"),
-                           [(f"`{u.name}`", f"`{u.glsl_type}`", _stage(u.stage), u.condition, u.doc) for u in UNIFORMS]),
-        "samplers": _table(("unit", "sampler", "stage", "declared when", "map"),
-                           [(s.unit, f"`{s.name}`", _stage(s.stage), s.condition, s.doc) for s in SAMPLERS]),
-        "light-block": _table(("byte offset", "field", "type"),
-                              [(offset, f"`{name}`", kind) for name, offset, kind in light_fields]),
+                             [(a.location, f"`{a.name}`", f"`{a.glsl_type}`", _code(a.condition), a.doc)
+                              for a in ATTRIBUTES]),
+        "uniforms": _table(("uniform", "type", "stage", "declared when", "value"),
+                           [(f"`{u.name}`", f"`{u.glsl_type}`", _stage(u.stage), _code(u.condition), u.doc)
+                            for u in UNIFORMS]
+                           + [(f"`{LIGHT_BLOCK}`", "std140 uniform block", "lit stage", "any light",
+                               f"`pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]`, in the order "
+                               f"{', '.join(LIGHT_ORDER)} ([layout](#light-block-layout))")]),
+        "samplers": _table(("unit the host uses", "sampler", "stage", "declared when", "map"),
+                           [(s.unit, f"`{s.name}`", _stage(s.stage), _code(s.condition), s.doc) for s in SAMPLERS]),
+        "light-block": _table(("offset", "field", "type", "meaning"), light_fields),
     }
 
 

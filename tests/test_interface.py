@@ -9,7 +9,8 @@ import pytest
 from pygl_lighting.errors import RenderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import check_interface
-from pygl_lighting.interface import ATTRIBUTES, KNOBS, SAMPLERS, UNIFORMS, defines, interface_of
+from pygl_lighting.interface import (ATTRIBUTES, KNOBS, README, SAMPLERS, UNIFORMS, defines, interface_of,
+                                     with_generated_tables)
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, read_shader, shader_dir, with_defines
 from pygl_lighting.variant import ShaderVariant
 
@@ -84,3 +85,8 @@ def test_a_needed_uniform_the_program_lacks_is_refused(ctx):
     program = ProgramCache(ctx).get(flat)
     with pytest.raises(RenderError, match="needs but the program lacks: .*u_normal_matrix"):
         check_interface(program, ShaderVariant())
+
+
+def test_the_shader_readme_tables_are_generated_from_the_interface():
+    text = README.read_text(encoding="utf-8")
+    assert with_generated_tables(text) == text, "run: python -m pygl_lighting.interface (shaders/README.md is stale)"
