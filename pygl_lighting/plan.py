@@ -14,6 +14,7 @@ import numpy as np
 
 from .interface import (ATTRIBUTES, LIGHT_DTYPE, SAMPLERS, UNIFORMS, DrawInputs, Sampler, UniformValue,
                         VertexAttribute)
+from .culling import LIGHT_EPSILON, in_view, reaching_lights
 from .model import Color, Light, MeshSource, Scene, SceneObject, TextureMap, lit_materials
 from .transforms import light_vector, model_matrix, projection_matrix, view_matrix
 from .uniforms import gpu_float, spot_cos_cutoff
@@ -38,14 +39,23 @@ class DrawItem:
 
 @dataclass(frozen=True)
 class RenderPlan:
-    """A whole render: the target (size, RGBA ``dtype``, coverage ``ids``), its clear colour, and
-    the draws in order."""
+    """A whole render: the target (size, RGBA ``dtype``, coverage ``ids``), its clear colour, the
+    draws in order, and what culling skipped: light x object pairs (of ``lit_pairs``, the pairs
+    that could light something) and objects outside the view."""
 
     size: tuple[int, int]
     dtype: str
     ids: bool
     background: Color
     items: tuple[DrawItem, ...]
+    lit_pairs: int = 0
+    skipped_lights: int = 0
+    skipped_objects: tuple[str, ...] = ()
+
+    def culling_summary(self) -> str:
+        """One line: what culling skipped."""
+        return (f"culling skipped {self.skipped_lights} of {self.lit_pairs} light x object pairs and "
+                f"{len(self.skipped_objects)} object(s) outside the view")
 
 
 def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
@@ -84,25 +94,40 @@ def front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
     return sorted(range(len(scene.objects)), key=depth.__getitem__)
 
 
-def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool) -> DrawItem:
+def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
+          lights: tuple[Light, ...]) -> DrawItem:
     obj = scene.objects[index]
-    variant = variant_for(scene, obj, output_id=ids)
+    variant = variant_for(scene, obj, output_id=ids, lights=lights)
     materials = lit_materials(scene, obj)
     inputs = DrawInputs(view @ model_matrix(obj.transform), projection, materials[0], materials[-1],
                         scene.global_ambient, index + 1)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
-    lights = active_lights(scene, obj)
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), pack_lights(lights, view) if lights else b"",
                     tuple((sampler.unit, texture) for sampler, texture in maps))
 
 
-def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> RenderPlan:
+def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
+                light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
-    ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``."""
+    ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
+    that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
+    light), and objects wholly outside the view are not drawn unless ``cull_outside_view`` is False."""
     view = view_matrix(scene.camera)
-    projection = projection_matrix(scene.camera, size[0] / size[1])
-    items = tuple(_item(scene, index, view, projection, ids) for index in front_to_back(scene, view))
-    return RenderPlan(size, dtype, ids, scene.background, items)
+    aspect = size[0] / size[1]
+    projection = projection_matrix(scene.camera, aspect)
+    items, skipped_objects, lit_pairs, skipped_lights = [], [], 0, 0
+    for index in front_to_back(scene, view):
+        obj = scene.objects[index]
+        if cull_outside_view and not in_view(scene.camera, aspect, obj, view):
+            skipped_objects.append(obj.name)
+            continue
+        candidates = active_lights(scene, obj)
+        lights = reaching_lights(scene, obj, candidates, light_epsilon)
+        lit_pairs += len(candidates)
+        skipped_lights += len(candidates) - len(lights)
+        items.append(_item(scene, index, view, projection, ids, lights))
+    return RenderPlan(size, dtype, ids, scene.background, tuple(items), lit_pairs, skipped_lights,
+                      tuple(skipped_objects))

@@ -169,11 +169,13 @@ def light_counts(lights: tuple[Light, ...]) -> tuple[int, int, int]:
     return len(lights) - positional, positional - spot, spot
 
 
-def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False) -> ShaderVariant:
-    """The smallest variant that renders ``obj`` under ``scene``'s lights exactly."""
+def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
+                lights: tuple[Light, ...] | None = None) -> ShaderVariant:
+    """The smallest variant that renders ``obj`` under ``scene``'s lights exactly, or under
+    ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips)."""
     on = _terms(scene, obj)
     return normalized(
-        scene.shading, light_counts(active_lights(scene, obj)),
+        scene.shading, light_counts(active_lights(scene, obj) if lights is None else lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         scene.specular_model, scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id)

@@ -11,6 +11,7 @@ from typing import cast
 import moderngl
 import numpy as np
 
+from ..culling import LIGHT_EPSILON
 from ..errors import RenderError
 from ..geometry import build_mesh, require
 from ..interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, MeshField, ProgramInterface, interface_of
@@ -63,10 +64,15 @@ class _Target:
 
 
 class Renderer:
-    """Renders scenes on one context; programs, meshes and targets are created once and reused."""
+    """Renders scenes on one context; programs, meshes and targets are created once and reused.
+    ``light_epsilon`` and ``cull_outside_view`` say what the render plan may skip
+    (``pygl_lighting.culling``; 0 and False skip nothing)."""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
+    def __init__(self, ctx: moderngl.Context, light_epsilon: float = LIGHT_EPSILON,
+                 cull_outside_view: bool = True) -> None:
         self.ctx = ctx
+        self.light_epsilon = light_epsilon
+        self.cull_outside_view = cull_outside_view
         self.programs = ProgramCache(ctx)
         self._meshes: dict[MeshSource, _GpuMesh] = {}
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
@@ -74,7 +80,7 @@ class Renderer:
         self._textures: dict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = {}
         self._lights: moderngl.Buffer | None = None  # every draw's light block, at aligned offsets
         self._active: dict[ShaderVariant, frozenset[str]] = {}  # checked against the tables
-        self._last_plan: tuple[tuple[Scene, tuple[int, int], str, bool], RenderPlan] | None = None
+        self._last_plan: tuple[tuple[object, ...], RenderPlan] | None = None
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
 
     def render(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> Frame:
@@ -97,10 +103,15 @@ class Renderer:
         """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back;
         returns that framebuffer (e.g. to blit it to a window). The plan of the last scene drawn
         is kept, so redrawing an unchanged scene plans nothing."""
-        key = (scene, size, dtype, ids)
+        key = (scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view)
         if self._last_plan is None or self._last_plan[0] != key:
-            self._last_plan = (key, plan_render(scene, size, dtype, ids))
+            self._last_plan = (key, plan_render(scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view))
         return self.execute(self._last_plan[1])
+
+    @property
+    def last_plan(self) -> RenderPlan | None:
+        """The plan of the last scene drawn (what it drew and what culling skipped)."""
+        return None if self._last_plan is None else self._last_plan[1]
 
     def execute(self, plan: RenderPlan) -> moderngl.Framebuffer:
         """Carry out ``plan``: first create and upload everything it needs (programs, meshes,
