@@ -6,15 +6,17 @@ host that renders it headless and a float64 NumPy oracle that recomputes every p
 The OpenGL parts live in ``pygl_lighting.gl``; everything else imports no OpenGL.
 """
 
-from .compare import Report, Tolerance, compare
 from .errors import PglError, SceneError
+from .image_diff import DiffReport, compare_images
 from .model import Camera, Light, Material, Scene, SceneObject, Transform
 from .oracle import reference_image
+from .oracle_report import OracleReport, compare_to_oracle
 from .scene_file import default_scene_path, load_scene, parse_scene
+from .verdict import Report, Tolerance
 
 __all__ = [
-    "Camera", "Light", "Material", "PglError", "Report", "Scene", "SceneError", "SceneObject",
-    "Tolerance", "Transform", "compare", "default_scene_path", "load_scene", "parse_scene",
-    "reference_image",
+    "Camera", "DiffReport", "Light", "Material", "OracleReport", "PglError", "Report", "Scene", "SceneError",
+    "SceneObject", "Tolerance", "Transform", "compare_images", "compare_to_oracle", "default_scene_path",
+    "load_scene", "parse_scene", "reference_image",
 ]
 __version__ = "0.1.0"

@@ -6,10 +6,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .compare import Report, Tolerance, abs_error, compare
 from .gl import Frame, Renderer
 from .model import Scene
 from .oracle import reference_image, float32_allowance
+from .oracle_report import abs_error, compare_to_oracle as compare
+from .verdict import Report, Tolerance
 
 
 @dataclass(frozen=True)

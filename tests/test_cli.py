@@ -18,7 +18,7 @@ import pytest
 from PIL import Image
 
 from pygl_lighting.cli import main
-from pygl_lighting.compare import to_rgba8
+from pygl_lighting.verdict import to_rgba8
 from pygl_lighting.scene_file import load_scene
 
 REPO = Path(__file__).resolve().parents[1]

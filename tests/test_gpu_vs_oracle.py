@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from pygl_lighting.compare import compare
+from pygl_lighting.oracle_report import compare_to_oracle
 from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject, Transform
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene
@@ -144,7 +144,7 @@ def test_a_wrong_equation_is_caught(renderer):
     scene = sphere_scene()
     frame = renderer.render(scene, SIZE, "f4", ids=True)
     wrong = reference_image(with_material(scene, shininess=41.0), frame.ids)
-    report = compare(frame.color, wrong, frame.ids, scene.background)
+    report = compare_to_oracle(frame.color, wrong, frame.ids, scene.background)
     assert not report.passed
     assert report.max_abs_error > 1e-3 and report.pixels_beyond_allowance > 100
 
@@ -154,7 +154,8 @@ def test_rgba8_render_rounds_like_the_oracle(renderer):
     frame = renderer.render(scene, SIZE, "f4", ids=True)
     frame8 = renderer.render(scene, SIZE, "f1")
     assert frame8.color.dtype == np.uint8
-    report = compare(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background, frame8.color)
+    report = compare_to_oracle(frame.color, reference_image(scene, frame.ids), frame.ids, scene.background,
+                               frame8.color)
     assert report.rgba8_max_lsb <= 1
 
 
@@ -184,8 +185,8 @@ def test_an_error_at_one_interior_pixel_is_caught(renderer):
     from pygl_lighting.oracle import float32_allowance
 
     covered = frame.ids[..., 0] > 0
-    report = compare(color, reference, frame.ids, scene.background,
-                     allowance=float32_allowance(scene, frame.ids, covered))
+    report = compare_to_oracle(color, reference, frame.ids, scene.background,
+                               allowance=float32_allowance(scene, frame.ids, covered))
     assert report.pixels_beyond_allowance == 1 and report.worst_pixel == (SIZE[0] // 2, SIZE[1] // 2)
 
 
@@ -199,7 +200,7 @@ def test_an_undefined_reference_fails_the_comparison(renderer):
 
     allowance = float32_allowance(scene, frame.ids, frame.ids[..., 0] > 0)
     allowance[SIZE[1] // 2, SIZE[0] // 2] = np.nan
-    report = compare(frame.color, reference, frame.ids, scene.background, allowance=allowance)
+    report = compare_to_oracle(frame.color, reference, frame.ids, scene.background, allowance=allowance)
     assert not report.passed and report.reference_nonfinite == 4 and report.pixels_beyond_allowance == 1
 
 

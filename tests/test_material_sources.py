@@ -116,9 +116,10 @@ def test_a_wrong_source_is_caught(renderer, files, change):
     }[change]()
     wrong_scene = replace(scene, objects=(wrong,), separate_specular=change != "separate")
     frame = renderer.render(scene, SIZE, "f4", ids=True)
-    from pygl_lighting.compare import compare
+    from pygl_lighting.oracle_report import compare_to_oracle
 
-    report = compare(frame.color, reference_image(wrong_scene, frame.ids), frame.ids, scene.background)
+    reference = reference_image(wrong_scene, frame.ids)
+    report = compare_to_oracle(frame.color, reference, frame.ids, scene.background)
     assert not report.passed and report.pixels_beyond_allowance > 50, report.format()
 
 
@@ -138,7 +139,7 @@ def test_the_validated_variants_include_every_case(files):
 def test_a_quarter_texel_shift_is_beyond_the_allowance(renderer, files):
     """The float32 allowance for texture samples is a few ulps of the texel coordinate: a sample a
     quarter of a texel off must still fail."""
-    from pygl_lighting.compare import compare
+    from pygl_lighting.oracle_report import compare_to_oracle
     from pygl_lighting.oracle import float32_allowance
 
     for texture in (_map(files, "noise", "nearest"), _map(files, "noise")):
@@ -146,8 +147,8 @@ def test_a_quarter_texel_shift_is_beyond_the_allowance(renderer, files):
         frame = renderer.render(scene, SIZE, "f4", ids=True)
         covered = frame.ids[..., 0] > 0
         shifted = reference_image(scene, frame.ids, texel_bias=0.25 / (1.0 + 2.25 * 7 + 2.25 * 5))
-        report = compare(frame.color, shifted, frame.ids, scene.background,
-                         allowance=float32_allowance(scene, frame.ids, covered))
+        report = compare_to_oracle(frame.color, shifted, frame.ids, scene.background,
+                                   allowance=float32_allowance(scene, frame.ids, covered))
         assert report.pixels_beyond_allowance > 50, (texture.filter, report.format())
 
 

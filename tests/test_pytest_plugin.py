@@ -190,7 +190,7 @@ def test_changed_image_fails_and_writes_artifacts(inner: pytest.Pytester, monkey
     assert report["passed"] is False and report["bad_pixels"] == 1 and report["worst_pixel"] == [7, 5]
     assert abs(report["max_abs_error"][1] - 10 / 255) < 1e-12
     with Image.open(folder / "triptych.png") as triptych:
-        assert triptych.size == (3 * 48, 32)
+        assert triptych.size == (3 * 48, 14 + 32)  # the panels under their captions
     expected = np.asarray(Image.open(folder / "expected.png"))
     assert np.array_equal(expected, np.asarray(Image.open(golden_of(inner))))
     actual = np.asarray(Image.open(folder / "actual.png"))

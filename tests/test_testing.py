@@ -1,4 +1,5 @@
-"""``pygl_lighting.testing``: image comparison on synthetic images whose differences are known exactly.
+"""``pygl_lighting.testing``: image comparison on synthetic images whose differences are known exactly,
+and the one Tolerance and Report family every comparison shares.
 
 No OpenGL here. FLIP is checked when ``flip_evaluator`` is importable, and its absence (None) when not.
 """
@@ -14,12 +15,15 @@ import numpy as np
 import pytest
 from PIL import Image
 
+import pygl_lighting
+from pygl_lighting import image_diff, oracle_report, verdict
 from pygl_lighting.errors import PglError
 from pygl_lighting.testing import (
     LSB8,
     DiffReport,
     ImageError,
     ImageMismatchError,
+    Report,
     Tolerance,
     compare_images,
     diff_heatmap,
@@ -56,12 +60,27 @@ def save_png(path, pixels: np.ndarray):
 # Tolerance
 
 
+def test_one_tolerance_and_one_report_family_everywhere():
+    """The package, the testing API, the image diff and the oracle check share one Tolerance class
+    (once, two of them differed: passing one where the other was expected raised AttributeError)."""
+    assert pygl_lighting.Tolerance is Tolerance is verdict.Tolerance is image_diff.Tolerance is oracle_report.Tolerance
+    assert pygl_lighting.Report is Report is verdict.Report
+    assert issubclass(DiffReport, Report) and issubclass(oracle_report.OracleReport, Report)
+    assert pygl_lighting.DiffReport is DiffReport
+
+
 def test_default_tolerance_is_one_lsb_and_no_bad_pixel():
     tol = Tolerance()
     assert tol.threshold == 1 / 255 == LSB8
+    assert tol.max_abs == 2e-5
     assert tol.allowed_bad_pixels == 0
     assert tol.reason == ""
     assert tol.is_default
+
+
+def test_tolerance_fields_are_keyword_only():
+    with pytest.raises(TypeError):
+        Tolerance(2 / 255, 3, "why")  # type: ignore[misc]
 
 
 @pytest.mark.parametrize(
@@ -70,6 +89,7 @@ def test_default_tolerance_is_one_lsb_and_no_bad_pixel():
         pytest.param({"threshold": 2 / 255}, id="looser-threshold"),
         pytest.param({"threshold": 0.0}, id="stricter-threshold"),
         pytest.param({"allowed_bad_pixels": 3}, id="allowed-bad-pixels"),
+        pytest.param({"max_abs": 1e-4}, id="looser-max-abs"),
         pytest.param({"threshold": 2 / 255, "reason": "   "}, id="blank-reason"),
     ],
 )
@@ -91,6 +111,11 @@ def test_non_default_tolerance_with_a_reason_is_kept():
     ("kwargs", "error"),
     [
         ({"threshold": -0.1, "reason": "x"}, ValueError),
+        ({"threshold": 3, "reason": "x"}, ValueError),
+        ({"threshold": 1.0000001, "reason": "x"}, ValueError),
+        ({"max_abs": -1e-5, "reason": "x"}, ValueError),
+        ({"max_abs": math.inf, "reason": "x"}, ValueError),
+        ({"max_abs": "0.1", "reason": "x"}, TypeError),
         ({"threshold": math.inf, "reason": "x"}, ValueError),
         ({"threshold": math.nan, "reason": "x"}, ValueError),
         ({"allowed_bad_pixels": -1, "reason": "x"}, ValueError),
@@ -370,26 +395,46 @@ def test_write_heatmap_png(tmp_path):
     assert pixels.sum() == red.sum() + blue.sum()  # nothing else lit
 
 
+CAPTION = 14  # the caption strip above each triptych panel
+
+
 def test_triptych_is_actual_expected_heatmap(tmp_path):
     expected = base_rgba8()
     actual = expected.copy()
     actual[4, 9, 0] = 0
     strip = triptych(actual, expected)
-    assert strip.shape == (H, 3 * W, 4) and strip.dtype == np.uint8
-    assert np.array_equal(strip[:, :W], actual)
-    assert np.array_equal(strip[:, W : 2 * W], expected)
-    assert np.array_equal(strip[:, 2 * W :, :3], diff_heatmap(actual, expected))
-    assert (strip[:, 2 * W :, 3] == 255).all()
+    assert strip.shape == (CAPTION + H, 3 * W, 4) and strip.dtype == np.uint8
+    panels = strip[CAPTION:]
+    assert np.array_equal(panels[:, :W], actual)
+    assert np.array_equal(panels[:, W : 2 * W], expected)
+    assert np.array_equal(panels[:, 2 * W :, :3], diff_heatmap(actual, expected))
+    assert (panels[:, 2 * W :, 3] == 255).all()
     out = write_triptych(tmp_path / "t.png", save_png(tmp_path / "a.png", actual), expected)
     with Image.open(out) as image:
-        assert image.size == (3 * W, H) and image.mode == "RGBA"
+        assert image.size == (3 * W, CAPTION + H) and image.mode == "RGBA"
+
+
+def test_triptych_panels_are_captioned_actual_expected_diff():
+    image = base_rgba8(width=64)
+    captions = triptych(image, image)[:CAPTION]
+    assert (captions[..., 3] == 255).all()
+    words = []
+    for i in range(3):
+        caption = captions[:, 64 * i : 64 * (i + 1), :3].astype(int)
+        ink = caption.min(axis=-1) < 128  # black text on white
+        assert 20 < ink.sum() < 0.5 * ink.size, i
+        assert not ink[:, -8:].any(), i  # each word fits in its 64-pixel panel
+        words.append(caption)
+    # "actual", "expected" and "diff": three different words (and wider ones in more columns).
+    widths = [np.flatnonzero((word.min(axis=-1) < 128).any(axis=0)).max() for word in words]
+    assert widths[2] < widths[0] < widths[1], widths
 
 
 def test_triptych_of_greyscale_floats_with_nan():
     expected = np.full((5, 8), 0.5)
     actual = expected.copy()
     actual[2, 3] = np.nan
-    strip = triptych(actual, expected)
+    strip = triptych(actual, expected)[CAPTION:]
     assert strip.shape == (5, 24, 4)
     assert tuple(strip[0, 0]) == (128, 128, 128, 255)
     assert tuple(strip[2, 3]) == (0, 0, 0, 255)
@@ -417,8 +462,8 @@ def test_report_to_json_is_strict_json():
     assert data["worst_actual"][3] == "nan"
     assert data["psnr_db"] == "inf"
     assert data["nan_actual"] == 1 and data["nan_expected"] == 0
-    assert data["tolerance"] == {"threshold": 1 / 255, "allowed_bad_pixels": 2, "reason": "json test"}
-    assert set(data) == {f.name for f in dataclasses.fields(DiffReport)}
+    assert data["tolerance"] == {"threshold": 1 / 255, "max_abs": 2e-5, "allowed_bad_pixels": 2, "reason": "json test"}
+    assert set(data) == {f.name for f in dataclasses.fields(DiffReport)} | {"passed"}
 
 
 def test_report_format_is_aligned_and_ends_in_the_verdict():

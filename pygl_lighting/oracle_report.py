@@ -1,4 +1,5 @@
-"""Comparing a GPU render with the oracle's reference image. No OpenGL here.
+"""A GPU render measured against the oracle's reference image: :func:`compare_to_oracle` and its
+:class:`OracleReport`. No OpenGL here; ``verify.check_scene`` renders and calls it.
 
 Never RMS alone: the report gives the max abs error, the 99.9th percentile, pixels off by more
 than 1 LSB at 8 bits, the worst pixel and where it is, and NaN/Inf counts.
@@ -10,34 +11,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-LSB = 1.0 / 255.0
-
-
-def to_rgba8(image: np.ndarray) -> np.ndarray:
-    """Float RGBA in [0, 1] to 8 bits, rounding to nearest as GL's unorm conversion does."""
-    return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
+from .verdict import LSB8, Report, Tolerance, format_values, to_rgba8
 
 
 @dataclass(frozen=True)
-class Tolerance:
-    """What a render may differ from the oracle by.
+class OracleReport(Report):
+    """The comparison of a float render (and, when given, an RGBA8 render) with the reference.
 
-    Float target: ``max_abs`` per covered pixel, plus, where given, that pixel's float32 allowance
-    (``oracle.float32_allowance``: what float32 arithmetic may change where the image is nearly
-    discontinuous: grazing silhouettes, highlights cut off at the terminator).
-    RGBA8 target: ``max_lsb_rgba8`` from the oracle's rounded value on every pixel, plus the
-    allowance in LSBs, rounded up.
-    """
+    A covered pixel of the float render is bad when its error exceeds ``tolerance.max_abs`` plus
+    its float32 allowance; a pixel of the RGBA8 render when it is off the oracle's rounded value by
+    more than ``tolerance.threshold`` plus the allowance in LSBs, rounded up."""
 
-    max_abs: float = 2e-5
-    max_lsb_rgba8: int = 1
-
-
-@dataclass(frozen=True)
-class Report:
-    """The comparison of a float render (and, when given, an RGBA8 render) with the reference."""
-
-    tolerance: Tolerance
     covered_pixels: int
     max_abs_error: float
     p999_abs_error: float
@@ -52,45 +36,44 @@ class Report:
     reference_nonfinite: int  # NaN/Inf values in the oracle's image: the equation left undefined
     background_mismatches: int
     rgba8_max_lsb: int | None = None
-    rgba8_pixels_beyond_allowance: int | None = None  # off by > max_lsb_rgba8 + the pixel's allowance
+    rgba8_pixels_beyond_allowance: int | None = None  # off by > threshold + the pixel's allowance
 
     @property
     def passed(self) -> bool:
-        """No NaN/Inf, exact background, and no pixel beyond its tolerance plus allowance."""
+        """No NaN/Inf, exact background, and at most ``tolerance.allowed_bad_pixels`` pixels beyond
+        their tolerance plus allowance, on each render."""
+        allowed = self.tolerance.allowed_bad_pixels
         return (
             self.nan_count == 0
             and self.inf_count == 0
             and self.reference_nonfinite == 0
             and self.background_mismatches == 0
-            and self.pixels_beyond_allowance == 0
-            and not self.rgba8_pixels_beyond_allowance
+            and self.pixels_beyond_allowance <= allowed
+            and (self.rgba8_pixels_beyond_allowance or 0) <= allowed
         )
 
-    def format(self) -> str:
-        """The report as aligned lines of text, ending in PASS or FAIL."""
-        fmt = lambda values: "(" + ", ".join(f"{v:.6f}" for v in values) + ")"  # noqa: E731
+    def rows(self) -> list[tuple[str, str]]:
         tol = self.tolerance
-        lines = [
-            f"covered pixels          {self.covered_pixels}",
-            f"max abs error           {self.max_abs_error:.3e}",
-            f"99.9th percentile       {self.p999_abs_error:.3e}",
-            f"{'pixels > ' + format(tol.max_abs, '.0e'):<24}{self.pixels_over_tolerance}, of which beyond their "
-            f"float32 allowance: {self.pixels_beyond_allowance}",
-            f"pixels > 1 LSB (float)  {self.pixels_over_1lsb}",
-            f"worst pixel             x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
-            f"gpu {fmt(self.worst_actual)}  oracle {fmt(self.worst_expected)}",
-            f"NaN / Inf               {self.nan_count} / {self.inf_count} (oracle: {self.reference_nonfinite})",
-            f"background mismatches   {self.background_mismatches}",
+        rows = [
+            ("covered pixels", f"{self.covered_pixels}"),
+            ("max abs error", f"{self.max_abs_error:.3e}"),
+            ("99.9th percentile", f"{self.p999_abs_error:.3e}"),
+            (f"pixels > {tol.max_abs:.0e}", f"{self.pixels_over_tolerance}, of which beyond their float32 "
+                                            f"allowance: {self.pixels_beyond_allowance}"),
+            ("pixels > 1 LSB (float)", f"{self.pixels_over_1lsb}"),
+            ("worst pixel", f"x={self.worst_pixel[0]} y={self.worst_pixel[1]}  gpu {format_values(self.worst_actual)}"
+                            f"  oracle {format_values(self.worst_expected)}"),
+            ("NaN / Inf", f"{self.nan_count} / {self.inf_count} (oracle: {self.reference_nonfinite})"),
+            ("background mismatches", f"{self.background_mismatches}"),
         ]
         if self.rgba8_max_lsb is not None:
-            lines.append(
-                f"RGBA8                   max {self.rgba8_max_lsb} LSB; pixels > {tol.max_lsb_rgba8} LSB beyond "
-                f"their float32 allowance: {self.rgba8_pixels_beyond_allowance}"
-            )
+            rows.append(("RGBA8", f"max {self.rgba8_max_lsb} LSB; pixels > {tol.threshold / LSB8:g} LSB beyond "
+                                  f"their float32 allowance: {self.rgba8_pixels_beyond_allowance}"))
+        if tol.allowed_bad_pixels:
+            rows.append(("allowed bad pixels", f"{tol.allowed_bad_pixels} per render"))
         if self.covered_pixels == 0:
-            lines.append("warning: no object covers any pixel, so only the background was compared")
-        lines.append("PASS" if self.passed else "FAIL")
-        return "\n".join(lines)
+            rows.append(("warning", "no object covers any pixel, so only the background was compared"))
+        return rows
 
 
 def abs_error(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
@@ -99,7 +82,7 @@ def abs_error(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
     return np.where(np.isnan(error), np.inf, error)
 
 
-def compare(
+def compare_to_oracle(
     actual: np.ndarray,
     expected: np.ndarray,
     ids: np.ndarray,
@@ -107,10 +90,11 @@ def compare(
     actual_rgba8: np.ndarray | None = None,
     allowance: np.ndarray | None = None,
     tolerance: Tolerance = Tolerance(),
-) -> Report:
-    """Compare a float render ``actual`` with the reference ``expected`` (both (H, W, 4)) over the
-    pixels the coverage ``ids`` marks; uncovered pixels must equal ``background`` exactly.
-    ``allowance`` (H, W) is each pixel's extra tolerance, zero when not given."""
+) -> OracleReport:
+    """Compare a float render ``actual`` with the oracle's reference ``expected`` (both (H, W, 4))
+    over the pixels the coverage ``ids`` marks; uncovered pixels must equal ``background`` exactly.
+    ``actual_rgba8`` is the same scene rendered to RGBA8; ``allowance`` (H, W) is each pixel's
+    float32 allowance, zero when not given."""
     covered = ids[..., 0] > 0
     error = abs_error(actual, expected)
     covered_error = np.where(covered, error, 0.0)
@@ -123,14 +107,18 @@ def compare(
         # Over every pixel: the background must round the same way too.
         lsb = np.abs(actual_rgba8.astype(np.int16) - to_rgba8(expected).astype(np.int16)).max(axis=-1)
         rgba8_max = int(lsb.max())
-        rgba8_over = int((lsb > tolerance.max_lsb_rgba8 + np.ceil(extra * 255.0)).sum())
+        # The LSBs beyond the allowance, on the [0, 1] scale as the image diff takes 8-bit codes (k / 255).
+        beyond = (lsb - np.ceil(extra * 255.0)) / 255.0
+        rgba8_over = int((beyond > tolerance.threshold).sum())
     values = error[covered]
-    return Report(
+    with np.errstate(invalid="ignore"):  # a NaN/Inf pixel (error inf) makes the percentile inf or NaN
+        p999 = float(np.percentile(values, 99.9)) if values.size else 0.0
+    return OracleReport(
         tolerance=tolerance,
         covered_pixels=int(covered.sum()),
         max_abs_error=float(values.max()) if values.size else 0.0,
-        p999_abs_error=float(np.percentile(values, 99.9)) if values.size else 0.0,
-        pixels_over_1lsb=int((values > LSB).sum()),
+        p999_abs_error=p999,
+        pixels_over_1lsb=int((values > LSB8).sum()),
         pixels_over_tolerance=int((values > tolerance.max_abs).sum()),
         pixels_beyond_allowance=int((covered & (error > tolerance.max_abs + extra)).sum()),
         worst_pixel=(int(worst_x), int(worst_y)),
