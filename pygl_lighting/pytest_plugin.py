@@ -6,22 +6,35 @@ Installed with pygl_lighting (entry point ``pytest11``), so any test run in the 
         renderer = Renderer(create_context())
         scene, size = load_scene(), (48, 32)
         image = renderer.render(scene, size, "f1").color
-        pgl_golden.check("default", image, directory=Path(__file__).parent / "goldens",
-                         scene=scene, renderer=renderer, size=size)
+        pgl_golden.check("default", image, scene=scene, renderer=renderer, size=size)
 
-``check(name, image, *, directory, tolerance=Tolerance(), scene=None, renderer=None, size=None)``
-compares ``image`` ((H, W, 4) uint8 RGBA) with ``directory / f"{name}.png"`` using
-:func:`pygl_lighting.testing.compare_images`.
+``check(name, image, *, directory=None, tolerance=Tolerance(), scene=None, renderer=None, size=None)``
+compares ``image`` with the golden ``directory / f"{name}.png"`` using
+:func:`pygl_lighting.testing.compare_images`. ``directory`` defaults to ``goldens/`` beside the
+test's file (as pytest-mpl defaults its baseline directory). ``image`` is an (H, W, 4) RGBA array,
+uint8 or float in [0, 1] (a float render is compared as it is, and written to the golden rounded
+to 8 bits as GL rounds; a golden cannot be written from NaN or Inf). ``tolerance`` is the
+:class:`pygl_lighting.Tolerance` that ``pygl-lighting check`` and ``diff`` take too: the golden
+comparison reads its ``threshold`` and ``allowed_bad_pixels``, the oracle comparison (below) all of it.
 
 **Options.** ``--pgl-update-goldens`` writes (or rewrites) the goldens instead of comparing them;
 the files written are listed at the end of the run. ``--pgl-artifacts DIR`` is where failures leave
 their evidence (default ``artifacts/pgl`` under the pytest rootdir): one folder per check,
 ``<node id>/<name>/`` (both sanitised, so two checks in one test keep theirs apart), holding
 ``actual.png``, ``expected.png``, ``diff.png`` (the signed heatmap), ``triptych.png``
-(actual | expected | diff) and ``report.json``; a size mismatch writes only the first two. Each
-check owns its folder: it first removes what an earlier run left there (only those files; the
-folder goes too unless it holds files of yours), so after a pass there is nothing, and after a
-failure only this run's evidence.
+(actual | expected | diff, each panel captioned) and ``report.json``; a size mismatch writes only
+the first two. Each check owns its folder: it first removes what an earlier run left there (only
+those files; the folder goes too unless it holds files of yours), so after a pass there is nothing,
+and after a failure only this run's evidence.
+
+**Parallel runs (pytest-xdist).** ``pytest -n auto`` works: each worker is a process of its own, so
+each makes its own GL context (take it in a session-scoped fixture, as this project's
+``tests/conftest.py`` does), and the plugin's state is per worker. Nothing is shared that two
+workers could write at once: the artifact folders are per test (node ids are unique, and a test
+runs on one worker), goldens are written to a temporary file and renamed into place (a write that
+is interrupted or races another never leaves half a PNG), and the workers' lists of written goldens are gathered into the one summary
+at the end, which also names any golden that more than one test wrote (the last write wins: give
+the checks different names). Install the ``test`` extra, or ``pip install pytest-xdist``.
 
 **Policy: goldens are compared only on Mesa llvmpipe.** Goldens are made on llvmpipe, and other
 drivers (GPU vendors, other Mesa drivers) legitimately round differently, so their renders differ
@@ -32,7 +45,8 @@ holds on any driver (it accounts for float32 error per pixel). So:
 * the renderer is llvmpipe (``GL_RENDERER`` contains "llvmpipe", see :func:`renderer_is_reference`):
   the image is compared with the golden at the given tolerance (default 1 LSB, no bad pixel);
 * any other renderer, with ``scene``, ``renderer`` and ``size`` given: the golden comparison is
-  replaced by the oracle comparison (:func:`pygl_lighting.verify.check_scene`), which must pass;
+  replaced by the oracle comparison (:func:`pygl_lighting.verify.check_scene`, with the same
+  tolerance), which must pass;
 * any other renderer without them: the check is skipped (``pytest.skip``), saying why;
 * ``--pgl-update-goldens`` on any other renderer fails: goldens must be made on llvmpipe (Mesa
   gives llvmpipe with ``LIBGL_ALWAYS_SOFTWARE=1``).
@@ -48,8 +62,11 @@ beside the test's would break the test's later renders with its own context.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import shutil
+import tempfile
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -62,13 +79,15 @@ if TYPE_CHECKING:  # the heavy imports (NumPy, moderngl) wait until a check runs
 
     from .gl import Renderer
     from .model import Scene
-    from .testing import Tolerance
+    from .verdict import Report, Tolerance
 
 __all__ = ["GoldenChecker", "GoldenOutcome", "renderer_is_reference"]
 
 REFERENCE_RENDERER = "llvmpipe"
 UPDATE_OPTION = "--pgl-update-goldens"
 ARTIFACT_FILES = ("actual.png", "expected.png", "diff.png", "triptych.png", "report.json")
+GOLDENS_DIR = "goldens"  # the default directory, beside the test's file
+_WORKER_OUTPUT = "pgl_written"  # an xdist worker's written goldens, sent to the controller
 
 
 def renderer_is_reference(ctx: "moderngl.Context") -> bool:
@@ -79,12 +98,12 @@ def renderer_is_reference(ctx: "moderngl.Context") -> bool:
 @dataclass(frozen=True)
 class GoldenOutcome:
     """What a check did: ``mode`` is "written" (update mode), "golden" (compared with the golden)
-    or "oracle" (compared with the oracle instead); ``report`` is the DiffReport (golden), the
-    verify.Check (oracle) or None (written)."""
+    or "oracle" (compared with the oracle instead); ``report`` is the comparison's
+    :class:`~pygl_lighting.verdict.Report` (a DiffReport or an OracleReport), None when written."""
 
     mode: str
     golden: Path
-    report: Any = None
+    report: "Report | None" = None
 
 
 class _SessionState:
@@ -94,7 +113,7 @@ class _SessionState:
         self.update: bool = bool(config.getoption("pgl_update_goldens"))
         option = config.getoption("pgl_artifacts")
         self.artifacts: Path = Path(option).absolute() if option else config.rootpath / "artifacts" / "pgl"
-        self.written: list[Path] = []
+        self.written: list[tuple[Path, str]] = []  # (golden, node id of the test that wrote it)
         self._ctx: Any = None
 
     def context(self, renderer: Any) -> "moderngl.Context":
@@ -130,14 +149,34 @@ def pytest_configure(config: pytest.Config) -> None:
     config.stash[_STATE] = _SessionState(config)
 
 
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """On an xdist worker: hand the goldens it wrote to the controller, which prints the summary."""
+    workeroutput = getattr(session.config, "workeroutput", None)
+    state = session.config.stash.get(_STATE, None)
+    if workeroutput is not None and state is not None:
+        workeroutput[_WORKER_OUTPUT] = [(str(path), nodeid) for path, nodeid in state.written]
+
+
+@pytest.hookimpl(optionalhook=True)  # an xdist hook: known only where pytest-xdist is installed
+def pytest_testnodedown(node: Any, error: Any) -> None:
+    state = node.config.stash.get(_STATE, None)
+    if state is not None:
+        state.written += [(Path(path), nodeid) for path, nodeid in node.workeroutput.get(_WORKER_OUTPUT, [])]
+
+
 def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
     state = config.stash.get(_STATE, None)
     if state is None or not state.written:
         return
     terminalreporter.section("pgl_golden")
     terminalreporter.write_line(f"wrote {len(state.written)} golden(s):")
-    for path in state.written:
+    for path, _ in sorted(state.written):
         terminalreporter.write_line(f"  {path}")
+    writes = Counter(path for path, _ in state.written)
+    for path in sorted(path for path, count in writes.items() if count > 1):
+        tests = ", ".join(sorted(nodeid for written, nodeid in state.written if written == path))
+        terminalreporter.write_line(f"warning: {path} was written by {writes[path]} checks ({tests}); the last "
+                                    "write wins: give the checks different names", yellow=True)
 
 
 def _sanitise(nodeid: str) -> str:
@@ -150,9 +189,10 @@ def _sanitise(nodeid: str) -> str:
 class GoldenChecker:
     """The ``pgl_golden`` fixture's value; see the module docstring."""
 
-    def __init__(self, state: _SessionState, nodeid: str) -> None:
+    def __init__(self, state: _SessionState, nodeid: str, test_file: Path) -> None:
         self._state = state
         self.nodeid = nodeid
+        self.default_directory = test_file.parent / GOLDENS_DIR
 
     @property
     def update(self) -> bool:
@@ -182,26 +222,27 @@ class GoldenChecker:
         name: str,
         image: "np.ndarray",
         *,
-        directory: str | Path,
+        directory: str | Path | None = None,
         tolerance: "Tolerance | None" = None,
         scene: "Scene | None" = None,
         renderer: "Renderer | None" = None,
         size: tuple[int, int] | None = None,
     ) -> GoldenOutcome:
-        """Check ``image`` against ``directory / f"{name}.png"`` (or the oracle); fails the test
-        with the report and the artifact paths when they differ. ``tolerance`` defaults to
+        """Check ``image`` (RGBA, uint8 or float) against ``directory / f"{name}.png"`` (or the
+        oracle); fails the test with the report and the artifact paths when they differ.
+        ``directory`` defaults to ``goldens/`` beside the test's file, ``tolerance`` to
         ``Tolerance()`` (1 LSB, no bad pixel)."""
         import numpy as np
 
-        from .testing import Tolerance
+        from .verdict import Tolerance
 
         tolerance = Tolerance() if tolerance is None else tolerance
-        if not (isinstance(image, np.ndarray) and image.dtype == np.uint8 and image.ndim == 3
-                and image.shape[-1] == 4):
-            raise ValueError("pgl_golden.check: image must be an (H, W, 4) uint8 RGBA array, got "
+        if not (isinstance(image, np.ndarray) and (image.dtype == np.uint8 or image.dtype.kind == "f")
+                and image.ndim == 3 and image.shape[-1] == 4):
+            raise ValueError("pgl_golden.check: image must be an (H, W, 4) RGBA array, uint8 or float, got "
                              + (f"{image.dtype} {image.shape}" if isinstance(image, np.ndarray)
                                 else type(image).__name__))
-        golden = Path(directory) / f"{name}.png"
+        golden = (self.default_directory if directory is None else Path(directory)) / f"{name}.png"
         self._clear_artifacts(name)
         ctx = self._state.context(renderer)
         renderer_name = str(ctx.info.get("GL_RENDERER", "?"))
@@ -211,6 +252,9 @@ class GoldenChecker:
             if not reference:
                 pytest.fail(f"pgl_golden: refusing to write {golden} on renderer {renderer_name!r}: goldens "
                             f"are made on {REFERENCE_RENDERER} (Mesa: LIBGL_ALWAYS_SOFTWARE=1)", pytrace=False)
+            if nonfinite := int((~np.isfinite(image)).sum()):
+                pytest.fail(f"pgl_golden: refusing to write {golden}: the image holds {nonfinite} NaN/Inf "
+                            "value(s), which a PNG cannot keep", pytrace=False)
             return self._write(golden, image)
 
         if not reference:
@@ -218,7 +262,7 @@ class GoldenChecker:
                 pytest.skip(f"pgl_golden {name!r}: renderer {renderer_name!r} is not {REFERENCE_RENDERER}, "
                             "where goldens differ in the last bit; pass scene=, renderer= and size= to "
                             "check against the oracle instead")
-            return self._oracle(golden, scene, renderer, size)
+            return self._oracle(golden, scene, renderer, size, tolerance)
 
         if not golden.is_file():
             pytest.fail(f"pgl_golden: golden {golden} does not exist; run pytest with {UPDATE_OPTION} "
@@ -228,36 +272,39 @@ class GoldenChecker:
     # ----------------------------------------------------------------------------------------
 
     def _write(self, golden: Path, image: "np.ndarray") -> GoldenOutcome:
-        import numpy as np
-        from PIL import Image
-
         golden.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(np.ascontiguousarray(image), "RGBA").save(golden, format="PNG")
-        self._state.written.append(golden)
+        # Written beside the golden, then renamed over it: no interrupted or racing write leaves half a PNG.
+        handle, temporary = tempfile.mkstemp(prefix=f".{golden.stem}.", suffix=".png", dir=golden.parent)
+        os.close(handle)
+        try:
+            _save_rgba8(Path(temporary), image)
+            os.replace(temporary, golden)
+        finally:
+            Path(temporary).unlink(missing_ok=True)
+        self._state.written.append((golden, self.nodeid))
         return GoldenOutcome("written", golden)
 
-    def _oracle(self, golden: Path, scene: "Scene", renderer: "Renderer", size: tuple[int, int]) -> GoldenOutcome:
+    def _oracle(self, golden: Path, scene: "Scene", renderer: "Renderer", size: tuple[int, int],
+                tolerance: "Tolerance") -> GoldenOutcome:
         from .verify import check_scene
 
-        result = check_scene(renderer, scene, size)
-        if not result.report.passed:
+        report = check_scene(renderer, scene, size, tolerance).report
+        if not report.passed:
             pytest.fail(f"pgl_golden {golden.stem!r}: the render differs from the oracle "
                         f"(renderer {renderer.ctx.info.get('GL_RENDERER', '?')!r}, golden comparison "
-                        f"replaced by the oracle)\n{result.report.format()}", pytrace=False)
-        return GoldenOutcome("oracle", golden, result)
+                        f"replaced by the oracle)\n{report.format()}", pytrace=False)
+        return GoldenOutcome("oracle", golden, report)
 
     def _compare(self, name: str, golden: Path, image: "np.ndarray", tolerance: "Tolerance") -> GoldenOutcome:
-        import numpy as np
-        from PIL import Image
-
-        from .testing import ImageMismatchError, compare_images, write_heatmap, write_triptych
+        from .errors import ImageMismatchError
+        from .image_diff import compare_images, write_heatmap, write_triptych
 
         out = self._artifacts_of(name)
         try:
             report = compare_images(image, golden, tolerance)
         except ImageMismatchError as exc:
             out.mkdir(parents=True, exist_ok=True)
-            Image.fromarray(np.ascontiguousarray(image), "RGBA").save(out / "actual.png", format="PNG")
+            _save_rgba8(out / "actual.png", image)
             shutil.copyfile(golden, out / "expected.png")
             pytest.fail(f"pgl_golden {golden.stem!r}: {exc}; run pytest with {UPDATE_OPTION} if the new "
                         f"size is intended\nartifacts:\n  {out / 'actual.png'}\n  {out / 'expected.png'}",
@@ -266,7 +313,7 @@ class GoldenChecker:
             return GoldenOutcome("golden", golden, report)
         out.mkdir(parents=True, exist_ok=True)
         paths = {Path(file).stem: out / file for file in ARTIFACT_FILES}
-        Image.fromarray(np.ascontiguousarray(image), "RGBA").save(paths["actual"], format="PNG")
+        _save_rgba8(paths["actual"], image)
         shutil.copyfile(golden, paths["expected"])
         write_heatmap(paths["diff"], image, golden, tolerance)
         write_triptych(paths["triptych"], image, golden, tolerance)
@@ -276,7 +323,18 @@ class GoldenChecker:
                     f"{report.format()}\nartifacts:\n{listing}", pytrace=False)
 
 
+def _save_rgba8(path: Path, image: "np.ndarray") -> None:
+    """``image`` as an RGBA PNG; a float image rounded to 8 bits as GL rounds (NaN as 0)."""
+    import numpy as np
+    from PIL import Image
+
+    from .verdict import to_rgba8
+
+    pixels = image if image.dtype == np.uint8 else to_rgba8(np.nan_to_num(image, nan=0.0))
+    Image.fromarray(np.ascontiguousarray(pixels), "RGBA").save(path, format="PNG")
+
+
 @pytest.fixture
 def pgl_golden(request: pytest.FixtureRequest) -> GoldenChecker:
     """Check renders against golden PNGs; see :mod:`pygl_lighting.pytest_plugin`."""
-    return GoldenChecker(request.config.stash[_STATE], request.node.nodeid)
+    return GoldenChecker(request.config.stash[_STATE], request.node.nodeid, Path(request.node.path))

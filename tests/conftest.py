@@ -1,4 +1,8 @@
-"""Shared fixtures: one OpenGL context for the whole run, checked for GL errors around each test."""
+"""Shared fixtures: one OpenGL context for the whole run, checked for GL errors around each test.
+
+Session-scoped means one per process: under ``pytest -n auto`` (pytest-xdist) every worker makes
+its own context at its first GL test and keeps it; a context is never shared between processes.
+"""
 
 from __future__ import annotations
 

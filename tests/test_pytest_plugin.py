@@ -73,7 +73,7 @@ def test_oracle_instead(pgl_golden):
     image = renderer.render(scene, SIZE, "f1").color
     outcome = pgl_golden.check("default", image, directory=GOLDENS, scene=scene, renderer=renderer, size=SIZE)
     assert outcome.mode == "oracle"
-    assert outcome.report.report.passed
+    assert outcome.report.passed and outcome.report.covered_pixels > 0
 
 
 def test_skipped_without_scene(pgl_golden):
@@ -275,6 +275,160 @@ def test_update_mode_refuses_other_renderers(pytester: pytest.Pytester) -> None:
     assert not (pytester.path / "goldens").exists()
 
 
+# No directory=: the goldens go to goldens/ beside the test file (here in a subfolder of the rootdir).
+DEFAULT_DIRECTORY = '''
+import numpy as np
+
+
+def test_default_directory(pgl_golden):
+    outcome = pgl_golden.check("plain", np.full((4, 6, 4), 200, np.uint8))
+    assert outcome.golden == pgl_golden.default_directory / "plain.png"
+'''
+
+# A float render against the golden: written rounded to 8 bits, compared as it is.
+FLOAT_RENDER = '''
+import os
+
+import numpy as np
+import pytest
+
+from pygl_lighting import Tolerance
+from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.scene_file import load_scene
+
+
+def test_float_render(pgl_golden):
+    renderer = Renderer(create_context())
+    dtype = os.environ["PGL_DTYPE"]
+    image = renderer.render(load_scene(), (48, 32), dtype).color.copy()
+    if os.environ.get("PGL_NAN"):
+        image[3, 4, 0] = np.nan
+    tolerance = Tolerance(threshold=0.5 / 255, reason="a float render is within half an LSB of its rounding")
+    outcome = pgl_golden.check("default", image, tolerance=tolerance if dtype == "f4" else None)
+    assert outcome.mode == ("written" if pgl_golden.update else "golden")
+'''
+
+# The tolerance from ``pygl_lighting`` reaches the oracle comparison that replaces the golden one.
+STRICT_ORACLE = POLICY.split("def test_oracle_instead")[0] + '''
+from pygl_lighting import Tolerance
+
+
+def test_strict_tolerance_reaches_the_oracle(pgl_golden):
+    renderer = Renderer(create_context())
+    scene = load_scene()
+    image = renderer.render(scene, SIZE, "f1").color
+    exact = Tolerance(threshold=0.0, max_abs=0.0, reason="no float32 error at all: must fail")
+    pgl_golden.check("default", image, tolerance=exact, scene=scene, renderer=renderer, size=SIZE)
+'''
+
+# Two tests write one golden: the summary says so.
+SAME_NAME = '''
+import numpy as np
+
+
+def test_one(pgl_golden):
+    pgl_golden.check("same", np.zeros((4, 6, 4), np.uint8))
+
+
+def test_two(pgl_golden):
+    pgl_golden.check("same", np.full((4, 6, 4), 9, np.uint8))
+'''
+
+# Run with -n 2: the project's conftest (one context per worker), one golden and artifact folder per test.
+PARALLEL = '''
+import os
+from pathlib import Path
+
+import pytest
+
+from pygl_lighting.scene_file import load_scene
+
+SIZES = [(48, 32), (40, 30), (32, 24), (24, 16)]
+
+
+@pytest.mark.parametrize("size", SIZES, ids=lambda size: f"{size[0]}x{size[1]}")
+def test_render(renderer, pgl_golden, size):
+    image = renderer.render(load_scene(), size, "f1").color.copy()
+    image[5, 7, 1] ^= int(os.environ.get("PGL_FLIP_BITS", "0"))
+    Path(f"worker_{size[0]}x{size[1]}.txt").write_text(f"{os.environ['PYTEST_XDIST_WORKER']} {os.getpid()}")
+    pgl_golden.check(f"default_{size[0]}x{size[1]}", image)
+'''
+
+
+def test_default_directory_is_goldens_beside_the_test_file(pytester: pytest.Pytester) -> None:
+    pytester.mkpydir("sub")
+    (pytester.path / "sub" / "test_default.py").write_text(DEFAULT_DIRECTORY)
+    pytester.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=1)
+    assert (pytester.path / "sub" / "goldens" / "plain.png").is_file()
+    assert not (pytester.path / "goldens").exists()
+    pytester.runpytest_subprocess().assert_outcomes(passed=1)
+
+
+@pytest.mark.parametrize("golden_from", ["f1", "f4"])
+def test_float_render_is_checked_against_the_golden(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch,
+                                                    golden_from: str) -> None:
+    pytester.makepyfile(test_float=FLOAT_RENDER)
+    monkeypatch.setenv("PGL_DTYPE", golden_from)
+    pytester.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=1)
+    with Image.open(pytester.path / "goldens" / "default.png") as golden:
+        assert golden.mode == "RGBA" and golden.size == (48, 32)
+    monkeypatch.setenv("PGL_DTYPE", "f4")
+    pytester.runpytest_subprocess().assert_outcomes(passed=1)
+
+
+def test_a_golden_is_not_written_from_nan(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> None:
+    pytester.makepyfile(test_float=FLOAT_RENDER)
+    monkeypatch.setenv("PGL_DTYPE", "f4")
+    monkeypatch.setenv("PGL_NAN", "1")
+    result = pytester.runpytest_subprocess("--pgl-update-goldens")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*refusing to write*: the image holds 1 NaN/Inf value(s)*"])
+    assert not (pytester.path / "goldens").exists()
+
+
+def test_the_tolerance_reaches_the_oracle_comparison(pytester: pytest.Pytester) -> None:
+    pytester.makepyfile(test_strict=STRICT_ORACLE)
+    result = pytester.runpytest_subprocess()
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*differs from the oracle*", "*pixels > 0e+00*",
+                                 "*tolerance reason*no float32 error at all*", "FAIL"])
+
+
+def test_two_tests_writing_one_golden_are_named_in_the_summary(pytester: pytest.Pytester) -> None:
+    pytester.makepyfile(test_same=SAME_NAME)
+    result = pytester.runpytest_subprocess("--pgl-update-goldens")
+    result.assert_outcomes(passed=2)
+    result.stdout.fnmatch_lines(["*wrote 2 golden(s)*", "*same.png was written by 2 checks*test_one*test_two*"])
+
+
+def test_parallel_workers_keep_their_contexts_goldens_and_artifacts_apart(pytester: pytest.Pytester,
+                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    pytester.makeconftest((Path(__file__).parent / "conftest.py").read_text(encoding="utf-8"))
+    pytester.makepyfile(test_parallel=PARALLEL)
+    sizes = [(48, 32), (40, 30), (32, 24), (24, 16)]
+    names = [f"default_{width}x{height}" for width, height in sizes]
+
+    written = pytester.runpytest_subprocess("-n", "2", "--pgl-update-goldens")
+    written.assert_outcomes(passed=4)
+    written.stdout.fnmatch_lines(["*wrote 4 golden(s)*"])  # gathered from both workers
+    assert "was written by" not in written.stdout.str()
+    assert sorted(path.name for path in (pytester.path / "goldens").iterdir()) == sorted(f"{n}.png" for n in names)
+    workers = {path.read_text() for path in pytester.path.glob("worker_*.txt")}
+    assert len({worker.split()[0] for worker in workers}) == 2  # both workers rendered, each in its process
+    assert len({worker.split()[1] for worker in workers}) == 2
+
+    pytester.runpytest_subprocess("-n", "2").assert_outcomes(passed=4)
+    assert not (pytester.path / "artifacts").exists()
+
+    monkeypatch.setenv("PGL_FLIP_BITS", "16")
+    pytester.runpytest_subprocess("-n", "2").assert_outcomes(failed=4)
+    for (width, height), name in zip(sizes, names):
+        folder = pytester.path / "artifacts" / "pgl" / f"test_parallel.py_test_render_{width}x{height}" / name
+        assert sorted(path.name for path in folder.iterdir()) == sorted(ARTIFACTS), name
+        report = json.loads((folder / "report.json").read_text())
+        assert report["size"] == [width, height] and report["bad_pixels"] == 1, name
+
+
 # In-process unit checks (no GL context is created).
 
 
@@ -294,7 +448,7 @@ def test_sanitise() -> None:
     assert len(long) <= 120 and long != _sanitise("t.py::test_" + "x" * 299 + "y")
 
 
-@pytest.mark.parametrize("image", [np.zeros((4, 4, 3), np.uint8), np.zeros((4, 4, 4), np.float32), [[0]]])
-def test_check_rejects_non_rgba8(pgl_golden: pytest_plugin.GoldenChecker, tmp_path: Path, image: object) -> None:
-    with pytest.raises(ValueError, match=r"\(H, W, 4\) uint8"):
+@pytest.mark.parametrize("image", [np.zeros((4, 4, 3), np.uint8), np.zeros((4, 4, 4), np.int32), [[0]]])
+def test_check_rejects_what_is_not_rgba(pgl_golden: pytest_plugin.GoldenChecker, tmp_path: Path, image: object) -> None:
+    with pytest.raises(ValueError, match=r"\(H, W, 4\) RGBA array, uint8 or float"):
         pgl_golden.check("x", image, directory=tmp_path)  # type: ignore[arg-type]
