@@ -35,6 +35,7 @@ import numpy as np  # noqa: E402
 
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.gallery import data_file  # noqa: E402
+from pygl_lighting.image_size import parse_size  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402
 from pygl_lighting.scene_file import load_scene  # noqa: E402
@@ -46,7 +47,8 @@ WARMUP = 3  # rounds before timing: compile programs, upload meshes, allocate ta
 
 def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT (default 1920x1080)")
+    parser.add_argument("--size", type=parse_size, default=(1920, 1080), metavar="WxH",
+                        help="image size (default 1920x1080)")
     parser.add_argument("--frames", type=int, default=30, help="timed frames per case (default 30)")
     parser.add_argument("--oracle-runs", type=int, default=5, help="timed oracle runs per case (default 5)")
     return parser.parse_args()
@@ -121,7 +123,7 @@ def oracle_rate(scene: Scene, ids: np.ndarray, runs: int) -> tuple[float, float]
 
 def main() -> None:
     args = parse_args()
-    size: Size = tuple(int(v) for v in args.size.lower().split("x"))  # type: ignore[assignment]
+    size: Size = args.size
     ctx = create_context()
     renderer = Renderer(ctx)
     lit2 = load_scene()

@@ -22,6 +22,7 @@ from PIL import Image
 
 from pygl_lighting.errors import PglError
 from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.image_size import parse_size
 from pygl_lighting.model import Scene
 from pygl_lighting.scene_file import load_scene
 
@@ -133,17 +134,17 @@ def run(scene: Scene, size: tuple[int, int], frames: int | None, shot: Path | No
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scene", nargs="?", help="scene file (default: the built-in scene)")
-    parser.add_argument("--size", default="960x540", help="window size WxH")
+    parser.add_argument("--size", type=parse_size, default=(960, 540), metavar="WxH",
+                        help="window size (default 960x540)")
     parser.add_argument("--frames", type=int, help="draw this many frames, then exit")
     parser.add_argument("--screenshot", type=Path, help="with --frames: save the last frame here")
     args = parser.parse_args(argv)
     try:
-        size = tuple(int(v) for v in args.size.lower().split("x"))
         scene = load_scene(args.scene)
-    except (ValueError, PglError) as exc:
+    except PglError as exc:
         print(f"viewer: error: {exc}", file=sys.stderr)
         return 2
-    run(scene, size, args.frames, args.screenshot)  # type: ignore[arg-type]
+    run(scene, args.size, args.frames, args.screenshot)
     return 0
 
 

@@ -1,10 +1,10 @@
-"""The ``pygl-lighting`` command: render a scene, check a render against the oracle, render the
-lecture's gallery, or diff two images."""
+"""The ``pygl-lighting`` command. Its help is plain text (argparse prints it as written), so it is
+``DESCRIPTION`` rather than this docstring."""
 
 from __future__ import annotations
 
 import argparse
-import math
+import shutil
 import sys
 import time
 from collections.abc import Callable
@@ -12,33 +12,30 @@ from pathlib import Path
 
 import numpy as np
 
+from . import __version__
 from .errors import PglError
+from .image_size import parse_size
+from .shipped import shipped_dir
+from .verdict import threshold_problem
 
 DEFAULT_SIZE = (960, 540)
-MAX_SIZE = 8192  # the oracle holds a few float64 images of this size: 2 GB each at 8192x8192
+DESCRIPTION = ("The historical OpenGL lighting equation: render a scene, check a render against the float64 "
+               "oracle, render the lecture's gallery, diff two images, or copy the example scenes.")
 
 
 class UsageError(PglError):
     """A bad command-line value."""
 
 
-def _size(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(part) for part in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, e.g. 960x540, not {text!r}") from None
-    if not (1 <= width <= MAX_SIZE and 1 <= height <= MAX_SIZE):
-        raise argparse.ArgumentTypeError(f"width and height must be in [1, {MAX_SIZE}], not {text!r}")
-    return width, height
-
-
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pygl-lighting", description=__doc__)
+    parser = argparse.ArgumentParser(prog="pygl-lighting", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
-        p.add_argument("--size", type=_size, default=DEFAULT_SIZE, metavar="WxH", help="image size (default 960x540)")
+        p.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                       help="image size (default 960x540)")
         p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
                        help="OpenGL backend (default: $PGL_BACKEND, else auto: EGL, then OSMesa)")
 
@@ -52,7 +49,7 @@ def _parser() -> argparse.ArgumentParser:
 
     gallery = commands.add_parser("gallery", help="render the lecture's figures as a labelled contact sheet")
     gallery.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
-    gallery.add_argument("--size", type=_size, default=None, metavar="WxH", help="panel size (default 200x150)")
+    gallery.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="panel size (default 200x150)")
     gallery.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
                          help="OpenGL backend (default: $PGL_BACKEND, else auto: EGL, then OSMesa)")
 
@@ -69,6 +66,13 @@ def _parser() -> argparse.ArgumentParser:
                       help="largest allowed difference per channel, in [0, 1] or as N/255 (default 1/255)")
     diff.add_argument("--allowed-bad-pixels", type=_count, default=None, metavar="N",
                       help="how many pixels may be over the threshold (default 0)")
+
+    examples = commands.add_parser("examples", help="copy the example scenes (and the files they read) to a folder",
+                                   description="Copy the example scene files that come with pygl_lighting, and the "
+                                               "mesh and map they read, into DIR; render or check them from there. "
+                                               "Existing files are never replaced without --force.")
+    examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
+    examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
     return parser
 
 
@@ -78,8 +82,8 @@ def _threshold(text: str) -> float:
         value = float(numerator) / float(denominator) if denominator else float(numerator)
     except (ValueError, ZeroDivisionError):
         raise argparse.ArgumentTypeError(f"expected a number such as 0.004 or 2/255, not {text!r}") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be finite and >= 0, not {text!r}")
+    if problem := threshold_problem(value):
+        raise argparse.ArgumentTypeError(f"{problem}, not {text!r}")
     return value
 
 
@@ -189,7 +193,21 @@ def _gallery(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff}
+def _examples(args: argparse.Namespace) -> int:
+    out: Path = args.output
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"-o: {out}: is not a folder")
+    files = sorted(path for path in shipped_dir("examples").iterdir() if path.is_file())
+    existing = [path.name for path in files if (out / path.name).exists()]
+    if existing and not args.force:
+        raise UsageError(f"-o: {out}: already holds {', '.join(existing)}; nothing was copied "
+                         "(--force replaces them)")
+    for path in files:
+        _write(out / path.name, "-o", lambda target, path=path: shutil.copyfile(path, target))
+    return 0
+
+
+COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -77,8 +77,8 @@ class DiffReport(Report):
             ("max abs error", "  ".join(f"{n} {v:.3e}" for n, v in zip(names, self.max_abs_error))),
             (f"pixels > {tol.threshold:.3e}", f"{self.bad_pixels} of {width * height} "
                                               f"({100 * self.bad_fraction:.4f}%), {tol.allowed_bad_pixels} allowed"),
-            ("worst pixel", f"x={self.worst_pixel[0]} y={self.worst_pixel[1]}  actual {format_values(self.worst_actual)}"
-                            f"  expected {format_values(self.worst_expected)}"),
+            ("worst pixel", f"x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
+                            f"actual {format_values(self.worst_actual)}  expected {format_values(self.worst_expected)}"),
             ("PSNR", f"{self.psnr_db:.2f} dB"),
             ("NaN / Inf", f"actual {self.nan_actual} / {self.inf_actual}, "
                           f"expected {self.nan_expected} / {self.inf_expected}"),

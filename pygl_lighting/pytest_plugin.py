@@ -30,11 +30,12 @@ and after a failure only this run's evidence.
 **Parallel runs (pytest-xdist).** ``pytest -n auto`` works: each worker is a process of its own, so
 each makes its own GL context (take it in a session-scoped fixture, as this project's
 ``tests/conftest.py`` does), and the plugin's state is per worker. Nothing is shared that two
-workers could write at once: the artifact folders are per test (node ids are unique, and a test
-runs on one worker), goldens are written to a temporary file and renamed into place (a write that
-is interrupted or races another never leaves half a PNG), and the workers' lists of written goldens are gathered into the one summary
-at the end, which also names any golden that more than one test wrote (the last write wins: give
-the checks different names). Install the ``test`` extra, or ``pip install pytest-xdist``.
+workers could write at once: the artifact folders are per test (node ids are unique, and a test runs
+on one worker), goldens are written to a temporary file and renamed into place (a write that is
+interrupted or races another never leaves half a PNG), and the workers' lists of written goldens are
+gathered into the one summary at the end, which also names any golden that more than one test wrote
+(the last write wins: give the checks different names). It needs pytest-xdist (in this project's
+``test`` extra).
 
 **Policy: goldens are compared only on Mesa llvmpipe.** Goldens are made on llvmpipe, and other
 drivers (GPU vendors, other Mesa drivers) legitimately round differently, so their renders differ

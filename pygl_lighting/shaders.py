@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import re
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 from .errors import ShaderError
+from .shipped import shipped_dir
 
 # The shipped pairs, by shading frequency: (vertex stage, fragment stage).
 SHADER_PAIRS = {
@@ -24,10 +24,7 @@ _INCLUDE = '#include "'
 
 def shader_dir() -> Path:
     """The shader pack: inside the installed package, or the repository's top-level ``shaders/``."""
-    installed = Path(str(resources.files("pygl_lighting"))) / "shaders"
-    if installed.is_dir():
-        return installed
-    return Path(__file__).resolve().parent.parent / "shaders"
+    return shipped_dir("shaders")
 
 
 @lru_cache(maxsize=None)

@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from pygl_lighting.cli import main
+import pygl_lighting
+from pygl_lighting.cli import COMMANDS, main
 from pygl_lighting.verdict import to_rgba8
 from pygl_lighting.scene_file import load_scene
 
@@ -213,6 +214,52 @@ def test_no_command_is_an_argparse_error(capsys):
         main([])
     assert info.value.code == 2
     assert "usage: pygl-lighting" in capsys.readouterr().err
+
+
+# Every tool that takes --size reads it with the one parser, pygl_lighting.image_size.parse_size.
+SIZE_TOOLS = {
+    "cli": ["-m", "pygl_lighting", "render", "-o", "out.png"],
+    "viewer": [str(REPO / "demos" / "viewer.py")],
+    "bench_frame": [str(REPO / "benchmarks" / "bench_frame.py")],
+}
+
+
+@pytest.mark.parametrize(
+    ("size", "message"),
+    [
+        ("200", "expected WIDTHxHEIGHT, e.g. 960x540, not '200'"),
+        ("10x10x10", "expected WIDTHxHEIGHT, e.g. 960x540, not '10x10x10'"),
+        ("0x10", "width and height must be in [1, 8192], not '0x10'"),
+    ],
+)
+@pytest.mark.parametrize("tool", SIZE_TOOLS)
+def test_every_tool_reads_sizes_with_the_one_parser(tmp_path, tool, size, message):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO), *filter(None, [env.get("PYTHONPATH")])])
+    result = subprocess.run([sys.executable, *SIZE_TOOLS[tool], "--size", size], cwd=tmp_path, env=env,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "Traceback" not in result.stderr
+    assert result.stderr.splitlines()[-1].endswith(f"error: argument --size: {message}"), result.stderr
+    assert not (tmp_path / "out.png").exists()
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out == f"pygl-lighting {pygl_lighting.__version__}\n"
+
+
+@pytest.mark.parametrize("command", [None, *COMMANDS])
+def test_help_is_plain_text(capsys, command):
+    with pytest.raises(SystemExit) as info:
+        main(["--help"] if command is None else [command, "--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: pygl-lighting")
+    for markup in ("``", ":func:", ":class:", ":mod:", "**"):
+        assert markup not in out, (markup, out)
 
 
 def test_output_under_a_file_is_a_clear_error(tmp_path):

@@ -17,6 +17,7 @@ from pygl_lighting.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
 PREFIX = "pygl-lighting: error: "
+IN_RANGE = "must be in [0, 1] (the images' scale; N/255 for N steps at 8 bits)"
 W, H = 32, 20
 
 
@@ -167,13 +168,29 @@ def test_output_that_is_a_directory(tmp_path, images, capsys):
     assert err == f"{PREFIX}-o: {tmp_path / 'dir.png'}: is a directory\n"
 
 
+def test_threshold_one_is_the_top_of_its_range(tmp_path, images):
+    result = run_cli("diff", "spike.png", "base.png", "--threshold", "1", cwd=tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_a_threshold_out_of_range_is_refused_before_any_comparison(tmp_path, images):
+    noise = np.random.default_rng(3).integers(0, 256, size=(H, W, 4), dtype=np.uint8)
+    Image.fromarray(noise).save(tmp_path / "noise.png")
+    result = run_cli("diff", "noise.png", "base.png", "--threshold", "3", cwd=tmp_path)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert result.stdout == "" and "Traceback" not in result.stderr
+    assert result.stderr.splitlines()[-1] == f"pygl-lighting diff: error: argument --threshold: {IN_RANGE}, not '3'"
+
+
 @pytest.mark.parametrize(
     ("option", "value", "message"),
     [
         ("--threshold", "abc", "expected a number such as 0.004 or 2/255, not 'abc'"),
         ("--threshold", "1/0", "expected a number such as 0.004 or 2/255, not '1/0'"),
-        ("--threshold", "-0.5", "must be finite and >= 0, not '-0.5'"),
-        ("--threshold", "nan", "must be finite and >= 0, not 'nan'"),
+        ("--threshold", "-0.5", f"{IN_RANGE}, not '-0.5'"),
+        ("--threshold", "nan", f"{IN_RANGE}, not 'nan'"),
+        ("--threshold", "3", f"{IN_RANGE}, not '3'"),  # once passed two unrelated images at PSNR 7.8 dB
+        ("--threshold", "256/255", f"{IN_RANGE}, not '256/255'"),
         ("--allowed-bad-pixels", "1.5", "expected a whole number, not '1.5'"),
         ("--allowed-bad-pixels", "-1", "must be >= 0, not '-1'"),
     ],

@@ -1,5 +1,5 @@
-"""A non-editable install (a built wheel) carries the shader pack, the default scene and the
-gallery's mesh and map."""
+"""A non-editable install (a built wheel) carries the shader pack, the default scene, the
+gallery's mesh and map, and the example scenes with the files they read."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ import zipfile
 from pathlib import Path
 
 import pytest
+
+import pygl_lighting
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -32,6 +34,18 @@ def test_wheel_contains_the_shaders_and_default_scene(wheel):
         assert f"pygl_lighting/data/{data}" in names
 
 
+def test_wheel_contains_the_examples_and_the_files_they_read(wheel):
+    archive = zipfile.ZipFile(wheel)
+    examples = sorted(p.name for p in (ROOT / "examples").iterdir())
+    assert {"checker.png", "coloured_sphere.ply"} < set(examples) and len(examples) > 3
+    for name in examples:  # real files, also where the source tree links them to pygl_lighting/data
+        assert archive.read(f"pygl_lighting/examples/{name}") == (ROOT / "examples" / name).read_bytes(), name
+
+
+def test_wheel_version_is_the_package_version(wheel):
+    assert wheel.name.startswith(f"pygl_lighting-{pygl_lighting.__version__}-")
+
+
 def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
     target = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
@@ -41,6 +55,9 @@ def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
         "print(pygl_lighting.__file__); print(s.shader_dir());"
         "from pygl_lighting.cli import main;"
         "main(['gallery', '-o', 'gallery', '--size', '32x24']) == 0 or sys.exit('gallery failed');"
+        "main(['examples', '-o', 'examples']) == 0 or sys.exit('examples failed');"
+        "main(['check', 'examples/lecture_material_sources.json', '--size', '64x40']) == 0"
+        " or sys.exit('example failed');"
         "sys.exit(main(['check', '--size', '64x48']))"
     )
     # Run outside the source tree, with the installed copy first on the path.
@@ -49,5 +66,5 @@ def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     package_file, shader_dir = result.stdout.splitlines()[:2]
     assert Path(package_file).is_relative_to(target) and Path(shader_dir).is_relative_to(target)
-    assert "PASS" in result.stdout
+    assert result.stdout.count("PASS") == 2
     assert (tmp_path / "gallery" / "panels" / "18_material_per_vertex.png").is_file()  # the shipped PLY was read
