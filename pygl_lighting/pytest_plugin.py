@@ -161,19 +161,20 @@ def pytest_sessionfinish(session: pytest.Session) -> None:
 @pytest.hookimpl(optionalhook=True)  # an xdist hook: known only where pytest-xdist is installed
 def pytest_testnodedown(node: Any, error: Any) -> None:
     state = node.config.stash.get(_STATE, None)
+    output = getattr(node, "workeroutput", {})  # a worker that crashed sent nothing
     if state is not None:
-        state.written += [(Path(path), nodeid) for path, nodeid in node.workeroutput.get(_WORKER_OUTPUT, [])]
+        state.written += [(Path(path), nodeid) for path, nodeid in output.get(_WORKER_OUTPUT, [])]
 
 
 def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
     state = config.stash.get(_STATE, None)
     if state is None or not state.written:
         return
-    terminalreporter.section("pgl_golden")
-    terminalreporter.write_line(f"wrote {len(state.written)} golden(s):")
-    for path, _ in sorted(state.written):
-        terminalreporter.write_line(f"  {path}")
     writes = Counter(path for path, _ in state.written)
+    terminalreporter.section("pgl_golden")
+    terminalreporter.write_line(f"wrote {len(writes)} golden(s):")
+    for path in sorted(writes):
+        terminalreporter.write_line(f"  {path}")
     for path in sorted(path for path, count in writes.items() if count > 1):
         tests = ", ".join(sorted(nodeid for written, nodeid in state.written if written == path))
         terminalreporter.write_line(f"warning: {path} was written by {writes[path]} checks ({tests}); the last "

@@ -398,7 +398,7 @@ def test_two_tests_writing_one_golden_are_named_in_the_summary(pytester: pytest.
     pytester.makepyfile(test_same=SAME_NAME)
     result = pytester.runpytest_subprocess("--pgl-update-goldens")
     result.assert_outcomes(passed=2)
-    result.stdout.fnmatch_lines(["*wrote 2 golden(s)*", "*same.png was written by 2 checks*test_one*test_two*"])
+    result.stdout.fnmatch_lines(["*wrote 1 golden(s)*", "*same.png was written by 2 checks*test_one*test_two*"])
 
 
 def test_parallel_workers_keep_their_contexts_goldens_and_artifacts_apart(pytester: pytest.Pytester,
