@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .culling import LIGHT_EPSILON
 from .errors import PglError
 from .image_size import parse_size
 from .shipped import shipped_dir
@@ -38,6 +39,9 @@ def _parser() -> argparse.ArgumentParser:
                        help="image size (default 960x540)")
         p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
                        help="OpenGL backend (default: $PGL_BACKEND, else auto: EGL, then OSMesa)")
+        p.add_argument("--light-epsilon", type=_epsilon, default=LIGHT_EPSILON, metavar="E",
+                       help="skip, per object, lights whose largest contributions sum to at most E per channel "
+                            f"(default {LIGHT_EPSILON:g}; 0 keeps every light)")
 
     render = commands.add_parser("render", help="render a scene to an RGBA8 PNG (and float32 .npy)")
     common(render)
@@ -87,6 +91,16 @@ def _threshold(text: str) -> float:
     return value
 
 
+def _epsilon(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number such as 1e-7, not {text!r}") from None
+    if not (0.0 <= value <= 1.0):
+        raise argparse.ArgumentTypeError(f"must be in [0, 1], not {text!r}")
+    return value
+
+
 def _count(text: str) -> int:
     try:
         value = int(text)
@@ -125,7 +139,7 @@ def _render(args: argparse.Namespace) -> int:
     png = _output(args.output, ".png", "-o")
     npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
     scene = load_scene(args.scene)
-    renderer = Renderer(create_context(args.backend))
+    renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
     color8 = renderer.render(scene, args.size, "f1").color
     _write(png, "-o", lambda path: Image.fromarray(color8, "RGBA").save(path))
     if npy is not None:
@@ -142,11 +156,14 @@ def _check(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     ctx = create_context(args.backend)
     start = time.perf_counter()
-    result = check_scene(Renderer(ctx), scene, args.size)
+    renderer = Renderer(ctx, light_epsilon=args.light_epsilon)
+    result = check_scene(renderer, scene, args.size)
     seconds = time.perf_counter() - start
     width, height = args.size
+    assert renderer.last_plan is not None
     print(f"scene      {scene.source}")
     print(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
+    print(f"culling    {renderer.last_plan.culling_summary()} (the oracle keeps every light)")
     print(f"time       {seconds:.2f} s (render, oracle, comparison)")
     print(result.report.format())
     return 0 if result.report.passed else 1

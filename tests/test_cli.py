@@ -363,3 +363,23 @@ def test_check_exits_1_when_the_render_is_off(monkeypatch, capsys):
     assert main(["check", "--size", "48x32"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "max abs error" in out
+
+
+def test_check_says_what_culling_skipped(tmp_path, capsys):
+    """A far, strongly attenuated lamp is skipped by default and kept with --light-epsilon 0; both
+    renders pass the oracle of every light."""
+    far = {"type": "positional", "position": [3000.0, 1.0, 0.0], "attenuation": [1.0, 0.0, 50.0]}
+    scene = write_scene(tmp_path / "scene.json", {**SCENE, "lights": [*SCENE["lights"], far]})
+    for epsilon, skipped in (("1e-7", 1), ("0", 0)):
+        assert main(["check", str(scene), "--size", "48x32", "--light-epsilon", epsilon]) == 0
+        lines = capsys.readouterr().out.splitlines()
+        culling = next(line for line in lines if line.startswith("culling"))
+        assert f"skipped {skipped} of " in culling, culling
+
+
+@pytest.mark.parametrize("value", ["-1", "2", "lots", "nan"])
+def test_a_bad_light_epsilon_is_a_usage_error(capsys, value):
+    with pytest.raises(SystemExit) as exit_:
+        main(["check", "--light-epsilon", value])
+    assert exit_.value.code == 2
+    assert "--light-epsilon" in capsys.readouterr().err
