@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .float32 import gpu_float, spot_cos_cutoff
 from .model import AttenuationForm, Light, Material, SpecularModel
-from .uniforms import gpu_float, spot_cos_cutoff
 
 
 @dataclass(frozen=True)

@@ -16,11 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .float32 import flush_subnormals
 from .lighting import SurfaceMaterial
 from .model import Material, MaterialSources, TextureMap
 from .textures import load_texture, sample
-
-_FLOAT32_TINY = float(np.finfo(np.float32).tiny)
 
 
 @dataclass(frozen=True)
@@ -65,7 +64,7 @@ def surface_material(material: Material, sources: MaterialSources, points: Point
     gloss = factor("shininess")
     shininess = base.shininess if gloss is None else base.shininess * gloss
     if gloss is not None:  # the float32 product, flushed to 0 where subnormal as on the GPU
-        shininess = np.where(shininess < _FLOAT32_TINY, 0.0, shininess)
+        shininess = flush_subnormals(shininess)
     return SurfaceMaterial(shininess=shininess, **colors)
 
 

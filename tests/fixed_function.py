@@ -15,13 +15,13 @@ import sys
 
 import numpy as np
 
+from pygl_lighting.float32 import gpu_float
 from pygl_lighting.geometry import build_mesh
 from pygl_lighting.gl.context import osmesa_surface
 from pygl_lighting.model import MATERIAL_TERMS
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.textures import load_texture
 from pygl_lighting.transforms import model_matrix, projection_matrix, view_matrix
-from pygl_lighting.uniforms import gpu_float
 
 GL = {  # the enums used, from GL/gl.h
     "COLOR_BUFFER_BIT": 0x4000, "DEPTH_BUFFER_BIT": 0x100, "DEPTH_TEST": 0x0B71, "LIGHTING": 0x0B50,

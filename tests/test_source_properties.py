@@ -11,8 +11,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from pygl_lighting.float32 import gpu_float
 from pygl_lighting.model import FileMesh, MaterialSources, TextureMap
-from pygl_lighting.uniforms import gpu_float
 
 from . import assets
 from .scenes import sphere_scene

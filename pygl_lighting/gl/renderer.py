@@ -10,11 +10,12 @@ import moderngl
 import numpy as np
 
 from ..errors import RenderError
+from ..float32 import gpu_float
 from ..geometry import build_mesh, require
 from ..model import MATERIAL_TERMS, MAX_LIGHTS, MeshSource, Scene, SceneObject, TextureMap, lit_materials
 from ..textures import load_texture
 from ..transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
-from ..uniforms import LIGHT_DTYPE, gpu_float, pack_lights
+from ..uniforms import LIGHT_DTYPE, pack_lights
 from ..variant import ShaderVariant, active_lights, variant_for
 from .context import gl_function
 from .programs import ProgramCache
