@@ -23,7 +23,7 @@ import numpy as np
 
 from .model import MATERIAL_TERMS, Color, Material, MaterialTerm
 from .transforms import normal_matrix
-from .uniforms import gpu_float
+from .float32 import gpu_float
 from .variant import COLOR_TERMS, ShaderVariant, SourceKind
 
 Predicate = Callable[[ShaderVariant], bool]

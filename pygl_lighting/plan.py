@@ -17,7 +17,7 @@ from .interface import (ATTRIBUTES, LIGHT_DTYPE, SAMPLERS, UNIFORMS, DrawInputs,
 from .culling import LIGHT_EPSILON, in_view, reaching_lights
 from .model import Color, Light, MeshSource, Scene, SceneObject, TextureMap, lit_materials
 from .transforms import light_vector, model_matrix, projection_matrix, view_matrix
-from .uniforms import gpu_float, spot_cos_cutoff
+from .float32 import gpu_float, spot_cos_cutoff
 from .variant import ShaderVariant, active_lights, variant_for
 
 

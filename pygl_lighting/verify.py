@@ -9,7 +9,7 @@ import numpy as np
 from .gl import Frame, Renderer
 from .model import Scene
 from .oracle import reference_image, float32_allowance
-from .oracle_report import abs_error, compare_to_oracle as compare
+from .oracle_report import abs_error, compare_to_oracle
 from .verdict import Report, Tolerance
 
 
@@ -30,5 +30,5 @@ def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], toleran
     reference = reference_image(scene, frame.ids)
     suspects = (frame.ids[..., 0] > 0) & (abs_error(frame.color, reference) > tolerance.max_abs)
     allowance = float32_allowance(scene, frame.ids, suspects) if suspects.any() else None
-    report = compare(frame.color, reference, frame.ids, scene.background, frame8.color, allowance, tolerance)
+    report = compare_to_oracle(frame.color, reference, frame.ids, scene.background, frame8.color, allowance, tolerance)
     return Check(report, frame, reference)
