@@ -153,7 +153,8 @@ class SceneObject:
     """One drawn object: a mesh placed by a transform, with a material (and, for two-sided
     lighting, a back material; None: the same as the front). ``sources`` say where each material
     term comes from; ``texture`` is a map that multiplies the lit colour (OpenGL's GL_MODULATE
-    texture environment), applied after lighting."""
+    texture environment), applied after lighting. ``specular_model`` overrides the scene's for
+    this object (None: the scene's)."""
 
     name: str
     mesh: MeshSource
@@ -162,6 +163,7 @@ class SceneObject:
     back_material: Material | None = None
     sources: MaterialSources = MaterialSources()
     texture: TextureMap | None = None
+    specular_model: SpecularModel | None = None
 
     @property
     def attributes(self) -> tuple[Attribute, ...]:
@@ -196,3 +198,8 @@ class Scene:
 def lit_materials(scene: Scene, obj: SceneObject) -> tuple[Material, ...]:
     """The materials ``obj`` is lit with: its own, and its back material when lighting is two-sided."""
     return (obj.material, obj.back_material or obj.material) if scene.two_sided else (obj.material,)
+
+
+def specular_model_of(scene: Scene, obj: SceneObject) -> SpecularModel:
+    """The specular model ``obj`` is lit with: its own, or the scene's."""
+    return obj.specular_model or scene.specular_model

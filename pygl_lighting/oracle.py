@@ -26,7 +26,7 @@ import numpy as np
 from .geometry import build_mesh, require
 from .lighting import Lighting, SpaceLight
 from .lighting import shade as lighting_equation
-from .model import Attribute, Material, Scene, SceneObject, lit_materials
+from .model import Attribute, Material, Scene, SceneObject, lit_materials, specular_model_of
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -242,8 +242,8 @@ def _blend(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.n
     return at[:, 0] * weights[0] + at[:, 1] * weights[1] + at[:, 2] * weights[2]
 
 
-def _lighting(scene: Scene, samples: SurfaceSamples, gate_bias: float, cone_bias: float) -> Lighting:
-    """The scene's lights, eye and viewer in the space of ``samples``."""
+def _lighting(scene: Scene, obj: SceneObject, samples: SurfaceSamples, gate_bias: float, cone_bias: float) -> Lighting:
+    """The scene's lights, eye and viewer in the space of ``samples``, and ``obj``'s specular model."""
     view = samples.view
     to_space = view if samples.space == "eye" else np.eye(4)
     eye = transform_points(to_space, np.asarray([scene.camera.eye], np.float64))[0]
@@ -253,7 +253,7 @@ def _lighting(scene: Scene, samples: SurfaceSamples, gate_bias: float, cone_bias
         lights=[SpaceLight(l, light_vector(to_space, l), to_space[:3, :3] @ np.asarray(l.spot_direction))
                 for l in scene.lights],
         global_ambient=scene.global_ambient,
-        specular_model=scene.specular_model,
+        specular_model=specular_model_of(scene, obj),
         attenuation_form=scene.attenuation,
         eye=eye,
         view_direction=view_direction,
@@ -273,7 +273,7 @@ def shade(samples: SurfaceSamples, scene: Scene, *, gate_bias: float = 0.0, cone
     where a pixel centre lies just outside its triangle): the bound that measuring needs."""
     obj = scene.objects[samples.object]
     materials = lit_materials(scene, obj)  # with two-sided lighting, back faces get the last one, normal reversed
-    lit = partial(_lit, obj=obj, scene=scene, lighting=_lighting(scene, samples, gate_bias, cone_bias),
+    lit = partial(_lit, obj=obj, scene=scene, lighting=_lighting(scene, obj, samples, gate_bias, cone_bias),
                   texel_bias=texel_bias)
     if samples.weights is not None:  # per vertex: the vertices lit, then each pixel's three blended
         weights = np.abs(samples.weights) if absolute_weights else samples.weights

@@ -200,6 +200,9 @@ def _choice(options: tuple[str, ...]) -> Callable[[Any, str], str]:
     return parse
 
 
+SPECULAR_MODELS = ("blinn-phong", "phong")
+
+
 def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     f = _Fields(data, "")
     fmt = f.take("format", lambda v, w: v)
@@ -218,7 +221,7 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         profile=profile_name,  # type: ignore[arg-type]
         camera=f.take("camera", _camera, Camera()),
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
-        specular_model=f.take("specular_model", _choice(("blinn-phong", "phong")), defaults.specular_model),
+        specular_model=f.take("specular_model", _choice(SPECULAR_MODELS), defaults.specular_model),
         attenuation=attenuation,  # type: ignore[arg-type]
         shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
@@ -348,9 +351,10 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
     material, sources = f.take("material", lambda v, w: _material(v, w, profile, base_dir), (Material(), MaterialSources()))
     back_material = f.take("back_material", lambda v, w: _back_material(v, w, profile, sources), None)
     texture = f.take("texture", lambda v, w: _texture_map(v, w, base_dir), None)
-    f.finish(["name", "mesh", "transform", "material", "back_material", "texture"])
+    specular_model = f.take("specular_model", _choice(SPECULAR_MODELS), None)
+    f.finish(["name", "mesh", "transform", "material", "back_material", "texture", "specular_model"])
     _check_mesh_attributes(mesh, sources, texture, where)
-    return SceneObject(name, mesh, transform, material, back_material, sources, texture)
+    return SceneObject(name, mesh, transform, material, back_material, sources, texture, specular_model)
 
 
 def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: TextureMap | None, where: str) -> None:

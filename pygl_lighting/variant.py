@@ -21,7 +21,7 @@ from functools import cache
 from typing import Literal
 
 from .model import (MATERIAL_TERMS, MAX_LIGHTS, Color, Light, MaterialTerm, Scene, SceneObject, Shading, Source,
-                    SpecularModel, lit_materials)
+                    SpecularModel, lit_materials, specular_model_of)
 
 SourceKind = Literal["object", "vertex", "texture"]
 SOURCE_KINDS: tuple[SourceKind, ...] = ("object", "vertex", "texture")
@@ -177,7 +177,7 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     return normalized(
         scene.shading, light_counts(active_lights(scene, obj) if lights is None else lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
-        scene.specular_model, scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
+        specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id)
 
 

@@ -47,7 +47,7 @@ CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
                      "diffuse, specular")
-OBJECT_FIELDS = "name, mesh, transform, material, back_material, texture"
+OBJECT_FIELDS = "name, mesh, transform, material, back_material, texture, specular_model"
 TRANSFORM_FIELDS = "translate, rotate_deg, scale"
 MATERIAL_FIELDS = "emission, ambient, diffuse, specular, shininess"
 
@@ -199,6 +199,8 @@ CASES = [
                  id="type-colour-element"),
     pytest.param(put("specular_model", "gouraud"), "specular_model",
                  "must be one of 'blinn-phong', 'phong', not 'gouraud'", id="type-specular-model"),
+    pytest.param(put("objects", 0, "specular_model", "gouraud"), "objects[0].specular_model",
+                 "must be one of 'blinn-phong', 'phong', not 'gouraud'", id="type-object-specular-model"),
     pytest.param(put("attenuation", "linear"), "attenuation",
                  "must be one of 'clamped', 'unclamped', not 'linear'", id="type-attenuation-form"),
     pytest.param(put("lights", {"type": "directional"}), "lights", "must be an array, not an object",
@@ -884,3 +886,16 @@ def test_two_sided_lighting_and_back_material():
     assert scene.objects[0].back_material.ambient == (0.2, 0.2, 0.2, 1.0)  # OpenGL's default, not the front's
     assert_error(scene_error(broken(put("objects", 0, "back_material", {"shininess": -1}))),
                  "objects[0].back_material.shininess", "must be in [0, 10000]")
+
+
+def test_an_object_may_choose_its_specular_model(tmp_path):
+    """examples/lecture_phong_vs_blinn.json: the left sphere is Phong, the right Blinn-Phong, each
+    with its own program; an object without the field takes the scene's model."""
+    from pygl_lighting.variant import variant_for
+
+    scene = load_scene(Path(__file__).resolve().parent.parent / "examples" / "lecture_phong_vs_blinn.json")
+    left, right = scene.objects
+    assert (left.specular_model, right.specular_model) == ("phong", "blinn-phong")
+    assert (variant_for(scene, left).specular_model, variant_for(scene, right).specular_model) == ("phong", "blinn-phong")
+    plain = parse_scene(json.loads(json.dumps(BASE)))  # the scene says "phong", its objects nothing
+    assert plain.objects[0].specular_model is None and variant_for(plain, plain.objects[0]).specular_model == "phong"
