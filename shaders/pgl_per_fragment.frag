@@ -129,38 +129,13 @@
 #define PGL_NEEDS_GLOSS PGL_SHININESS_FROM(PGL_FROM_VERTEX)
 #define PGL_MATERIAL_MAPS (PGL_EMISSION_FROM(PGL_FROM_TEXTURE) || PGL_AMBIENT_FROM(PGL_FROM_TEXTURE) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE) || PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE))
 #define PGL_NEEDS_TEXCOORD (PGL_MATERIAL_MAPS || PGL_MODULATE_TEXTURE)
+// Whether the result's alpha k_d.a varies over a surface: only with the diffuse term from the
+// vertex colour or a map; otherwise it is u_material's (u_back_material's) constant.
+#define PGL_VARYING_ALPHA (PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE))
 // Separate specular only matters with the specular term on.
 #define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
-// ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
-//
-//   colour = k_emission
-//          + a_global * k_ambient
-//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
-//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
-//                                            + [N.L > 0] * I_specular,i * k_specular * S )
-//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
-//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
-//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
-//           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
-//           1                                 directional lights
-//         * spot                              spotlights: spot = max(-L.D, 0)^e inside the cone
-//                                             (-L.D >= cos(cutoff), the edge included), else 0
-//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
-//
-// With PGL_SEPARATE_SPECULAR the specular terms form a second sum, clamped on its own and added
-// after the texture environment (pgl_texture_env.glsl); otherwise they are part of the one sum.
-//
-// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
-// at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
-// Products of colours are per channel (R, G, B).
-//
-// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
-//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
-//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
-//     or L = -V (half vector of zero length) make the dot products that use it 0;
-//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
-//     0 unclamped (instead of 1/0).
+// ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
 //
 // Uniforms
 //   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
@@ -204,6 +179,38 @@ layout(std140) uniform pgl_LightBlock {
     pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
 };
 #endif
+// ---- end of pgl_parameters.glsl ------------------------------------------------------------
+// ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
+//
+//   colour = k_emission
+//          + a_global * k_ambient
+//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
+//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
+//                                            + [N.L > 0] * I_specular,i * k_specular * S )
+//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
+//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
+//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
+//           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
+//           1                                 directional lights
+//         * spot                              spotlights: spot = max(-L.D, 0)^e inside the cone
+//                                             (-L.D >= cos(cutoff), the edge included), else 0
+//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
+//
+// With PGL_SEPARATE_SPECULAR the specular terms form a second sum, clamped on its own and added
+// after the texture environment (pgl_texture_env.glsl); otherwise they are part of the one sum.
+//
+// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
+// at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
+// Products of colours are per channel (R, G, B).
+//
+// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
+//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
+//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
+//     or L = -V (half vector of zero length) make the dot products that use it 0;
+//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
+//     0 unclamped (instead of 1/0).
+//
+// The structs and uniforms it reads are declared in pgl_parameters.glsl.
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -277,15 +284,16 @@ void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pg
 #endif
     sums.primary += att * term;
 #if PGL_USE_SPECULAR
-    if (NdotL > 0.0) {
-        vec3 specular = att * light.specular.rgb * material.specular.rgb
-                      * pgl_specular_factor(N, L, V, material.shininess);
+    // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
+    // at a time, and evaluates both sides anyway.
+    float gated_att = NdotL > 0.0 ? att : 0.0;
+    vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
+                  * pgl_specular_factor(N, L, V, material.shininess);
 #if PGL_SPLIT_SPECULAR
-        sums.secondary += specular;
+    sums.secondary += specular;
 #else
-        sums.primary += specular;
+    sums.primary += specular;
 #endif
-    }
 #endif
 }
 

@@ -6,8 +6,10 @@
 // defines as the vertex stage.
 //
 // Inputs
-//   vec4 v_color        the interpolated primary colour
-//   vec4 v_back_color   the same for back faces (only if PGL_TWO_SIDED)
+//   vec4 v_color        the interpolated primary colour; its alpha is read only if
+//                       PGL_VARYING_ALPHA, otherwise it is u_material.diffuse.a, the same at every
+//                       vertex (an interpolated constant costs llvmpipe a second, flat, input slot)
+//   vec4 v_back_color   the same for back faces (only if PGL_TWO_SIDED; u_back_material.diffuse.a)
 //   vec3 v_secondary, v_back_secondary   the specular colours (only if PGL_SPLIT_SPECULAR)
 //   vec2 v_texcoord     texture coordinates (only if PGL_MODULATE_TEXTURE)
 // Outputs
@@ -127,9 +129,57 @@
 #define PGL_NEEDS_GLOSS PGL_SHININESS_FROM(PGL_FROM_VERTEX)
 #define PGL_MATERIAL_MAPS (PGL_EMISSION_FROM(PGL_FROM_TEXTURE) || PGL_AMBIENT_FROM(PGL_FROM_TEXTURE) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE) || PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE))
 #define PGL_NEEDS_TEXCOORD (PGL_MATERIAL_MAPS || PGL_MODULATE_TEXTURE)
+// Whether the result's alpha k_d.a varies over a surface: only with the diffuse term from the
+// vertex colour or a map; otherwise it is u_material's (u_back_material's) constant.
+#define PGL_VARYING_ALPHA (PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE))
 // Separate specular only matters with the specular term on.
 #define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
+// ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
+//
+// Uniforms
+//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
+//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
+//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
+//       field names as GL's gl_LightSourceParameters; the directional lights come first
+//       (position.w = 0, position.xyz points towards the light), then the point lights
+//       (position.w = 1, eye-space position), then the spotlights (also spotDirection, eye
+//       space; spotExponent; spotCosCutoff = cos(cutoff)). 96 bytes per light, no hidden padding.
+
+struct pgl_LightSourceParameters {
+    vec4 ambient;                // I_ambient  (RGB; A unused)
+    vec4 diffuse;                // I_diffuse
+    vec4 specular;               // I_specular
+    vec4 position;               // w = 0: direction towards the light; w = 1: position
+    vec3 spotDirection;          // D: the cone's axis, from the light (spotlights)
+    float spotExponent;          // e (spotlights)
+    float spotCosCutoff;         // cos(cutoff angle) (spotlights)
+    float constantAttenuation;   // c0
+    float linearAttenuation;     // c1
+    float quadraticAttenuation;  // c2
+};
+
+struct pgl_MaterialParameters {
+    vec4 emission;   // k_emission
+    vec4 ambient;    // k_ambient
+    vec4 diffuse;    // k_diffuse; its alpha is the result's alpha
+    vec4 specular;   // k_specular
+    float shininess; // n
+};
+
+uniform pgl_MaterialParameters u_material;
+#if PGL_TWO_SIDED
+uniform pgl_MaterialParameters u_back_material;
+#endif
+uniform vec4 u_light_model_ambient;
+
+#if PGL_NUM_LIGHTS > 0
+layout(std140) uniform pgl_LightBlock {
+    pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
+};
+#endif
+// ---- end of pgl_parameters.glsl ------------------------------------------------------------
 // ---- pgl_texture_env.glsl: the texture environment and colour sum (pygl_lighting) -----------
 //
 //   result = vec4(min(primary.rgb * T.rgb + secondary, 1), primary.a * T.a)
@@ -190,6 +240,11 @@ void main()
     vec4 primary = gl_FrontFacing ? v_color : v_back_color;
 #else
     vec4 primary = v_color;
+#endif
+#if !PGL_VARYING_ALPHA && PGL_TWO_SIDED
+    primary.a = gl_FrontFacing ? u_material.diffuse.a : u_back_material.diffuse.a;
+#elif !PGL_VARYING_ALPHA
+    primary.a = u_material.diffuse.a;
 #endif
 #if PGL_SPLIT_SPECULAR && PGL_TWO_SIDED
     vec3 secondary = gl_FrontFacing ? v_secondary : v_back_secondary;

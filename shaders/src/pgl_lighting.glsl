@@ -28,48 +28,7 @@
 //   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
 //     0 unclamped (instead of 1/0).
 //
-// Uniforms
-//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
-//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
-//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
-//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
-//       field names as GL's gl_LightSourceParameters; the directional lights come first
-//       (position.w = 0, position.xyz points towards the light), then the point lights
-//       (position.w = 1, eye-space position), then the spotlights (also spotDirection, eye
-//       space; spotExponent; spotCosCutoff = cos(cutoff)). 96 bytes per light, no hidden padding.
-
-struct pgl_LightSourceParameters {
-    vec4 ambient;                // I_ambient  (RGB; A unused)
-    vec4 diffuse;                // I_diffuse
-    vec4 specular;               // I_specular
-    vec4 position;               // w = 0: direction towards the light; w = 1: position
-    vec3 spotDirection;          // D: the cone's axis, from the light (spotlights)
-    float spotExponent;          // e (spotlights)
-    float spotCosCutoff;         // cos(cutoff angle) (spotlights)
-    float constantAttenuation;   // c0
-    float linearAttenuation;     // c1
-    float quadraticAttenuation;  // c2
-};
-
-struct pgl_MaterialParameters {
-    vec4 emission;   // k_emission
-    vec4 ambient;    // k_ambient
-    vec4 diffuse;    // k_diffuse; its alpha is the result's alpha
-    vec4 specular;   // k_specular
-    float shininess; // n
-};
-
-uniform pgl_MaterialParameters u_material;
-#if PGL_TWO_SIDED
-uniform pgl_MaterialParameters u_back_material;
-#endif
-uniform vec4 u_light_model_ambient;
-
-#if PGL_NUM_LIGHTS > 0
-layout(std140) uniform pgl_LightBlock {
-    pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
-};
-#endif
+// The structs and uniforms it reads are declared in pgl_parameters.glsl.
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -143,15 +102,16 @@ void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pg
 #endif
     sums.primary += att * term;
 #if PGL_USE_SPECULAR
-    if (NdotL > 0.0) {
-        vec3 specular = att * light.specular.rgb * material.specular.rgb
-                      * pgl_specular_factor(N, L, V, material.shininess);
+    // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
+    // at a time, and evaluates both sides anyway.
+    float gated_att = NdotL > 0.0 ? att : 0.0;
+    vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
+                  * pgl_specular_factor(N, L, V, material.shininess);
 #if PGL_SPLIT_SPECULAR
-        sums.secondary += specular;
+    sums.secondary += specular;
 #else
-        sums.primary += specular;
+    sums.primary += specular;
 #endif
-    }
 #endif
 }
 

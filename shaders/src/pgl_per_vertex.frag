@@ -5,8 +5,10 @@
 // defines as the vertex stage.
 //
 // Inputs
-//   vec4 v_color        the interpolated primary colour
-//   vec4 v_back_color   the same for back faces (only if PGL_TWO_SIDED)
+//   vec4 v_color        the interpolated primary colour; its alpha is read only if
+//                       PGL_VARYING_ALPHA, otherwise it is u_material.diffuse.a, the same at every
+//                       vertex (an interpolated constant costs llvmpipe a second, flat, input slot)
+//   vec4 v_back_color   the same for back faces (only if PGL_TWO_SIDED; u_back_material.diffuse.a)
 //   vec3 v_secondary, v_back_secondary   the specular colours (only if PGL_SPLIT_SPECULAR)
 //   vec2 v_texcoord     texture coordinates (only if PGL_MODULATE_TEXTURE)
 // Outputs
@@ -14,6 +16,7 @@
 //   layout(location = 1) out ivec2 o_id   (u_object_id, gl_PrimitiveID), only if PGL_OUTPUT_ID
 
 #include "pgl_config.glsl"
+#include "pgl_parameters.glsl"
 #include "pgl_texture_env.glsl"
 #include "pgl_coverage.glsl"
 
@@ -39,6 +42,11 @@ void main()
     vec4 primary = gl_FrontFacing ? v_color : v_back_color;
 #else
     vec4 primary = v_color;
+#endif
+#if !PGL_VARYING_ALPHA && PGL_TWO_SIDED
+    primary.a = gl_FrontFacing ? u_material.diffuse.a : u_back_material.diffuse.a;
+#elif !PGL_VARYING_ALPHA
+    primary.a = u_material.diffuse.a;
 #endif
 #if PGL_SPLIT_SPECULAR && PGL_TWO_SIDED
     vec3 secondary = gl_FrontFacing ? v_secondary : v_back_secondary;
