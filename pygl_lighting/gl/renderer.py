@@ -9,6 +9,7 @@ import ctypes
 import moderngl
 import numpy as np
 
+from ..culling import back_faces_hidden
 from ..errors import RenderError
 from ..geometry import build_mesh, require
 from ..model import MATERIAL_TERMS, MAX_LIGHTS, MeshSource, Scene, SceneObject, TextureMap, lit_materials
@@ -109,7 +110,6 @@ class Renderer:
             ctx.clear(0.0, 0.0, 0.0, 0.0)  # all-zero bits: integer 0 = background
         target.draw.use()
         ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, size[0] / size[1])
         for index in _front_to_back(scene, view):
@@ -117,6 +117,10 @@ class Renderer:
             variant = variant_for(scene, obj, output_id=ids)
             program = self.programs.get(variant)
             model_view = view @ model_matrix(obj.transform)
+            if back_faces_hidden(obj, model_view, scene.camera.near):
+                ctx.enable(moderngl.CULL_FACE)
+            else:
+                ctx.disable(moderngl.CULL_FACE)
             uniforms: dict[str, object] = {
                 "u_model_view": _mat_bytes(model_view),
                 "u_projection": _mat_bytes(projection),
@@ -148,6 +152,7 @@ class Renderer:
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
             self._vao(variant, program, obj).render(moderngl.TRIANGLES)
+        ctx.disable(moderngl.CULL_FACE)
         return target.draw
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
