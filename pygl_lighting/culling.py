@@ -1,6 +1,6 @@
-"""What a render can skip with a proof: lights too weak to matter on an object, and objects outside
-the view. No OpenGL here; the render plan applies it, and the oracle keeps every light and object,
-so ``check`` verifies the bound on every render.
+"""What a render can skip with a proof: lights too weak to matter on an object, objects outside the
+view, and back faces hidden behind front ones. No OpenGL here; the render plan applies it, and the
+oracle keeps every light and object, so ``check`` verifies the bound on every render.
 
 A light's largest possible contribution to any point of an object, per channel, is bounded over
 the object's bounding sphere (centre c, radius r):
@@ -14,18 +14,35 @@ only scales down. Clamping to [0, 1], a texture's modulation and per-vertex inte
 increase a difference. Lights are skipped, weakest first, while the sum of the skipped bounds
 stays at most epsilon: the image then differs from the all-lights one by at most epsilon per
 channel.
+
+Back faces: seen from outside, a closed surface shows only its front faces: every line of sight
+enters it (through a front face) before it leaves (through a back face), so each back-facing
+fragment lies behind a front-facing one and the depth test would reject it anyway. Culling those
+back faces before they are rasterised and shaded changes no pixel's coverage, only the time (on
+llvmpipe it halves the triangles of a closed mesh and the fragments shaded on it); where a back
+face would have won a depth tie against a nearly edge-on front face at a silhouette, the pixel now
+keeps the front face's triangle.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from functools import lru_cache
 
 import numpy as np
 
 from .geometry import build_mesh
-from .model import Camera, Light, MeshSource, Scene, SceneObject, lit_materials
-from .transforms import model_matrix
+from .model import (
+    Camera,
+    Light,
+    MeshSource,
+    PrimitiveMesh,
+    Scene,
+    SceneObject,
+    lit_materials,
+)
+from .transforms import model_matrix, transform_points
 
 # The default epsilon: 1e-7 per channel, below float32's resolution of a colour near 1 (2^-23 =
 # 1.2e-7) and a 40,000th of an 8-bit step; the shader's own float32 arithmetic is off by more (about
@@ -33,6 +50,8 @@ from .transforms import model_matrix
 LIGHT_EPSILON = 1e-7
 # Angular margin on a spotlight's cone: the GPU compares -L.D with cos(cutoff) in float32.
 _CONE_MARGIN_RAD = 1e-3
+# The primitives that are closed surfaces (the plane is open: from below it shows its back).
+CLOSED_PRIMITIVES = frozenset({"sphere", "torus", "cube"})
 
 
 @lru_cache(maxsize=256)
@@ -116,3 +135,24 @@ def in_view(camera: Camera, aspect: float, obj: SceneObject, view: np.ndarray) -
         if (nx * c[0] + ny * c[1] - t * c[2]) / math.sqrt(1.0 + t * t) < -radius:
             return False
     return True
+
+
+@lru_cache(maxsize=64)
+def _box_corners(source: MeshSource) -> np.ndarray:
+    """The 8 corners (8, 3) of the mesh's object-space bounding box."""
+    positions = build_mesh(source).positions
+    return np.array(list(itertools.product(*zip(positions.min(axis=0), positions.max(axis=0)))), np.float64)
+
+
+def back_faces_hidden(obj: SceneObject, model_view: np.ndarray, near: float) -> bool:
+    """Whether every back face of ``obj`` is hidden behind a front face of it, so that culling
+    back faces leaves the image as it is: the mesh is a closed primitive, ``model_view`` keeps its
+    winding (a mirroring transform turns front faces clockwise), and its whole bounding box lies
+    beyond the near plane, so that the eye is outside it and no front face is clipped away to
+    open a view of the inside. File meshes are never culled (they may be open)."""
+    if not (isinstance(obj.mesh, PrimitiveMesh) and obj.mesh.kind in CLOSED_PRIMITIVES):
+        return False
+    if np.linalg.det(model_view[:3, :3]) <= 0.0:
+        return False
+    depth = -transform_points(model_view, _box_corners(obj.mesh))[:, 2]  # distance in front of the eye
+    return bool(np.all(depth > near))

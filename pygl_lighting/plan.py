@@ -12,12 +12,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .interface import (ATTRIBUTES, LIGHT_DTYPE, SAMPLERS, UNIFORMS, DrawInputs, Sampler, UniformValue,
-                        VertexAttribute)
-from .culling import LIGHT_EPSILON, in_view, reaching_lights
-from .model import Color, Light, MeshSource, Scene, SceneObject, TextureMap, lit_materials
-from .transforms import light_vector, model_matrix, projection_matrix, view_matrix
+from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights
 from .float32 import gpu_float, spot_cos_cutoff
+from .interface import (
+    ATTRIBUTES,
+    LIGHT_DTYPE,
+    SAMPLERS,
+    UNIFORMS,
+    DrawInputs,
+    Sampler,
+    UniformValue,
+    VertexAttribute,
+)
+from .model import (
+    Color,
+    Light,
+    MeshSource,
+    Scene,
+    SceneObject,
+    TextureMap,
+    lit_materials,
+)
+from .transforms import light_vector, model_matrix, projection_matrix, view_matrix
 from .variant import ShaderVariant, active_lights, variant_for
 
 
@@ -25,7 +41,8 @@ from .variant import ShaderVariant, active_lights, variant_for
 class DrawItem:
     """One object's draw: ``uniforms`` hold every uniform the variant's program declares (samplers
     with their units), ``lights`` the std140 bytes of its light block (empty without lights),
-    ``maps`` (unit, map) pairs."""
+    ``maps`` (unit, map) pairs; ``cull_back_faces`` where back faces are hidden behind front ones
+    (``culling.back_faces_hidden``)."""
 
     object_index: int
     name: str
@@ -35,6 +52,7 @@ class DrawItem:
     uniforms: tuple[tuple[str, UniformValue], ...]
     lights: bytes
     maps: tuple[tuple[int, TextureMap], ...]
+    cull_back_faces: bool
 
 
 @dataclass(frozen=True)
@@ -99,14 +117,15 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights)
     materials = lit_materials(scene, obj)
-    inputs = DrawInputs(view @ model_matrix(obj.transform), projection, materials[0], materials[-1],
-                        scene.global_ambient, index + 1)
+    model_view = view @ model_matrix(obj.transform)
+    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), pack_lights(lights, view) if lights else b"",
-                    tuple((sampler.unit, texture) for sampler, texture in maps))
+                    tuple((sampler.unit, texture) for sampler, texture in maps),
+                    back_faces_hidden(obj, model_view, scene.camera.near))
 
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,

@@ -14,7 +14,13 @@ import numpy as np
 from ..culling import LIGHT_EPSILON
 from ..errors import RenderError
 from ..geometry import build_mesh, require
-from ..interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, MeshField, ProgramInterface, interface_of
+from ..interface import (
+    LIGHT_BLOCK,
+    LIGHT_BLOCK_BINDING,
+    MeshField,
+    ProgramInterface,
+    interface_of,
+)
 from ..model import Attribute, MeshSource, Scene, TextureMap
 from ..plan import DrawItem, RenderPlan, plan_render
 from ..textures import load_texture
@@ -87,6 +93,14 @@ class Renderer:
         """Render ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target ("f4":
         float32, "f1": 8-bit unorm) and read it back; with ``ids``, also the coverage the oracle needs."""
         self.draw(scene, size, dtype, ids)
+        return self._read(size, dtype, ids)
+
+    def render_plan(self, plan: RenderPlan) -> Frame:
+        """Execute ``plan`` and read the image back (``render`` for a plan made elsewhere)."""
+        self.execute(plan)
+        return self._read(plan.size, plan.dtype, plan.ids)
+
+    def _read(self, size: tuple[int, int], dtype: str, ids: bool) -> Frame:
         target = self._target(size, dtype, ids)
         width, height = size
         # GL's rows run bottom up; the returned arrays are flipped views, which costs no copy.
@@ -131,9 +145,12 @@ class Renderer:
             ctx.clear(0.0, 0.0, 0.0, 0.0)  # all-zero bits: integer 0 = background
         target.draw.use()
         ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
         for item, (program, active), vao, units, light_range in zip(plan.items, programs, vaos, textures,
                                                                     light_ranges):
+            if item.cull_back_faces:
+                ctx.enable(moderngl.CULL_FACE)
+            else:
+                ctx.disable(moderngl.CULL_FACE)
             for name, value in item.uniforms:
                 if name not in active:
                     continue  # declared, not needed, and dropped by the driver (check_interface said so)
@@ -148,6 +165,7 @@ class Renderer:
                 program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING, offset=light_range[0], size=light_range[1])
             vao.render(moderngl.TRIANGLES)
+        ctx.disable(moderngl.CULL_FACE)
         return target.draw
 
     def release(self) -> None:
