@@ -82,7 +82,7 @@ def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
         print(f"  {label:8s} {obj.name:7s} {defines} normal={variant.needs_normal} position={variant.needs_position}")
         if flat:
             for name in ("PGL_USE_AMBIENT", "PGL_USE_DIFFUSE", "PGL_USE_SPECULAR",
-                         "PGL_NUM_DIRECTIONAL_LIGHTS", "PGL_NUM_POSITIONAL_LIGHTS"):
+                         "PGL_NUM_DIRECTIONAL_LIGHTS", "PGL_NUM_POINT_LIGHTS"):
                 assert defines[name] == 0, (obj.name, name, defines[name])
             assert defines["PGL_USE_EMISSION"] == 1 and not (variant.needs_normal or variant.needs_position)
 

@@ -64,7 +64,7 @@ def _use_knob(term: MaterialTerm) -> Knob:
 
 KNOBS: tuple[Knob, ...] = (
     Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "0–8 directional lights (w = 0)"),
-    Knob("PGL_NUM_POSITIONAL_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
+    Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
     Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot, "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
          "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),

@@ -28,8 +28,8 @@
 
 // ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
 // Every knob is optional; compile both stages of a pair with the same defines.
-//   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8
-//   PGL_NUM_POSITIONAL_LIGHTS  [1]   0..8 point lights (no cone)
+//   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8 directional lights (position.w = 0)
+//   PGL_NUM_POINT_LIGHTS       [1]   0..8 point lights (positional, position.w = 1, no cone)
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
@@ -54,8 +54,8 @@
 #ifndef PGL_NUM_DIRECTIONAL_LIGHTS
 #define PGL_NUM_DIRECTIONAL_LIGHTS 1
 #endif
-#ifndef PGL_NUM_POSITIONAL_LIGHTS
-#define PGL_NUM_POSITIONAL_LIGHTS 1
+#ifndef PGL_NUM_POINT_LIGHTS
+#define PGL_NUM_POINT_LIGHTS 1
 #endif
 #ifndef PGL_NUM_SPOT_LIGHTS
 #define PGL_NUM_SPOT_LIGHTS 0
@@ -114,9 +114,9 @@
 #define PGL_SEPARATE_SPECULAR 0
 #endif
 
-#define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POSITIONAL_LIGHTS)
+#define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POINT_LIGHTS)
 #define PGL_NUM_LIGHTS (PGL_FIRST_SPOT_LIGHT + PGL_NUM_SPOT_LIGHTS)
-#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POSITIONAL_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
+#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
@@ -128,7 +128,7 @@
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POSITIONAL_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
 // Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
 #define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
 #define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)

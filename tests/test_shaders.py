@@ -50,7 +50,7 @@ def test_shipped_pair_links_with_defaults(pair):
 
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
 def test_define_flags_as_a_foreign_app_would_pass_them(pair):
-    d = ("-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POSITIONAL_LIGHTS=3", "-DPGL_SPECULAR_MODEL=PGL_PHONG",
+    d = ("-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POINT_LIGHTS=3", "-DPGL_SPECULAR_MODEL=PGL_PHONG",
          "-DPGL_ATTENUATION_CLAMP=0")
     assert _validate(*(shader_dir() / name for name in pair), defines=d) == ""
 
@@ -65,7 +65,7 @@ def test_shipped_files_are_flattened_from_the_current_sources(name):
 
 def test_bad_knob_values_stop_compilation_with_a_message():
     for name in SHIPPED:
-        out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POSITIONAL_LIGHTS=8",))
+        out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POINT_LIGHTS=8",))
         assert "at most 8 lights" in out, name
     out = _validate(shader_dir() / "pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
     assert "PGL_SPECULAR_MODEL must be" in out
