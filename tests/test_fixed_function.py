@@ -99,7 +99,7 @@ def test_gl21_per_vertex_matches_fixed_function_opengl(renderer, tmp_path, name)
         path = tmp_path / "scene.json"
         path.write_text(json.dumps(SCENES[name]))
     out = tmp_path / "fixed.npy"
-    subprocess.run([sys.executable, str(ROOT / "tests" / "fixed_function.py"), str(path), f"{SIZE[0]}x{SIZE[1]}",
+    subprocess.run([sys.executable, "-m", "pygl_lighting.gl.fixed_function", str(path), f"{SIZE[0]}x{SIZE[1]}",
                     str(out)], check=True, timeout=120, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     fixed = np.load(out).astype(np.int16)
     scene = load_scene(path)
