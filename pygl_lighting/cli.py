@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .bench import command as bench_command
 from .errors import PglError
 
 DEFAULT_SIZE = (960, 540)
@@ -69,6 +70,7 @@ def _parser() -> argparse.ArgumentParser:
                       help="largest allowed difference per channel, in [0, 1] or as N/255 (default 1/255)")
     diff.add_argument("--allowed-bad-pixels", type=_count, default=None, metavar="N",
                       help="how many pixels may be over the threshold (default 0)")
+    bench_command.add_parser(commands, _size)
     return parser
 
 
@@ -189,7 +191,7 @@ def _gallery(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff}
+COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "bench": bench_command.run}
 
 
 def main(argv: list[str] | None = None) -> int:

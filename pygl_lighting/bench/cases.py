@@ -1,0 +1,47 @@
+"""What the bench times on each scene: ours per vertex and per fragment, and the peers that must
+render the same image as one of ours (with ``--peers``).
+
+The scene's own shading and specular model are replaced by each case's, so that the same scene
+file gives every case; a Phong case of ours runs only to pair with VTK's own Phong shader.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from ..model import Scene, Shading, SpecularModel
+
+
+@dataclass(frozen=True)
+class Case:
+    """``engine`` renders the scene with ``shading`` and ``specular_model``; a peer's image must
+    match that of the case named ``reproduces`` (ours), and its median is the ratio's divisor."""
+
+    name: str
+    engine: str  # "ours", "fixed-function" or "vtk"
+    shading: Shading
+    specular_model: SpecularModel
+    reproduces: str | None = None
+
+    def scene(self, scene: Scene) -> Scene:
+        return dataclasses.replace(scene, shading=self.shading, specular_model=self.specular_model)
+
+
+OURS_VERTEX = Case("ours, per vertex", "ours", "vertex", "blinn-phong")
+OURS_FRAGMENT = Case("ours, per fragment", "ours", "fragment", "blinn-phong")
+OURS_PHONG = Case("ours, per fragment, Phong", "ours", "fragment", "phong")
+FIXED_FUNCTION = Case("GL fixed function", "fixed-function", "vertex", "blinn-phong", OURS_VERTEX.name)
+VTK_BLINN_PHONG = Case("VTK, Blinn-Phong", "vtk", "fragment", "blinn-phong", OURS_FRAGMENT.name)
+VTK_PHONG = Case("VTK, Phong", "vtk", "fragment", "phong", OURS_PHONG.name)
+
+# Table order: each of ours next to its peer.
+ALL_CASES = (OURS_VERTEX, FIXED_FUNCTION, OURS_FRAGMENT, VTK_BLINN_PHONG, OURS_PHONG, VTK_PHONG)
+
+
+def select_cases(engines: set[str]) -> list[Case]:
+    """The cases the available ``engines`` can run: ours per vertex and per fragment always, each
+    peer whose engine is there, and our Phong case only beside VTK's."""
+    peers = [case for case in ALL_CASES if case.reproduces and case.engine in engines]
+    wanted = {OURS_VERTEX.name, OURS_FRAGMENT.name} | {c.name for c in peers} | {c.reproduces for c in peers}
+    return [case for case in ALL_CASES if case.name in wanted]

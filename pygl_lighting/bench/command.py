@@ -1,0 +1,74 @@
+"""The ``pygl-lighting bench`` subcommand: its options and what it does with them."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+DEFAULT_OUTPUT = Path("bench_results")
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, not {text!r}")
+    return value
+
+
+def add_parser(commands: Any, size: Callable[[str], tuple[int, int]]) -> None:
+    """Add ``bench`` to the CLI's subcommands; ``size`` parses WIDTHxHEIGHT."""
+    bench = commands.add_parser(
+        "bench", help="time ours per vertex and per fragment on a set of scenes, against real peers (--peers)",
+        description="Time frames (draw + glFinish, RGBA8, readback excluded) of each case on each scene, "
+                    "the cases interleaved round by round; median and min per case. Without scenes: the "
+                    "benchmark set in benchmarks/scenes/. With --peers, also real fixed-function OpenGL "
+                    "(OSMesa) and VTK (pip install 'pygl_lighting[bench]') on the same meshes and camera; "
+                    "a peer whose image is more than 1 LSB from ours is marked, not timed.")
+    bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: the benchmark set)")
+    bench.add_argument("--frames", type=_positive, default=20, metavar="N", help="timed frames per case per round "
+                       "(default 20)")
+    bench.add_argument("--rounds", type=_positive, default=3, metavar="R", help="interleaved rounds (default 3)")
+    bench.add_argument("--size", type=size, default=None, metavar="WxH",
+                       help="image size for every scene (default: the set's size per scene; 960x540 for files)")
+    bench.add_argument("--peers", action="store_true", help="also time fixed-function OpenGL and VTK")
+    bench.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT, metavar="DIR",
+                       help=f"folder for bench.json, bench.md and bench.png (default {DEFAULT_OUTPUT})")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the bench as ``args`` say; write the files; print the summary."""
+    from . import BenchError
+    from .report import summary_text, write_chart, write_json, write_markdown
+    from .run import run_bench
+    from .scenes import from_files, load_set
+
+    if args.output.exists() and not args.output.is_dir():
+        raise BenchError(f"-o: {args.output}: is not a folder")
+    scenes = from_files(args.scenes, args.size) if args.scenes else load_set(size=args.size)
+    try:
+        result = run_bench(scenes, args.frames, args.rounds, args.peers, _progress_bar())
+    except MemoryError:
+        raise BenchError("out of memory; try a smaller --size") from None
+    try:
+        args.output.mkdir(parents=True, exist_ok=True)
+        for name, write in (("bench.json", write_json), ("bench.md", write_markdown), ("bench.png", write_chart)):
+            write(result, args.output / name)
+    except OSError as exc:
+        raise BenchError(f"-o: {args.output}: cannot write ({exc.strerror or exc})") from None
+    print(summary_text(result))
+    print(f"wrote {args.output / 'bench.json'}, bench.md, bench.png")
+    return 0
+
+
+def _progress_bar() -> Callable[[str, int], Any] | None:
+    """tqdm's bars on stderr (the bench extra), or none without tqdm."""
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return lambda description, total: tqdm(desc=description, total=total, unit="step", leave=False)

@@ -1,0 +1,89 @@
+"""The renderers the bench times, behind one interface: ours, fixed-function OpenGL, and VTK.
+
+Each runs in a process of its own (see ``workers``), so that their OpenGL contexts never displace
+one another and the process CPU time is the renderer's alone.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+
+from ..model import Scene
+
+Size = tuple[int, int]
+
+
+class Engine(Protocol):
+    """A renderer drawing scenes into RGBA8 targets of a given size."""
+
+    def info(self) -> str:
+        """What renders: the GL renderer string and version."""
+
+    def unsupported(self, scene: Scene) -> str | None:
+        """What in ``scene`` this renderer cannot express; None if it can render it."""
+
+    def image(self, scene: Scene, size: Size) -> np.ndarray:
+        """Render and read back (H, W, 4) uint8, top row first; the first call compiles and uploads."""
+
+    def frame(self, scene: Scene, size: Size) -> None:
+        """Draw one frame and wait until the GL has finished it; no readback."""
+
+
+class OursEngine:
+    """Our shader pack through ``Renderer`` on the default context (EGL, else OSMesa)."""
+
+    def __init__(self) -> None:
+        from ..gl import Renderer, create_context
+
+        self.ctx = create_context()
+        self.renderer = Renderer(self.ctx)
+
+    def info(self) -> str:
+        return f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']} via {self.ctx.extra['backend']}"
+
+    def unsupported(self, scene: Scene) -> str | None:
+        return None
+
+    def image(self, scene: Scene, size: Size) -> np.ndarray:
+        return np.ascontiguousarray(self.renderer.render(scene, size, "f1").color)
+
+    def frame(self, scene: Scene, size: Size) -> None:
+        self.renderer.draw(scene, size, "f1")
+        self.ctx.finish()
+
+
+class FixedFunctionEngine:
+    """OpenGL's fixed-function lighting on a compatibility-profile OSMesa context."""
+
+    def __init__(self) -> None:
+        from ..gl.fixed_function import FixedFunctionRenderer
+
+        self.renderer = FixedFunctionRenderer()
+
+    def info(self) -> str:
+        return self.renderer.info + " via OSMesa, compatibility profile"
+
+    def unsupported(self, scene: Scene) -> str | None:
+        from ..gl.fixed_function import unsupported
+
+        return unsupported(scene)
+
+    def image(self, scene: Scene, size: Size) -> np.ndarray:
+        return self.renderer.render(scene, size)
+
+    def frame(self, scene: Scene, size: Size) -> None:
+        self.renderer.draw(scene, size)
+        self.renderer.finish()
+
+
+def open_engine(name: str) -> Engine:
+    """The engine called ``name`` ("ours", "fixed-function" or "vtk"); ImportError if VTK is missing."""
+    if name == "ours":
+        return OursEngine()
+    if name == "fixed-function":
+        return FixedFunctionEngine()
+    from .vtk_peer import VtkEngine
+
+    return VtkEngine()

@@ -1,0 +1,158 @@
+"""What a bench run writes: ``bench.json`` (everything, every frame), ``bench.md`` (the tables),
+``bench.png`` (a bar chart), and a one-screen summary for the terminal."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .cases import ALL_CASES
+from .run import BenchResult, CaseResult
+
+FORMAT, VERSION = "pygl_lighting/bench", 1
+ENGINE_NAMES = {"ours": "ours", "fixed-function": "GL fixed function", "vtk": "VTK"}
+
+
+def to_json(result: BenchResult) -> dict:
+    """The whole run as JSON data: settings, machine, scenes, and per case its status, image
+    difference, statistics, ratio and every frame's (wall, CPU) milliseconds."""
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "settings": {"frames": result.frames, "rounds": result.rounds, "peers": result.peers,
+                     "target": "RGBA8", "readback": "excluded"},
+        "machine": result.machine,
+        "unavailable": result.unavailable,
+        "scenes": [{"name": s.name, "file": s.file, "size": list(s.size), "triangles": s.triangles,
+                    "lights": len(s.scene.lights)} for s in result.scenes],
+        "cases": [_case_json(result, r) for r in result.results],
+    }
+
+
+def _case_json(result: BenchResult, r: CaseResult) -> dict:
+    d, stats = r.difference, r.stats
+    return {
+        "scene": r.scene.name,
+        "case": r.case.name,
+        "engine": r.case.engine,
+        "shading": r.case.shading,
+        "specular_model": r.case.specular_model,
+        "reproduces": r.case.reproduces,
+        "status": r.status,
+        "reason": r.reason,
+        "image": None if d is None else {"max_abs_lsb": d.max_abs, "pixels_over_1_lsb": d.over_1_lsb,
+                                         "coverage_difference": d.coverage, "covered": d.covered},
+        "wall_ms": None if stats is None else {"median": stats.wall.median, "min": stats.wall.min},
+        "cpu_ms": None if stats is None else {"median": stats.cpu.median, "min": stats.cpu.min},
+        "ratio": result.ratio(r),
+        "frames_ms": [[s.wall_ms, s.cpu_ms] for s in r.samples],
+    }
+
+
+def write_json(result: BenchResult, path: Path) -> None:
+    path.write_text(json.dumps(to_json(result), indent=1) + "\n", encoding="utf-8")
+
+
+def _cell(result: BenchResult, r: CaseResult | None) -> str:
+    """A summary cell: the median (ms), and for a peer ours / its median; or why it was not timed."""
+    if r is None:
+        return "-"
+    stats = r.stats
+    if stats is None:
+        return r.status if r.difference is None else f"{r.status} ({r.difference.max_abs} LSB)"
+    ratio = result.ratio(r)
+    return f"{stats.wall.median:.1f}" + (f" (ours {ratio:.2f}x)" if ratio is not None else "")
+
+
+def summary_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
+    """Header and rows: a row per scene, a column per case (median ms; ours / peer for peers)."""
+    cases = [c for c in ALL_CASES if any(r.case == c for r in result.results)]
+    header = ["scene", "size", "triangles", "lights", *[c.name for c in cases]]
+    rows = [[s.name, f"{s.size[0]}x{s.size[1]}", f"{s.triangles}", f"{len(s.scene.lights)}",
+             *[_cell(result, result.find(s, c.name)) for c in cases]] for s in result.scenes]
+    return header, rows
+
+
+def detail_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
+    """Header and rows: a row per case, with minima, CPU time and the image check."""
+    header = ["scene", "case", "status", "median ms", "min ms", "CPU median ms", "ours / peer",
+              "image vs ours: max LSB", "px > 1 LSB", "coverage px"]
+    rows = []
+    for r in result.results:
+        ratio, d, stats = result.ratio(r), r.difference, r.stats
+        numbers = (None, None, None) if stats is None else (stats.wall.median, stats.wall.min, stats.cpu.median)
+        rows.append([r.scene.name, r.case.name, r.status + (f": {r.reason}" if r.reason else ""),
+                     *(f"{v:.2f}" if v is not None else "-" for v in (*numbers, ratio)),
+                     *(("-", "-", "-") if d is None else (f"{d.max_abs}", f"{d.over_1_lsb}", f"{d.coverage}"))])
+    return header, rows
+
+
+def _markdown(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *("| " + " | ".join(row) + " |" for row in rows)]
+
+
+def machine_lines(result: BenchResult) -> list[str]:
+    m = result.machine
+    before, after = (", ".join(f"{v:.2f}" for v in m[key]) for key in ("load_average_before", "load_average_after"))
+    lines = [f"machine: {m['platform']}, {m['cpu_count']} cores; load average (1, 5, 15 min) before {before}, "
+             f"after {after}"]
+    lines += [f"{ENGINE_NAMES[engine]}: {info}" for engine, info in m["renderers"].items()]
+    lines += [f"{ENGINE_NAMES[engine]}: not run: {why}" for engine, why in result.unavailable.items()]
+    lines.append(f"{result.rounds} rounds x {result.frames} frames per case, interleaved; RGBA8, readback "
+                 "excluded; medians of all frames; ours / peer = ratio of medians")
+    return lines
+
+
+def write_markdown(result: BenchResult, path: Path) -> None:
+    lines = ["# pygl-lighting bench", "", *(f"- {line}" for line in machine_lines(result)), "",
+             "## Median ms per frame (ours / peer for the peers)", "", *_markdown(*summary_table(result)), "",
+             "## Every case", "", *_markdown(*detail_table(result)), ""]
+    path.write_text("\n".join(lines), encoding="utf-8")
+
+
+def write_chart(result: BenchResult, path: Path) -> None:
+    """A panel per scene, a bar per timed case (median ms), a dot at each minimum."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "vtk": "tab:green"}
+    figure, axes = plt.subplots(1, len(result.scenes), figsize=(3.2 * len(result.scenes), 4.2), squeeze=False)
+    for ax, scene in zip(axes[0], result.scenes):
+        rows = [r for r in result.results if r.scene is scene]
+        x = range(len(rows))
+        stats = [r.stats for r in rows]
+        ax.bar(x, [s.wall.median if s else 0.0 for s in stats], color=[colors[r.case.engine] for r in rows])
+        ax.plot([i for i, s in zip(x, stats) if s], [s.wall.min for s in stats if s], "k.")
+        ax.set_xticks(list(x), [r.case.name + ("" if s else f"\n({r.status})") for r, s in zip(rows, stats)],
+                      rotation=60, ha="right", fontsize=7)
+        ax.set_title(f"{scene.name}\n{scene.size[0]}x{scene.size[1]}", fontsize=8)
+        ax.set_ylabel("ms per frame (median; dot: min)", fontsize=7)
+        ax.tick_params(axis="y", labelsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def summary_text(result: BenchResult) -> str:
+    """The terminal summary: the machine, then per scene a line per case (median, CPU, ratio, image)."""
+    lines = machine_lines(result)
+    width = max(len(c.name) for c in ALL_CASES)
+    for scene in result.scenes:
+        lights = len(scene.scene.lights)
+        lines += ["", f"{scene.name}: {scene.size[0]}x{scene.size[1]}, {scene.triangles} triangles, "
+                      f"{lights} light{'s' if lights != 1 else ''}"]
+        for r in (r for r in result.results if r.scene is scene):
+            stats = r.stats
+            if stats is None:
+                text = r.status + (f": {r.reason}" if r.reason else "")
+            else:
+                ratio = result.ratio(r)
+                text = f"{stats.wall.median:8.2f} ms (min {stats.wall.min:.2f}, CPU {stats.cpu.median:.2f})"
+                text += f"  ours {ratio:.2f}x" if ratio is not None else ""
+            if r.difference is not None:
+                text += f"  image: max {r.difference.max_abs} LSB"
+            lines.append(f"  {r.case.name:{width}s}  {text}")
+    return "\n".join(lines)

@@ -1,0 +1,154 @@
+"""``pygl-lighting bench`` end to end on tiny scenes: the files it writes, their schema, the peers'
+image checks, and its one-line errors. Nothing here is timed: the bench measures, tests check."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from pygl_lighting.bench.cases import select_cases
+from pygl_lighting.bench.scenes import DEFAULT_SIZE, load_set
+from pygl_lighting.cli import main
+from pygl_lighting.errors import PglError
+from pygl_lighting.geometry import build_mesh
+from pygl_lighting.scene_file import load_scene
+
+HAVE_VTK = importlib.util.find_spec("vtk") is not None
+ROUNDS, FRAMES = 1, 2
+# Within what every peer can express: one colour per light, no light ambient, unclamped attenuation.
+SCENE = {
+    "format": "pygl_lighting/scene", "version": 1,
+    "camera": {"eye": [0, 0.5, 3], "target": [0, 0, 0], "near": 0.5, "far": 10},
+    "global_ambient": [0.1, 0.1, 0.1], "attenuation": "unclamped", "background": [0.05, 0.05, 0.1, 1],
+    "lights": [{"type": "directional", "to_light": [-0.5, 1, 0.8], "diffuse": [0.8, 0.8, 0.7], "specular": [0.8, 0.8, 0.7]},
+               {"type": "positional", "position": [1.5, 0.5, 1.5], "attenuation": [1, 0.2, 0.1],
+                "diffuse": [0.3, 0.5, 0.9], "specular": [0.3, 0.5, 0.9]}],
+    "objects": [{"name": "ball", "mesh": {"primitive": "sphere", "segments": 32, "rings": 16},
+                 "material": {"ambient": [0.7, 0.2, 0.1], "diffuse": [0.7, 0.2, 0.1], "specular": [0.8, 0.8, 0.8],
+                              "shininess": 30}}],
+}
+CASE_KEYS = {"scene", "case", "engine", "shading", "specular_model", "reproduces", "status", "reason", "image",
+             "wall_ms", "cpu_ms", "ratio", "frames_ms"}
+
+
+def bench(tmp_path: Path, scene: dict, capsys) -> tuple[dict, str]:
+    """Run the bench with the peers on ``scene`` at 64x48; the JSON it wrote and its stdout."""
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(scene), encoding="utf-8")
+    out = tmp_path / "out"
+    status = main(["bench", str(path), "--size", "64x48", "--frames", str(FRAMES), "--rounds", str(ROUNDS),
+                   "--peers", "-o", str(out)])
+    assert status == 0
+    assert (out / "bench.md").read_text(encoding="utf-8").startswith("# pygl-lighting bench")
+    assert Image.open(out / "bench.png").size[0] > 0
+    return json.loads((out / "bench.json").read_text(encoding="utf-8")), capsys.readouterr().out
+
+
+def cases_by_name(data: dict) -> dict[str, dict]:
+    return {case["case"]: case for case in data["cases"]}
+
+
+def test_bench_runs_end_to_end_and_writes_its_files(tmp_path, capsys):
+    data, stdout = bench(tmp_path, SCENE, capsys)
+    assert (data["format"], data["version"]) == ("pygl_lighting/bench", 1)
+    assert data["settings"] | {"frames": FRAMES, "rounds": ROUNDS, "peers": True} == data["settings"]
+    machine = data["machine"]
+    assert machine["cpu_count"] >= 1
+    assert len(machine["load_average_before"]) == len(machine["load_average_after"]) == 3
+    assert {"ours", "fixed-function"} <= set(machine["renderers"])
+    triangles = len(build_mesh(load_scene(tmp_path / "tiny.json").objects[0].mesh).indices)
+    assert data["scenes"] == [{"name": "tiny", "file": str(tmp_path / "tiny.json"), "size": [64, 48],
+                               "triangles": triangles, "lights": 2}]
+    cases = cases_by_name(data)
+    expected = ["ours, per vertex", "GL fixed function", "ours, per fragment"]
+    if HAVE_VTK:
+        expected[3:] = ["VTK, Blinn-Phong", "ours, per fragment, Phong", "VTK, Phong"]
+    else:
+        assert "not installed" in data["unavailable"]["vtk"]
+    assert list(cases) == expected
+    for case in cases.values():
+        assert set(case) == CASE_KEYS
+        assert case["status"] == "timed", case
+        assert len(case["frames_ms"]) == ROUNDS * FRAMES
+        assert all(wall > 0 and cpu >= 0 for wall, cpu in case["frames_ms"])
+        assert case["wall_ms"]["min"] <= case["wall_ms"]["median"]
+        if case["reproduces"] is None:
+            assert case["image"] is None and case["ratio"] is None
+        else:
+            assert case["image"]["max_abs_lsb"] <= 1 and case["image"]["coverage_difference"] == 0
+            assert case["image"]["covered"] > 0.2 * 64 * 48
+            assert case["ratio"] > 0
+    assert f"tiny: 64x48, {triangles} triangles, 2 lights" in stdout
+    assert f"wrote {tmp_path / 'out' / 'bench.json'}" in stdout
+
+
+def test_a_peer_whose_image_differs_is_flagged_and_not_timed(tmp_path, capsys):
+    # The lecture's clamped attenuation, min(1, f), with a light close enough for f > 1: fixed-function
+    # OpenGL has no clamp, so its image is brighter near the light.
+    scene = json.loads(json.dumps(SCENE))
+    scene["attenuation"] = "clamped"
+    scene["lights"][1]["attenuation"] = [0.2, 0, 0]
+    data, stdout = bench(tmp_path, scene, capsys)
+    fixed = cases_by_name(data)["GL fixed function"]
+    assert fixed["status"] == "image differs"
+    assert fixed["image"]["max_abs_lsb"] > 1 and fixed["image"]["pixels_over_1_lsb"] > 0
+    assert fixed["wall_ms"] is None and fixed["frames_ms"] == [] and fixed["ratio"] is None
+    assert "GL fixed function          image differs" in stdout
+    assert "image differs" in (tmp_path / "out" / "bench.md").read_text(encoding="utf-8")
+
+
+def test_the_shipped_set_has_the_issues_scenes_and_the_default_scene():
+    scenes = {s.name: s for s in load_set()}
+    assert len(scenes) >= 5
+    assert scenes["default scene"].file is None and scenes["default scene"].size == DEFAULT_SIZE
+    assert {(s.size, len(s.scene.lights)) for s in scenes.values()} >= {
+        ((512, 512), 1), ((800, 600), 3), ((1920, 1080), 8)}
+    assert any(any(light.attenuation != (1.0, 0.0, 0.0) for light in s.scene.lights) and len(s.scene.lights) == 8
+               for s in scenes.values()), "the many-lights scene has attenuated lights"
+    assert load_set(size=(64, 48))[0].size == (64, 48)
+
+
+def test_our_phong_case_runs_only_beside_vtks():
+    names = [c.name for c in select_cases({"ours", "fixed-function"})]
+    assert names == ["ours, per vertex", "GL fixed function", "ours, per fragment"]
+    assert "ours, per fragment, Phong" in [c.name for c in select_cases({"ours", "vtk"})]
+
+
+@pytest.mark.parametrize("entry, message", [
+    ({"name": "a", "file": "x.json"}, "scenes[0]: expected the keys name, file, size, not file, name"),
+    ({"name": "a", "file": None, "size": "64"}, "scenes[0].size: expected WIDTHxHEIGHT"),
+    ({"name": "", "file": None, "size": "64x48"}, "scenes[0].name: expected a non-empty string"),
+    ({"name": "a", "file": "missing.json", "size": "64x48"}, "missing.json: scene file not found"),
+])
+def test_a_bad_benchmark_set_is_one_error_naming_the_field(tmp_path, entry, message):
+    path = tmp_path / "set.json"
+    path.write_text(json.dumps({"format": "pygl_lighting/bench-set", "version": 1, "scenes": [entry]}))
+    with pytest.raises(PglError) as error:
+        load_set(path)
+    assert message in str(error.value) and str(path) in str(error.value)
+
+
+def test_bench_errors_are_one_line_with_exit_status_2(tmp_path, capsys):
+    assert main(["bench", str(tmp_path / "missing.json"), "-o", str(tmp_path / "out")]) == 2
+    (tmp_path / "file").write_text("")
+    assert main(["bench", "-o", str(tmp_path / "file")]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 2
+    assert "missing.json: scene file not found" in lines[0]
+    assert lines[1].endswith("-o: " + str(tmp_path / "file") + ": is not a folder")
+
+
+def test_without_vtk_the_bench_says_so_in_one_line_and_runs_the_rest(tmp_path, capsys, monkeypatch):
+    fake = tmp_path / "no_vtk" / "vtk"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("raise ImportError(\"No module named 'vtk'\", name='vtk')\n")
+    monkeypatch.syspath_prepend(str(fake.parent))  # the renderers' processes inherit sys.path
+    data, stdout = bench(tmp_path, SCENE, capsys)
+    assert list(cases_by_name(data)) == ["ours, per vertex", "GL fixed function", "ours, per fragment"]
+    why = "vtk is not installed; pip install 'pygl_lighting[bench]'"
+    assert data["unavailable"] == {"vtk": why}
+    assert [line for line in stdout.splitlines() if "VTK" in line] == [f"VTK: not run: {why}"]
