@@ -17,12 +17,13 @@ from __future__ import annotations
 import ctypes
 import sys
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..errors import RenderError
 from ..geometry import Mesh, build_mesh
-from ..model import MATERIAL_TERMS, MeshSource, Scene, SceneObject, TextureMap
+from ..model import MATERIAL_TERMS, MaterialTerm, MeshSource, Scene, SceneObject, TextureMap
 from ..scene_file import load_scene
 from ..textures import load_texture
 from ..transforms import model_matrix, projection_matrix, view_matrix
@@ -54,7 +55,7 @@ WRAP = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT
 
 _u, _i, _f, _p, _z = ctypes.c_uint, ctypes.c_int, ctypes.c_float, ctypes.c_void_p, ctypes.c_ssize_t
 # The entry points used: name -> (return type, argument types).
-_FUNCTIONS = {
+_FUNCTIONS: dict[str, tuple[Any, list[Any]]] = {
     "glEnable": (None, [_u]), "glDisable": (None, [_u]), "glClearColor": (None, [_f] * 4), "glClear": (None, [_u]),
     "glViewport": (None, [_i] * 4), "glShadeModel": (None, [_u]), "glFinish": (None, []),
     "glMatrixMode": (None, [_u]), "glLoadMatrixf": (None, [_p]),
@@ -96,7 +97,7 @@ def unsupported(scene: Scene) -> str | None:
     return None
 
 
-def _vertex_terms(obj: SceneObject) -> tuple[str, ...]:
+def _vertex_terms(obj: SceneObject) -> tuple[MaterialTerm, ...]:
     """The material terms ``obj`` takes from somewhere other than its constants."""
     return tuple(t for t in MATERIAL_TERMS if obj.sources.of(t) != "object")
 
@@ -127,7 +128,7 @@ class FixedFunctionRenderer:
 
     def __init__(self) -> None:
         self._osmesa = osmesa_surface((1, 1), version=(2, 1), compatibility=True)  # we draw into FBOs
-        self.gl = {name: ctypes.CFUNCTYPE(result, *arguments)(self._proc(name))
+        self.gl: dict[str, Any] = {name: ctypes.CFUNCTYPE(result, *arguments)(self._proc(name))
                    for name, (result, arguments) in _FUNCTIONS.items()}
         self._targets: dict[tuple[int, int], int] = {}
         self._meshes: dict[MeshSource, _Buffers] = {}
