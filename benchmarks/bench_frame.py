@@ -1,6 +1,7 @@
 """Frame-time benchmark: the lighting shader against a flat-colour shader, readback, and the oracle.
 
-Measured (run as ``.venv/bin/python benchmarks/bench_frame.py [--size 1920x1080] [--frames 30]``):
+Measured (run as ``.venv/bin/python benchmarks/bench_frame.py [--size 1920x1080] [--frames 10] [--rounds 3]``;
+``pygl-lighting bench`` times ours against real peers on a set of scenes, with the same timing loop):
 
 1. ms per frame (``Renderer.draw`` + ``ctx.finish()``, no readback, f4 target without ids) for the
    default scene lit by its 2 lights, by its directional light only, and the same geometry with every
@@ -26,13 +27,12 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import dataclasses  # noqa: E402
-import statistics  # noqa: E402
-import time  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 
 import moderngl  # noqa: E402
 import numpy as np  # noqa: E402
 
+from pygl_lighting.bench.timing import Sample, Stats, interleave, time_frames  # noqa: E402
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.gallery import data_file  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
@@ -41,13 +41,13 @@ from pygl_lighting.scene_file import load_scene  # noqa: E402
 from pygl_lighting.variant import variant_for  # noqa: E402
 
 Size = tuple[int, int]
-WARMUP = 3  # rounds before timing: compile programs, upload meshes, allocate targets
 
 
 def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT (default 1920x1080)")
-    parser.add_argument("--frames", type=int, default=30, help="timed frames per case (default 30)")
+    parser.add_argument("--frames", type=int, default=10, help="timed frames per case per round (default 10)")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (default 3)")
     parser.add_argument("--oracle-runs", type=int, default=5, help="timed oracle runs per case (default 5)")
     return parser.parse_args()
 
@@ -84,21 +84,16 @@ def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
             assert defines["PGL_USE_EMISSION"] == 1 and not (variant.needs_normal or variant.needs_position)
 
 
-def timed_ms(action: Callable[[], object]) -> float:
-    start = time.perf_counter()
-    action()
-    return (time.perf_counter() - start) * 1e3
+def interleaved(cases: dict[str, Callable[[], object]], rounds: int, frames: int) -> dict[str, Stats]:
+    """Each case run once (compiling programs, uploading meshes), then timed round by round: wall ms."""
+    for action in cases.values():
+        action()
+    batches = {name: (lambda n, action=action: time_frames(action, n)) for name, action in cases.items()}
+    return {name: _wall(samples) for name, samples in interleave(batches, rounds, frames).items()}
 
 
-def interleaved(cases: dict[str, Callable[[], object]], rounds: int) -> dict[str, list[float]]:
-    """Run every case once per round, in turn; return each case's timings (ms) after warm-up."""
-    times: dict[str, list[float]] = {name: [] for name in cases}
-    for round_ in range(WARMUP + rounds):
-        for name, action in cases.items():
-            ms = timed_ms(action)
-            if round_ >= WARMUP:
-                times[name].append(ms)
-    return times
+def _wall(samples: list[Sample]) -> Stats:
+    return Stats.of([s.wall_ms for s in samples])
 
 
 def draw_case(renderer: Renderer, ctx: moderngl.Context, scene: Scene, size: Size, ids: bool) -> Callable[[], None]:
@@ -108,13 +103,13 @@ def draw_case(renderer: Renderer, ctx: moderngl.Context, scene: Scene, size: Siz
     return frame
 
 
-def print_row(name: str, values: list[float]) -> None:
-    print(f"  {name:34s} {statistics.median(values):9.2f} {min(values):9.2f}")
+def print_row(name: str, stats: Stats) -> None:
+    print(f"  {name:34s} {stats.median:9.2f} {stats.min:9.2f}")
 
 
 def oracle_rate(scene: Scene, ids: np.ndarray, runs: int) -> tuple[float, float]:
     """(median seconds, pixel-lights per second) of reference_image on this coverage."""
-    seconds = statistics.median(timed_ms(lambda: reference_image(scene, ids)) / 1e3 for _ in range(runs))
+    seconds = _wall(time_frames(lambda: reference_image(scene, ids), runs)).median / 1e3
     covered = int(np.count_nonzero(ids[..., 0]))
     return seconds, covered * len(scene.lights) / seconds
 
@@ -127,7 +122,7 @@ def main() -> None:
     lit2 = load_scene()
     lit1, flat, textured = one_light(lit2), flat_twin(lit2), textured_twin(lit2)
     print(f"GL_RENDERER: {ctx.info['GL_RENDERER']}  (backend {ctx.extra['backend']}); os.cpu_count() = {os.cpu_count()}")
-    print(f"size {size[0]}x{size[1]}, {args.frames} frames per case after {WARMUP} warm-up rounds, interleaved\n")
+    print(f"size {size[0]}x{size[1]}, {args.rounds} interleaved rounds x {args.frames} frames per case\n")
     print("Variants (fragment defines per object):")
     show_variants("lit 2L", lit2)
     show_variants("lit 1L", lit1)
@@ -138,11 +133,11 @@ def main() -> None:
         "(b) flat (emission only)": draw_case(renderer, ctx, flat, size, False),
         "(c) lit, 1 light (directional)": draw_case(renderer, ctx, lit1, size, False),
         "(d) lit, 2 lights, 2 maps": draw_case(renderer, ctx, textured, size, False),
-    }, args.frames)
+    }, args.rounds, args.frames)
     print("\n1. draw + finish, f4, no ids          median ms    min ms")
     for name, values in frames.items():
         print_row(name, values)
-    med = {name: statistics.median(v) for name, v in frames.items()}
+    med = {name: stats.median for name, stats in frames.items()}
     flat_ms = med["(b) flat (emission only)"]
     print(f"  ratio lit/flat, 2 lights: {med['(a) lit, 2 lights'] / flat_ms:.2f}   "
           f"1 light: {med['(c) lit, 1 light (directional)'] / flat_ms:.2f}   "
@@ -151,11 +146,11 @@ def main() -> None:
     readback = interleaved({
         "draw + finish": draw_case(renderer, ctx, lit2, size, True),
         "render (draw + readback)": lambda: renderer.render(lit2, size, "f4", ids=True),
-    }, args.frames)
+    }, args.rounds, args.frames)
     print("\n2. readback, f4 + ids, 2 lights       median ms    min ms")
     for name, values in readback.items():
         print_row(name, values)
-    cost = statistics.median(readback["render (draw + readback)"]) - statistics.median(readback["draw + finish"])
+    cost = readback["render (draw + readback)"].median - readback["draw + finish"].median
     print(f"  readback cost (difference of medians): {cost:.2f} ms")
 
     print(f"\n3. oracle reference_image, 1 thread, median of {args.oracle_runs}")
