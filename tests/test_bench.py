@@ -7,10 +7,12 @@ import importlib.util
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from PIL import Image
 
 from pygl_lighting.bench.cases import select_cases
+from pygl_lighting.bench.images import image_difference
 from pygl_lighting.bench.scenes import DEFAULT_SIZE, load_set
 from pygl_lighting.cli import main
 from pygl_lighting.errors import PglError
@@ -152,3 +154,21 @@ def test_without_vtk_the_bench_says_so_in_one_line_and_runs_the_rest(tmp_path, c
     why = "vtk is not installed; pip install 'pygl_lighting[bench]'"
     assert data["unavailable"] == {"vtk": why}
     assert [line for line in stdout.splitlines() if "VTK" in line] == [f"VTK: not run: {why}"]
+
+
+def test_a_difference_counts_against_a_peer_off_the_objects_edges_only():
+    background = (0.0, 0.0, 0.0, 1.0)
+    objects = np.zeros((8, 8), np.int32)
+    objects[2:7, 2:7] = 1  # a 5x5 square: its inner 3x3 is off the edges
+    ours = np.zeros((8, 8, 4), np.uint8)
+    ours[..., 3] = 255
+    ours[objects == 1] = (200, 100, 50, 255)
+    peer = ours.copy()
+    peer[2, 2] = (0, 0, 0, 255)  # an edge pixel, background in the peer: coverage
+    peer[4, 4, 0] += 1  # within 1 LSB
+    difference = image_difference(ours, objects, peer, background)
+    assert (difference.max_abs, difference.over_1_lsb, difference.edge_over_1_lsb) == (1, 0, 1)
+    assert (difference.coverage, difference.covered, difference.matches) == (1, 25, True)
+    peer[3, 4, 1] += 2
+    assert not image_difference(ours, objects, peer, background).matches
+    assert image_difference(ours, objects, peer, background).over_1_lsb == 1

@@ -27,6 +27,9 @@ class Engine(Protocol):
     def image(self, scene: Scene, size: Size) -> np.ndarray:
         """Render and read back (H, W, 4) uint8, top row first; the first call compiles and uploads."""
 
+    def objects(self, scene: Scene, size: Size) -> np.ndarray | None:
+        """Which object covers each pixel, (H, W) (index + 1, 0: background), where the renderer says."""
+
     def frame(self, scene: Scene, size: Size) -> None:
         """Draw one frame and wait until the GL has finished it; no readback."""
 
@@ -48,6 +51,10 @@ class OursEngine:
 
     def image(self, scene: Scene, size: Size) -> np.ndarray:
         return np.ascontiguousarray(self.renderer.render(scene, size, "f1").color)
+
+    def objects(self, scene: Scene, size: Size) -> np.ndarray | None:
+        ids = self.renderer.render(scene, size, "f1", ids=True).ids
+        return None if ids is None else np.ascontiguousarray(ids[..., 0])
 
     def frame(self, scene: Scene, size: Size) -> None:
         self.renderer.draw(scene, size, "f1")
@@ -72,6 +79,9 @@ class FixedFunctionEngine:
 
     def image(self, scene: Scene, size: Size) -> np.ndarray:
         return self.renderer.render(scene, size)
+
+    def objects(self, scene: Scene, size: Size) -> np.ndarray | None:
+        return None
 
     def frame(self, scene: Scene, size: Size) -> None:
         self.renderer.draw(scene, size)

@@ -41,6 +41,7 @@ def _case_json(result: BenchResult, r: CaseResult) -> dict:
         "status": r.status,
         "reason": r.reason,
         "image": None if d is None else {"max_abs_lsb": d.max_abs, "pixels_over_1_lsb": d.over_1_lsb,
+                                         "edge_pixels_over_1_lsb": d.edge_over_1_lsb,
                                          "coverage_difference": d.coverage, "covered": d.covered},
         "wall_ms": None if stats is None else {"median": stats.wall.median, "min": stats.wall.min},
         "cpu_ms": None if stats is None else {"median": stats.cpu.median, "min": stats.cpu.min},
@@ -76,14 +77,16 @@ def summary_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
 def detail_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
     """Header and rows: a row per case, with minima, CPU time and the image check."""
     header = ["scene", "case", "status", "median ms", "min ms", "CPU median ms", "ours / peer",
-              "image vs ours: max LSB", "px > 1 LSB", "coverage px"]
+              "image vs ours: max LSB off edges", "px > 1 LSB off edges", "edge px > 1 LSB",
+              "coverage px"]
     rows = []
     for r in result.results:
         ratio, d, stats = result.ratio(r), r.difference, r.stats
         numbers = (None, None, None) if stats is None else (stats.wall.median, stats.wall.min, stats.cpu.median)
         rows.append([r.scene.name, r.case.name, r.status + (f": {r.reason}" if r.reason else ""),
                      *(f"{v:.2f}" if v is not None else "-" for v in (*numbers, ratio)),
-                     *(("-", "-", "-") if d is None else (f"{d.max_abs}", f"{d.over_1_lsb}", f"{d.coverage}"))])
+                     *(("-",) * 4 if d is None else (f"{d.max_abs}", f"{d.over_1_lsb}", f"{d.edge_over_1_lsb}",
+                                                     f"{d.coverage}"))])
     return header, rows
 
 
@@ -153,6 +156,6 @@ def summary_text(result: BenchResult) -> str:
                 text = f"{stats.wall.median:8.2f} ms (min {stats.wall.min:.2f}, CPU {stats.cpu.median:.2f})"
                 text += f"  ours {ratio:.2f}x" if ratio is not None else ""
             if r.difference is not None:
-                text += f"  image: max {r.difference.max_abs} LSB"
+                text += f"  image: max {r.difference.max_abs} LSB, {r.difference.edge_over_1_lsb} edge px > 1 LSB"
             lines.append(f"  {r.case.name:{width}s}  {text}")
     return "\n".join(lines)

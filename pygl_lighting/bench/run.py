@@ -42,7 +42,7 @@ class _Silent:
 @dataclass
 class CaseResult:
     """One case on one scene. ``status``: "timed", "image differs" (a peer's image is more than
-    1 LSB from ours somewhere: not timed) or "unsupported" (the peer cannot express the scene)."""
+    1 LSB from ours somewhere off the objects' edges: not timed) or "unsupported" (the peer cannot express the scene)."""
 
     scene: BenchScene
     case: Case
@@ -82,7 +82,8 @@ class BenchResult:
 def run_bench(scenes: list[BenchScene], frames: int, rounds: int, peers: bool,
               progress: Callable[[str, int], ProgressBar] | None = None) -> BenchResult:
     """Measure ``scenes``: ``rounds`` rounds of ``frames`` frames per case, with the peers if ``peers``;
-    ``progress(description, total)`` makes a progress bar (tqdm does), none by default."""
+    ``progress(description, total)`` makes a progress bar (tqdm does), none by default. The renderers
+    run in spawned processes, so a script calling this must do so under ``if __name__ == "__main__":``."""
     progress = progress or (lambda description, total: _Silent())
     load_before = os.getloadavg()
     processes: dict[str, EngineProcess] = {}
@@ -135,7 +136,8 @@ def _prepare(scenes: list[BenchScene], cases: list[Case], processes: dict[str, E
             elif case.reproduces is None:
                 ours_images[case.name] = detail
             else:
-                result.difference = image_difference(ours_images[case.reproduces], detail, scene.background)
+                ours, objects = ours_images[case.reproduces]
+                result.difference = image_difference(ours, objects, detail[0], scene.background)
                 if not result.difference.matches:
                     result.status = "image differs"
                     result.reason = f"{result.difference.max_abs} LSB from {case.reproduces}"

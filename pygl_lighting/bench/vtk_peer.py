@@ -124,6 +124,9 @@ class VtkEngine:
         window.GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels)
         return numpy_support.vtk_to_numpy(pixels).reshape(size[1], size[0], 4)[::-1].copy()
 
+    def objects(self, scene: Scene, size: Size) -> np.ndarray | None:
+        return None
+
     def frame(self, scene: Scene, size: Size) -> None:
         window = self._window(scene, size)
         window.Render()

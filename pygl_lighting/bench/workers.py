@@ -1,7 +1,7 @@
 """One process per engine, driven over a pipe: the bench's parent process only orchestrates.
 
 Messages to a worker: ``("prepare", key, scene, size)`` answers ``("unsupported", reason)`` or
-``("image", rgba8)``; ``("time", key, frames)`` answers ``("samples", [Sample, ...])``; ``("stop",)``.
+``("image", (rgba8, objects or None))``; ``("time", key, frames)`` answers ``("samples", [Sample, ...])``; ``("stop",)``.
 Any request may answer ``("error", message)``. On start a worker says ``("ready", info)``, or
 ``("unavailable", reason)`` when its engine cannot start (VTK not installed, no OSMesa).
 """
@@ -41,7 +41,8 @@ class EngineProcess:
         self.info: str = detail
 
     def prepare(self, key: Hashable, scene: Scene, size: Size) -> tuple[str, Any]:
-        """Compile, upload and render ``scene`` once: ("image", rgba8) or ("unsupported", reason)."""
+        """Compile, upload and render ``scene`` once: ("image", (rgba8, object numbers or None)) or
+        ("unsupported", reason)."""
         self._connection.send(("prepare", key, scene, size))
         return self._receive()
 
@@ -94,7 +95,8 @@ def _serve(connection: Connection, engine_name: str) -> None:
                 _, key, scene, size = request
                 cases[key] = (scene, size)
                 reason = engine.unsupported(scene)
-                connection.send(("unsupported", reason) if reason else ("image", engine.image(scene, size)))
+                images = None if reason else (engine.image(scene, size), engine.objects(scene, size))
+                connection.send(("unsupported", reason) if reason else ("image", images))
             else:
                 _, key, frames = request
                 scene, size = cases[key]
