@@ -83,7 +83,7 @@ def test_bench_runs_end_to_end_and_writes_its_files(tmp_path, capsys):
         else:
             assert case["image"]["max_abs_lsb"] <= 1 and case["image"]["coverage_difference"] == 0
             assert case["image"]["covered"] > 0.2 * 64 * 48
-            assert case["ratio"] > 0
+            assert case["ratio"]["wall"] > 0 and case["ratio"]["cpu"] > 0
     assert f"tiny: 64x48, {triangles} triangles, 2 lights" in stdout
     assert f"wrote {tmp_path / 'out' / 'bench.json'}" in stdout
 

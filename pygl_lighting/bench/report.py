@@ -30,7 +30,7 @@ def to_json(result: BenchResult) -> dict:
 
 
 def _case_json(result: BenchResult, r: CaseResult) -> dict:
-    d, stats = r.difference, r.stats
+    d, stats, ratio = r.difference, r.stats, result.ratio(r)
     return {
         "scene": r.scene.name,
         "case": r.case.name,
@@ -45,7 +45,7 @@ def _case_json(result: BenchResult, r: CaseResult) -> dict:
                                          "coverage_difference": d.coverage, "covered": d.covered},
         "wall_ms": None if stats is None else {"median": stats.wall.median, "min": stats.wall.min},
         "cpu_ms": None if stats is None else {"median": stats.cpu.median, "min": stats.cpu.min},
-        "ratio": result.ratio(r),
+        "ratio": None if ratio is None else {"wall": ratio.wall, "cpu": ratio.cpu},
         "frames_ms": [[s.wall_ms, s.cpu_ms] for s in r.samples],
     }
 
@@ -62,7 +62,7 @@ def _cell(result: BenchResult, r: CaseResult | None) -> str:
     if stats is None:
         return r.status if r.difference is None else f"{r.status} ({r.difference.max_abs} LSB)"
     ratio = result.ratio(r)
-    return f"{stats.wall.median:.1f}" + (f" (ours {ratio:.2f}x)" if ratio is not None else "")
+    return f"{stats.wall.median:.1f}" + (f" (ours {ratio.wall:.2f}x, CPU {ratio.cpu:.2f}x)" if ratio else "")
 
 
 def summary_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
@@ -76,15 +76,16 @@ def summary_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
 
 def detail_table(result: BenchResult) -> tuple[list[str], list[list[str]]]:
     """Header and rows: a row per case, with minima, CPU time and the image check."""
-    header = ["scene", "case", "status", "median ms", "min ms", "CPU median ms", "ours / peer",
+    header = ["scene", "case", "status", "median ms", "min ms", "CPU median ms", "ours / peer", "CPU ours / peer",
               "image vs ours: max LSB off edges", "px > 1 LSB off edges", "edge px > 1 LSB",
               "coverage px"]
     rows = []
     for r in result.results:
         ratio, d, stats = result.ratio(r), r.difference, r.stats
         numbers = (None, None, None) if stats is None else (stats.wall.median, stats.wall.min, stats.cpu.median)
+        ratios = (None, None) if ratio is None else (ratio.wall, ratio.cpu)
         rows.append([r.scene.name, r.case.name, r.status + (f": {r.reason}" if r.reason else ""),
-                     *(f"{v:.2f}" if v is not None else "-" for v in (*numbers, ratio)),
+                     *(f"{v:.2f}" if v is not None else "-" for v in (*numbers, *ratios)),
                      *(("-",) * 4 if d is None else (f"{d.max_abs}", f"{d.over_1_lsb}", f"{d.edge_over_1_lsb}",
                                                      f"{d.coverage}"))])
     return header, rows
@@ -103,13 +104,13 @@ def machine_lines(result: BenchResult) -> list[str]:
     lines += [f"{ENGINE_NAMES[engine]}: {info}" for engine, info in m["renderers"].items()]
     lines += [f"{ENGINE_NAMES[engine]}: not run: {why}" for engine, why in result.unavailable.items()]
     lines.append(f"{result.rounds} rounds x {result.frames} frames per case, interleaved; RGBA8, readback "
-                 "excluded; medians of all frames; ours / peer = ratio of medians")
+                 "excluded; medians of all frames; ours / peer = ratio of medians (wall clock, and process CPU time)")
     return lines
 
 
 def write_markdown(result: BenchResult, path: Path) -> None:
     lines = ["# pygl-lighting bench", "", *(f"- {line}" for line in machine_lines(result)), "",
-             "## Median ms per frame (ours / peer for the peers)", "", *_markdown(*summary_table(result)), "",
+             "## Median ms per frame (for the peers, ours / peer)", "", *_markdown(*summary_table(result)), "",
              "## Every case", "", *_markdown(*detail_table(result)), ""]
     path.write_text("\n".join(lines), encoding="utf-8")
 
@@ -154,7 +155,7 @@ def summary_text(result: BenchResult) -> str:
             else:
                 ratio = result.ratio(r)
                 text = f"{stats.wall.median:8.2f} ms (min {stats.wall.min:.2f}, CPU {stats.cpu.median:.2f})"
-                text += f"  ours {ratio:.2f}x" if ratio is not None else ""
+                text += f"  ours {ratio.wall:.2f}x (CPU {ratio.cpu:.2f}x)" if ratio else ""
             if r.difference is not None:
                 text += f"  image: max {r.difference.max_abs} LSB, {r.difference.edge_over_1_lsb} edge px > 1 LSB"
             lines.append(f"  {r.case.name:{width}s}  {text}")

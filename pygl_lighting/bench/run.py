@@ -57,6 +57,14 @@ class CaseResult:
         return FrameStats.of(self.samples) if self.samples else None
 
 
+@dataclass(frozen=True)
+class Ratio:
+    """Ours / a peer: of the wall-clock medians, and of the CPU-time medians (steadier on a loaded machine)."""
+
+    wall: float
+    cpu: float
+
+
 @dataclass
 class BenchResult:
     frames: int
@@ -70,13 +78,13 @@ class BenchResult:
     def find(self, scene: BenchScene, case_name: str) -> CaseResult | None:
         return next((r for r in self.results if r.scene is scene and r.case.name == case_name), None)
 
-    def ratio(self, result: CaseResult) -> float | None:
-        """For a timed peer: the median of the case of ours it reproduces divided by its own."""
+    def ratio(self, result: CaseResult) -> Ratio | None:
+        """For a timed peer: the medians of the case of ours it reproduces divided by its own."""
         ours = self.find(result.scene, result.case.reproduces) if result.case.reproduces else None
         ours_stats, peer_stats = (ours.stats if ours else None), result.stats
         if ours_stats is None or peer_stats is None:
             return None
-        return ours_stats.wall.median / peer_stats.wall.median
+        return Ratio(ours_stats.wall.median / peer_stats.wall.median, ours_stats.cpu.median / peer_stats.cpu.median)
 
 
 def run_bench(scenes: list[BenchScene], frames: int, rounds: int, peers: bool,
