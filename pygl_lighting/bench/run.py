@@ -42,7 +42,8 @@ class _Silent:
 @dataclass
 class CaseResult:
     """One case on one scene. ``status``: "timed", "image differs" (a peer's image is more than
-    1 LSB from ours somewhere off the objects' edges: not timed) or "unsupported" (the peer cannot express the scene)."""
+    1 LSB from ours somewhere off the objects' edges: not timed) or "unsupported" (the peer cannot
+    express the scene)."""
 
     scene: BenchScene
     case: Case

@@ -1,8 +1,8 @@
 """One process per engine, driven over a pipe: the bench's parent process only orchestrates.
 
 Messages to a worker: ``("prepare", key, scene, size)`` answers ``("unsupported", reason)`` or
-``("image", (rgba8, objects or None))``; ``("time", key, frames)`` answers ``("samples", [Sample, ...])``; ``("stop",)``.
-Any request may answer ``("error", message)``. On start a worker says ``("ready", info)``, or
+``("image", (rgba8, objects or None))``; ``("time", key, frames)`` answers ``("samples", [Sample, ...])``;
+``("stop",)`` ends it. Any request may answer ``("error", message)``. On start a worker says ``("ready", info)``, or
 ``("unavailable", reason)`` when its engine cannot start (VTK not installed, no OSMesa).
 """
 
