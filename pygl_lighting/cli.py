@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
 from .errors import PglError
 from .image_size import parse_size
@@ -77,6 +78,7 @@ def _parser() -> argparse.ArgumentParser:
                                                "Existing files are never replaced without --force.")
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
+    bench_command.add_parser(commands, parse_size)
     return parser
 
 
@@ -224,7 +226,8 @@ def _examples(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples}
+COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
+            "bench": bench_command.run}
 
 
 def main(argv: list[str] | None = None) -> int:
