@@ -15,13 +15,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from pygl_lighting.gl import Renderer, create_context  # noqa: E402
-from pygl_lighting.scene_file import load_scene  # noqa: E402
-from pygl_lighting.verify import check_scene  # noqa: E402
-from tests import assets  # noqa: E402
-from tests.test_examples import EXAMPLES  # noqa: E402
-from tests.test_gpu_vs_oracle import CASES  # noqa: E402
-from tests.test_material_sources import CASES as SOURCE_CASES  # noqa: E402
+from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.scene_file import load_scene
+from pygl_lighting.verify import check_scene
+from tests import assets
+from tests.test_examples import EXAMPLES
+from tests.test_gpu_vs_oracle import CASES
+from tests.test_material_sources import CASES as SOURCE_CASES
 
 
 def main() -> None:
@@ -33,7 +33,8 @@ def main() -> None:
     for shading in ("fragment", "vertex"):
         default = replace(load_scene(), shading=shading)
         rows += [(f"default scene, per {shading}", default, size) for size in ((960, 540), (1920, 1080))]
-        rows += [(f"{name}, per {shading}", replace(make(), shading=shading), (256, 192)) for name, make in CASES.items()]
+        rows += [(f"{name}, per {shading}", replace(make(), shading=shading), (256, 192))
+                 for name, make in CASES.items()]
         rows += [(f"{name}, per {shading}", replace(make(files), shading=shading), (256, 192))
                  for name, make in SOURCE_CASES.items()]
     rows += [(f"example {path.stem}", load_scene(path), (960, 600)) for path in EXAMPLES]

@@ -33,13 +33,13 @@ import moderngl  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pygl_lighting.bench.timing import Sample, Stats, interleave, time_frames  # noqa: E402
-from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.gallery import data_file  # noqa: E402
+from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.image_size import parse_size  # noqa: E402
+from pygl_lighting.interface import defines as variant_defines  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402
 from pygl_lighting.scene_file import load_scene  # noqa: E402
-from pygl_lighting.interface import defines as variant_defines  # noqa: E402
 from pygl_lighting.variant import variant_for  # noqa: E402
 
 Size = tuple[int, int]
@@ -60,7 +60,8 @@ def flat_twin(scene: Scene) -> Scene:
     def flat(m: Material) -> Material:
         return Material(emission=m.diffuse, ambient=(0.0, 0.0, 0.0, 1.0),
                         diffuse=(0.0, 0.0, 0.0, m.diffuse[3]), specular=(0.0, 0.0, 0.0, 1.0))
-    return dataclasses.replace(scene, objects=tuple(dataclasses.replace(o, material=flat(o.material)) for o in scene.objects))
+    objects = tuple(dataclasses.replace(o, material=flat(o.material)) for o in scene.objects)
+    return dataclasses.replace(scene, objects=objects)
 
 
 def textured_twin(scene: Scene) -> Scene:
@@ -124,7 +125,8 @@ def main() -> None:
     renderer = Renderer(ctx)
     lit2 = load_scene()
     lit1, flat, textured = one_light(lit2), flat_twin(lit2), textured_twin(lit2)
-    print(f"GL_RENDERER: {ctx.info['GL_RENDERER']}  (backend {ctx.extra['backend']}); os.cpu_count() = {os.cpu_count()}")
+    print(f"GL_RENDERER: {ctx.info['GL_RENDERER']}  (backend {ctx.extra['backend']}); "
+          f"os.cpu_count() = {os.cpu_count()}")
     print(f"size {size[0]}x{size[1]}, {args.rounds} interleaved rounds x {args.frames} frames per case\n")
     print("Variants (fragment defines per object):")
     show_variants("lit 2L", lit2)

@@ -55,19 +55,19 @@ CLOSED_PRIMITIVES = frozenset({"sphere", "torus", "cube"})
 
 
 @lru_cache(maxsize=256)
-def _mesh_sphere(source: MeshSource) -> tuple[tuple[float, float, float], float]:
+def _mesh_sphere(source: MeshSource) -> tuple[np.ndarray, float]:
     positions = build_mesh(source).positions
     if not len(positions):
-        return (0.0, 0.0, 0.0), 0.0
+        return np.zeros(3), 0.0
     centre = (positions.min(axis=0) + positions.max(axis=0)) / 2.0
-    return tuple(centre), float(np.sqrt(((positions - centre) ** 2).sum(axis=1).max()))  # type: ignore[return-value]
+    return centre, float(np.sqrt(((positions - centre) ** 2).sum(axis=1).max()))
 
 
 def bounding_sphere(obj: SceneObject) -> tuple[np.ndarray, float]:
     """World-space centre and radius of a sphere holding every vertex of ``obj``."""
     centre, radius = _mesh_sphere(obj.mesh)
     m = model_matrix(obj.transform)
-    return m[:3, :3] @ np.asarray(centre) + m[:3, 3], radius * float(np.linalg.norm(m[:3, :3], 2))
+    return m[:3, :3] @ centre + m[:3, 3], radius * float(np.linalg.norm(m[:3, :3], 2))
 
 
 def _attenuation_max(light: Light, d_min: float, clamped: bool) -> float:
@@ -103,7 +103,8 @@ def light_bound(scene: Scene, obj: SceneObject, light: Light) -> float:
     to_centre = centre - np.asarray(light.vector, np.float64)
     distance = float(np.linalg.norm(to_centre))
     d_min = max(0.0, distance - radius)
-    factor = _attenuation_max(light, d_min, scene.attenuation == "clamped") * _spot_max(light, to_centre, distance, radius)
+    attenuation = _attenuation_max(light, d_min, scene.attenuation == "clamped")
+    factor = attenuation * _spot_max(light, to_centre, distance, radius)
     return factor * strength if factor else 0.0
 
 

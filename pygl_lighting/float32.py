@@ -22,7 +22,7 @@ def flush_subnormals(values: np.ndarray) -> np.ndarray:
 def gpu_float(value: float) -> float:
     """``value`` as a shader receives it: rounded to float32, then flushed like every float32 result
     (``flush_subnormals``); the host sends this, and the oracle computes with it."""
-    return float(flush_subnormals(np.float32(value)))
+    return float(flush_subnormals(np.asarray(np.float32(value))))
 
 
 def spot_cos_cutoff(cutoff_deg: float) -> float:

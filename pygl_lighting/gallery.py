@@ -13,8 +13,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import (Camera, FileMesh, Light, Material, MaterialSources, PrimitiveMesh, Scene, SceneObject, TextureMap,
-                    Transform)
+from .model import (
+    Camera,
+    FileMesh,
+    Light,
+    Material,
+    MaterialSources,
+    PrimitiveMesh,
+    Scene,
+    SceneObject,
+    TextureMap,
+    Transform,
+)
 
 BLACK = (0.0, 0.0, 0.0, 1.0)
 WHITE = (1.0, 1.0, 1.0, 1.0)

@@ -78,7 +78,8 @@ class DiffReport(Report):
             (f"pixels > {tol.threshold:.3e}", f"{self.bad_pixels} of {width * height} "
                                               f"({100 * self.bad_fraction:.4f}%), {tol.allowed_bad_pixels} allowed"),
             ("worst pixel", f"x={self.worst_pixel[0]} y={self.worst_pixel[1]}  "
-                            f"actual {format_values(self.worst_actual)}  expected {format_values(self.worst_expected)}"),
+                            f"actual {format_values(self.worst_actual)}  "
+                            f"expected {format_values(self.worst_expected)}"),
             ("PSNR", f"{self.psnr_db:.2f} dB"),
             ("NaN / Inf", f"actual {self.nan_actual} / {self.inf_actual}, "
                           f"expected {self.nan_expected} / {self.inf_expected}"),
@@ -252,7 +253,7 @@ def _read_file(path: Path, name: str) -> np.ndarray:
             if image.mode.startswith("I;16"):
                 return np.asarray(image, dtype=np.uint16)
             if image.mode not in ("L", "LA", "RGB", "RGBA"):
-                image = image.convert("RGBA")
+                return np.asarray(image.convert("RGBA"))
             return np.asarray(image)
     except (OSError, ValueError, EOFError, UnidentifiedImageError, Image.DecompressionBombError) as exc:
         raise ImageError(f"{name}: cannot read the image ({exc})") from None
@@ -275,7 +276,7 @@ def _pair(actual: ImageLike | _Image, expected: ImageLike | _Image) -> tuple[_Im
 def _signed_diff(a: _Image, e: _Image) -> np.ndarray:
     """actual - expected, float64; exact (on the integer codes) between images of one integer type."""
     with np.errstate(invalid="ignore", over="ignore"):
-        if a.codes is not None and e.codes is not None and a.scale == e.scale:
+        if a.codes is not None and e.codes is not None and a.scale is not None and a.scale == e.scale:
             return (a.codes.astype(np.int64) - e.codes.astype(np.int64)) / a.scale
         return a.values - e.values
 

@@ -91,7 +91,7 @@ GOLDENS_DIR = "goldens"  # the default directory, beside the test's file
 _WORKER_OUTPUT = "pgl_written"  # an xdist worker's written goldens, sent to the controller
 
 
-def renderer_is_reference(ctx: "moderngl.Context") -> bool:
+def renderer_is_reference(ctx: moderngl.Context) -> bool:
     """True when ``ctx`` is the renderer the goldens are made on (Mesa llvmpipe)."""
     return REFERENCE_RENDERER in str(ctx.info.get("GL_RENDERER", ""))
 
@@ -104,7 +104,7 @@ class GoldenOutcome:
 
     mode: str
     golden: Path
-    report: "Report | None" = None
+    report: Report | None = None
 
 
 class _SessionState:
@@ -117,7 +117,7 @@ class _SessionState:
         self.written: list[tuple[Path, str]] = []  # (golden, node id of the test that wrote it)
         self._ctx: Any = None
 
-    def context(self, renderer: Any) -> "moderngl.Context":
+    def context(self, renderer: Any) -> moderngl.Context:
         if renderer is not None:
             return renderer.ctx
         if self._ctx is None:
@@ -129,7 +129,7 @@ class _SessionState:
                 from .gl import create_context
 
                 ctx = create_context()
-            ctx.info  # read now, while it is current (moderngl caches it)
+            _ = ctx.info  # read now, while it is current (moderngl caches it)
             self._ctx = ctx
         return self._ctx
 
@@ -222,12 +222,12 @@ class GoldenChecker:
     def check(
         self,
         name: str,
-        image: "np.ndarray",
+        image: np.ndarray,
         *,
         directory: str | Path | None = None,
-        tolerance: "Tolerance | None" = None,
-        scene: "Scene | None" = None,
-        renderer: "Renderer | None" = None,
+        tolerance: Tolerance | None = None,
+        scene: Scene | None = None,
+        renderer: Renderer | None = None,
         size: tuple[int, int] | None = None,
     ) -> GoldenOutcome:
         """Check ``image`` (RGBA, uint8 or float) against ``directory / f"{name}.png"`` (or the
@@ -273,7 +273,7 @@ class GoldenChecker:
 
     # ----------------------------------------------------------------------------------------
 
-    def _write(self, golden: Path, image: "np.ndarray") -> GoldenOutcome:
+    def _write(self, golden: Path, image: np.ndarray) -> GoldenOutcome:
         golden.parent.mkdir(parents=True, exist_ok=True)
         # Written beside the golden, then renamed over it: no interrupted or racing write leaves half a PNG.
         handle, temporary = tempfile.mkstemp(prefix=f".{golden.stem}.", suffix=".png", dir=golden.parent)
@@ -286,8 +286,8 @@ class GoldenChecker:
         self._state.written.append((golden, self.nodeid))
         return GoldenOutcome("written", golden)
 
-    def _oracle(self, golden: Path, scene: "Scene", renderer: "Renderer", size: tuple[int, int],
-                tolerance: "Tolerance") -> GoldenOutcome:
+    def _oracle(self, golden: Path, scene: Scene, renderer: Renderer, size: tuple[int, int],
+                tolerance: Tolerance) -> GoldenOutcome:
         from .verify import check_scene
 
         report = check_scene(renderer, scene, size, tolerance).report
@@ -297,7 +297,7 @@ class GoldenChecker:
                         f"replaced by the oracle)\n{report.format()}", pytrace=False)
         return GoldenOutcome("oracle", golden, report)
 
-    def _compare(self, name: str, golden: Path, image: "np.ndarray", tolerance: "Tolerance") -> GoldenOutcome:
+    def _compare(self, name: str, golden: Path, image: np.ndarray, tolerance: Tolerance) -> GoldenOutcome:
         from .errors import ImageMismatchError
         from .image_diff import compare_images, write_heatmap, write_triptych
 
@@ -325,7 +325,7 @@ class GoldenChecker:
                     f"{report.format()}\nartifacts:\n{listing}", pytrace=False)
 
 
-def _save_rgba8(path: Path, image: "np.ndarray") -> None:
+def _save_rgba8(path: Path, image: np.ndarray) -> None:
     """``image`` as an RGBA PNG; a float image rounded to 8 bits as GL rounds (NaN as 0)."""
     import numpy as np
     from PIL import Image

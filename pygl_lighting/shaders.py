@@ -7,7 +7,7 @@ still point at the file's own lines. Sources are never rewritten otherwise.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from .errors import ShaderError
@@ -27,7 +27,7 @@ def shader_dir() -> Path:
     return shipped_dir("shaders")
 
 
-@lru_cache(maxsize=None)
+@cache
 def read_shader(name: str) -> str:
     """The text of shader file ``name`` from the shader pack, read once."""
     path = shader_dir() / name
@@ -39,7 +39,7 @@ def read_shader(name: str) -> str:
 
 def with_defines(source: str, defines: dict[str, int | str], name: str = "<shader>") -> str:
     """``source`` with ``#define NAME VALUE`` lines inserted after its ``#version`` line."""
-    first, newline, rest = source.partition("\n")
+    first, _, rest = source.partition("\n")
     if not first.startswith("#version"):
         raise ShaderError(f"{name}:1: the first line must be the #version directive")
     lines = [first] + [f"#define {key} {value}" for key, value in defines.items()] + ["#line 2", rest]

@@ -20,8 +20,21 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Literal
 
-from .model import (MATERIAL_TERMS, MAX_LIGHTS, Color, Light, MaterialTerm, Scene, SceneObject, Shading, Source,
-                    SpecularModel, lit_materials, specular_model_of)
+from .model import (
+    MATERIAL_TERMS,
+    MAX_LIGHTS,
+    Color,
+    Light,
+    MaterialTerm,
+    Scene,
+    SceneObject,
+    Shading,
+    Source,
+    SpecularModel,
+    TextureMap,
+    lit_materials,
+    specular_model_of,
+)
 
 SourceKind = Literal["object", "vertex", "texture"]
 SOURCE_KINDS: tuple[SourceKind, ...] = ("object", "vertex", "texture")
@@ -57,7 +70,8 @@ class ShaderVariant:
 
     def source(self, term: MaterialTerm) -> SourceKind | None:
         """Where ``term`` comes from; None when the variant leaves the term out."""
-        return getattr(self, f"{term}_source")  # type: ignore[no-any-return]
+        source: SourceKind | None = getattr(self, f"{term}_source")
+        return source
 
     def uses(self, term: MaterialTerm) -> bool:
         """Whether ``term`` is part of the program."""
@@ -159,7 +173,7 @@ def active_lights(scene: Scene, obj: SceneObject) -> tuple[Light, ...]:
 
 def source_kind(source: Source) -> SourceKind:
     """"object", "vertex" or "texture" (a TextureMap)."""
-    return source if isinstance(source, str) else "texture"  # type: ignore[return-value]
+    return "texture" if isinstance(source, TextureMap) else source
 
 
 def light_counts(lights: tuple[Light, ...]) -> tuple[int, int, int]:
@@ -189,14 +203,16 @@ def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
 def light_structure_variants() -> tuple[ShaderVariant, ...]:
     """Every light structure ``variant_for`` can return, with every material term from the object:
     all light counts, specular models, viewers, attenuation forms and term subsets."""
-    counts = [c for c in itertools.product(range(MAX_LIGHTS + 1), repeat=3) if sum(c) <= MAX_LIGHTS]
+    counts = [(nd, np_, ns) for nd, np_, ns in itertools.product(range(MAX_LIGHTS + 1), repeat=3)
+              if nd + np_ + ns <= MAX_LIGHTS]
+    shadings: tuple[Shading, ...] = ("fragment", "vertex")
+    models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
     return _distinct(
         normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model, clamp, local,
                    two_sided, modulate=False, separate_specular=False, output_id=output_id)
-        for shading, two_sided, lights, output_id in itertools.product(
-            ("fragment", "vertex"), (False, True), counts, (False, True))
+        for shading, two_sided, lights, output_id in itertools.product(shadings, (False, True), counts, (False, True))
         for terms in itertools.product((None, "object"), repeat=4)
-        for model, local, clamp in itertools.product(("phong", "blinn-phong"), (True, False), (True, False)))
+        for model, local, clamp in itertools.product(models, (True, False), (True, False)))
 
 
 @cache
@@ -208,10 +224,11 @@ def material_variants() -> tuple[ShaderVariant, ...]:
     The material code and the light loops are separate blocks of the shader, so these two families
     together cover what their full product would (tens of millions of variants)."""
     structures = set(light_structure_variants())
+    shadings: tuple[Shading, ...] = ("fragment", "vertex")
+    light_sets: tuple[tuple[int, int, int], ...] = ((0, 0, 0), (1, 1, 1))
     return _distinct(
         variant
-        for shading, two_sided, output_id, lights in itertools.product(
-            ("fragment", "vertex"), (False, True), (False, True), ((0, 0, 0), (1, 1, 1)))
+        for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True), light_sets)
         for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
         for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True))
         if (variant := normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},

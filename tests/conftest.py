@@ -16,7 +16,7 @@ settings.register_profile("default", max_examples=20, derandomize=True)
 settings.register_profile("thorough", max_examples=400)
 settings.load_profile("default")
 
-from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.gl import Renderer, create_context  # noqa: E402 (after the profiles, which the plugin may use)
 
 
 @pytest.fixture(scope="session")

@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import replace
 
 import numpy as np
 import pytest
 import trimesh
 
-from pygl_lighting.oracle_report import compare_to_oracle
 from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject, Transform
 from pygl_lighting.oracle import reference_image
+from pygl_lighting.oracle_report import compare_to_oracle
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.verify import check_scene
 
@@ -114,7 +115,7 @@ def test_per_vertex_converges_to_per_fragment_as_tessellation_grows(renderer):
         per_fragment = reference_image(scene, ids)
         per_vertex = reference_image(replace(scene, shading="vertex"), ids)
         differences.append(np.abs(per_vertex - per_fragment)[covered].mean())
-    assert all(b < 0.6 * a for a, b in zip(differences, differences[1:])), differences
+    assert all(b < 0.6 * a for a, b in itertools.pairwise(differences)), differences
     assert differences[-1] < 2e-3
 
 

@@ -8,8 +8,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pygl_lighting.model import (Camera, FileMesh, Material, MaterialSources, PrimitiveMesh, SceneObject, TextureMap,
-                                 Transform)
+from pygl_lighting.model import (
+    Camera,
+    FileMesh,
+    Material,
+    MaterialSources,
+    PrimitiveMesh,
+    SceneObject,
+    TextureMap,
+    Transform,
+)
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.verify import check_scene
 
@@ -139,8 +147,8 @@ def test_the_validated_variants_include_every_case(files):
 def test_a_quarter_texel_shift_is_beyond_the_allowance(renderer, files):
     """The float32 allowance for texture samples is a few ulps of the texel coordinate: a sample a
     quarter of a texel off must still fail."""
-    from pygl_lighting.oracle_report import compare_to_oracle
     from pygl_lighting.oracle import float32_allowance
+    from pygl_lighting.oracle_report import compare_to_oracle
 
     for texture in (_map(files, "noise", "nearest"), _map(files, "noise")):
         scene = _plane(files, sources=MaterialSources(diffuse=texture))

@@ -92,7 +92,7 @@ def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, flo
 def _moved(scene: Scene, degrees: float, shift: tuple[float, float, float]) -> Scene:
     """The whole scene (objects, lights, camera) under one rigid motion: rotate about Y, then shift.
     (Objects turn only about X, then Y, so that the motion composes with their own rotation.)"""
-    point = lambda p: tuple(a + b for a, b in zip(_rotate_y(p, degrees), shift))  # noqa: E731
+    point = lambda p: tuple(a + b for a, b in zip(_rotate_y(p, degrees), shift))
     camera = replace(scene.camera, eye=point(scene.camera.eye), target=point(scene.camera.target),
                      up=_rotate_y(scene.camera.up, degrees))
     lights = tuple(replace(l, vector=_rotate_y(l.vector, degrees) if l.type == "directional" else point(l.vector),

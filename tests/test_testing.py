@@ -304,7 +304,7 @@ def test_channel_mismatch_is_named(tmp_path):
 
 def test_missing_file_names_the_path(tmp_path):
     missing = tmp_path / "nope.png"
-    with pytest.raises(PglError, match="nope.png: image file not found"):
+    with pytest.raises(PglError, match=r"nope\.png: image file not found"):
         compare_images(missing, np.zeros((2, 2, 4)))
 
 

@@ -3,11 +3,12 @@ against ours, then time the cases that may be timed, interleaved round by round.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from importlib import metadata
 from typing import Any, Protocol
 
@@ -159,12 +160,10 @@ def _prepare(scenes: list[BenchScene], cases: list[Case], processes: dict[str, E
 def _machine(renderers: dict[str, str], load_before: tuple[float, ...], load_after: tuple[float, ...]) -> dict:
     versions = {}
     for package in ("pygl_lighting", "moderngl", "numpy", "vtk"):
-        try:
+        with contextlib.suppress(metadata.PackageNotFoundError):  # vtk is optional
             versions[package] = metadata.version(package)
-        except metadata.PackageNotFoundError:
-            pass
     return {
-        "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "platform": platform.platform(),
         "processor": platform.machine(),
         "cpu_count": os.cpu_count(),

@@ -32,7 +32,7 @@ class Stats:
     min: float
 
     @classmethod
-    def of(cls, values: list[float]) -> "Stats":
+    def of(cls, values: list[float]) -> Stats:
         return cls(statistics.median(values), min(values))
 
 
@@ -44,7 +44,7 @@ class FrameStats:
     cpu: Stats
 
     @classmethod
-    def of(cls, samples: list[Sample]) -> "FrameStats":
+    def of(cls, samples: list[Sample]) -> FrameStats:
         return cls(Stats.of([s.wall_ms for s in samples]), Stats.of([s.cpu_ms for s in samples]))
 
 

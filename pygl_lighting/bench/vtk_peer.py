@@ -16,13 +16,13 @@ import os
 
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")  # before vtk is imported
 
-import numpy as np  # noqa: E402
-import vtk  # noqa: E402
-from vtkmodules.util import numpy_support  # noqa: E402
+import numpy as np
+import vtk
+from vtkmodules.util import numpy_support
 
-from ..geometry import build_mesh  # noqa: E402
-from ..model import MATERIAL_TERMS, Light, Scene, SceneObject, specular_model_of  # noqa: E402
-from ..transforms import light_vector, model_matrix, projection_matrix, view_matrix  # noqa: E402
+from ..geometry import build_mesh
+from ..model import MATERIAL_TERMS, Light, Scene, SceneObject, specular_model_of
+from ..transforms import light_vector, model_matrix, projection_matrix, view_matrix
 
 Size = tuple[int, int]
 

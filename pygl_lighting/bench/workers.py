@@ -8,9 +8,12 @@ Messages to a worker: ``("prepare", key, scene, size)`` answers ``("unsupported"
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+from collections.abc import Hashable
+from functools import partial
 from multiprocessing.connection import Connection
-from typing import Any, Hashable
+from typing import Any
 
 from ..errors import PglError
 from ..model import Scene
@@ -53,10 +56,8 @@ class EngineProcess:
 
     def close(self) -> None:
         if self._process.is_alive():
-            try:
+            with contextlib.suppress(OSError):  # the worker already went away
                 self._connection.send(("stop",))
-            except OSError:
-                pass
             self._process.join(timeout=10)
         if self._process.is_alive():
             self._process.kill()
@@ -100,6 +101,6 @@ def _serve(connection: Connection, engine_name: str) -> None:
             else:
                 _, key, frames = request
                 scene, size = cases[key]
-                connection.send(("samples", time_frames(lambda: engine.frame(scene, size), frames)))
+                connection.send(("samples", time_frames(partial(engine.frame, scene, size), frames)))
         except PglError as exc:
             connection.send(("error", str(exc)))

@@ -74,7 +74,8 @@ def gl_function(ctx: moderngl.Context, name: str, argtypes: list[Any]) -> Callab
 
 
 def _egl() -> moderngl.Context:
-    return moderngl.create_context(standalone=True, backend="egl", require=REQUIRED_GL)
+    # moderngl's stub types the **settings values as dicts; glcontext takes backend="egl".
+    return moderngl.create_context(standalone=True, backend="egl", require=REQUIRED_GL)  # type: ignore[arg-type]
 
 
 def _current() -> moderngl.Context:

@@ -22,12 +22,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import RenderError
+from ..float32 import gpu_float
 from ..geometry import Mesh, build_mesh
 from ..model import MATERIAL_TERMS, MaterialTerm, MeshSource, Scene, SceneObject, TextureMap, specular_model_of
 from ..scene_file import load_scene
 from ..textures import load_texture
 from ..transforms import model_matrix, projection_matrix, view_matrix
-from ..float32 import gpu_float
 from .context import osmesa_surface
 
 GL = {  # the enums used, from GL/gl.h and GL/glext.h

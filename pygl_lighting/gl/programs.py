@@ -7,8 +7,8 @@ import re
 import moderngl
 
 from ..errors import ShaderError
-from ..shaders import SHADER_PAIRS, format_compile_log, read_shader, with_defines
 from ..interface import defines
+from ..shaders import SHADER_PAIRS, format_compile_log, read_shader, with_defines
 from ..variant import ShaderVariant
 
 # moderngl's error text: "GLSL Compiler failed\n\nvertex_shader\n=============\n<driver log>"
