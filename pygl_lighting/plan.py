@@ -113,7 +113,7 @@ def front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
 
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
-          lights: tuple[Light, ...]) -> DrawItem:
+          lights: tuple[Light, ...], cull_back_faces: bool) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights)
     materials = lit_materials(scene, obj)
@@ -125,15 +125,17 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), pack_lights(lights, view) if lights else b"",
                     tuple((sampler.unit, texture) for sampler, texture in maps),
-                    back_faces_hidden(obj, model_view, scene.camera.near))
+                    cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))
 
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
-                light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True) -> RenderPlan:
+                light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True,
+                cull_back_faces: bool = True) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
-    light), and objects wholly outside the view are not drawn unless ``cull_outside_view`` is False."""
+    light), objects wholly outside the view are not drawn unless ``cull_outside_view`` is False, and
+    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False."""
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
@@ -147,6 +149,6 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
         lights = reaching_lights(scene, obj, candidates, light_epsilon)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, lights))
+        items.append(_item(scene, index, view, projection, ids, lights, cull_back_faces))
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), lit_pairs, skipped_lights,
                       tuple(skipped_objects))

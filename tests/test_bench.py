@@ -173,3 +173,27 @@ def test_a_difference_counts_against_a_peer_off_the_objects_edges_only():
     peer[3, 4, 1] += 2
     assert not image_difference(ours, objects, peer, background).matches
     assert image_difference(ours, objects, peer, background).over_1_lsb == 1
+
+
+def test_skips_time_ours_without_each_skip_and_match_its_image(tmp_path, capsys):
+    """--skips adds ours with the skips turned off: the same image (within 1 LSB off edges), and a
+    ratio that says what the skips save. A far lamp makes light culling skip something, an object
+    behind the camera view culling."""
+    far = {"type": "positional", "position": [3000.0, 1.0, 0.0], "attenuation": [1.0, 0.0, 50.0],
+           "diffuse": [1, 1, 1], "specular": [1, 1, 1]}
+    behind = {"name": "behind", "mesh": {"primitive": "cube"}, "transform": {"translate": [0, 0, 8]}}
+    scene = {**SCENE, "lights": [*SCENE["lights"], far], "objects": [*SCENE["objects"], behind]}
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(scene), encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["bench", str(path), "--size", "64x48", "--frames", str(FRAMES), "--rounds", str(ROUNDS),
+                 "--skips", "-o", str(out)]) == 0
+    cases = cases_by_name(json.loads((out / "bench.json").read_text(encoding="utf-8")))
+    assert list(cases) == ["ours, per vertex", "ours, per fragment", "per vertex, nothing skipped",
+                           "per fragment, nothing skipped", "per fragment, every light", "per fragment, every object",
+                           "per fragment, back faces drawn"]
+    for case in list(cases.values())[2:]:
+        assert case["status"] == "timed", case
+        assert case["image"]["max_abs_lsb"] <= 1 and case["image"]["coverage_difference"] == 0, case
+        assert case["ratio"]["cpu"] > 0
+    capsys.readouterr()

@@ -37,8 +37,18 @@ FIXED_FUNCTION = Case("GL fixed function", "fixed-function", "vertex", "blinn-ph
 VTK_BLINN_PHONG = Case("VTK, Blinn-Phong", "vtk", "fragment", "blinn-phong", OURS_FRAGMENT.name)
 VTK_PHONG = Case("VTK, Phong", "vtk", "fragment", "phong", OURS_PHONG.name)
 
-# Table order: each of ours next to its peer.
-ALL_CASES = (OURS_VERTEX, FIXED_FUNCTION, OURS_FRAGMENT, VTK_BLINN_PHONG, OURS_PHONG, VTK_PHONG)
+# What each of the render plan's skips saves: ours with it turned off, against ours (the ratio is
+# ours with the skips / ours without).
+SKIP_CASES = (
+    Case("per vertex, nothing skipped", "ours, nothing skipped", "vertex", "blinn-phong", OURS_VERTEX.name),
+    Case("per fragment, nothing skipped", "ours, nothing skipped", "fragment", "blinn-phong", OURS_FRAGMENT.name),
+    Case("per fragment, every light", "ours, every light", "fragment", "blinn-phong", OURS_FRAGMENT.name),
+    Case("per fragment, every object", "ours, every object", "fragment", "blinn-phong", OURS_FRAGMENT.name),
+    Case("per fragment, back faces drawn", "ours, back faces", "fragment", "blinn-phong", OURS_FRAGMENT.name),
+)
+
+# Table order: each of ours next to its peer, then the skips.
+ALL_CASES = (OURS_VERTEX, FIXED_FUNCTION, OURS_FRAGMENT, VTK_BLINN_PHONG, OURS_PHONG, VTK_PHONG, *SKIP_CASES)
 
 
 def select_cases(engines: set[str]) -> list[Case]:

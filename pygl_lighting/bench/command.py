@@ -36,6 +36,8 @@ def add_parser(commands: Any, size: Callable[[str], tuple[int, int]]) -> None:
     bench.add_argument("--size", type=size, default=None, metavar="WxH",
                        help="image size for every scene (default: the set's size per scene; 960x540 for files)")
     bench.add_argument("--peers", action="store_true", help="also time fixed-function OpenGL and VTK")
+    bench.add_argument("--skips", action="store_true",
+                       help="also time ours without each of its skips (light, view and back-face culling)")
     bench.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT, metavar="DIR",
                        help=f"folder for bench.json, bench.md and bench.png (default {DEFAULT_OUTPUT})")
 
@@ -51,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
         raise BenchError(f"-o: {args.output}: is not a folder")
     scenes = from_files(args.scenes, args.size) if args.scenes else load_set(size=args.size)
     try:
-        result = run_bench(scenes, args.frames, args.rounds, args.peers, _progress_bar())
+        result = run_bench(scenes, args.frames, args.rounds, args.peers, _progress_bar(), args.skips)
     except MemoryError:
         raise BenchError("out of memory; try a smaller --size") from None
     try:

@@ -10,6 +10,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ..culling import LIGHT_EPSILON
 from ..model import Scene
 
 Size = tuple[int, int]
@@ -34,14 +35,25 @@ class Engine(Protocol):
         """Draw one frame and wait until the GL has finished it; no readback."""
 
 
-class OursEngine:
-    """Our shader pack through ``Renderer`` on the default context (EGL, else OSMesa)."""
+# Our renderer with one or all of the render plan's skips turned off, to time what each saves:
+# engine name -> (light epsilon, cull objects outside the view, cull hidden back faces).
+SKIP_ENGINES: dict[str, tuple[float, bool, bool]] = {
+    "ours, nothing skipped": (0.0, False, False),
+    "ours, every light": (0.0, True, True),
+    "ours, every object": (LIGHT_EPSILON, False, True),
+    "ours, back faces": (LIGHT_EPSILON, True, False),
+}
 
-    def __init__(self) -> None:
+
+class OursEngine:
+    """Our shader pack through ``Renderer`` on the default context (EGL, else OSMesa), with the
+    render plan's skips as ``skips`` say (light epsilon, view culling, back-face culling)."""
+
+    def __init__(self, skips: tuple[float, bool, bool] = (LIGHT_EPSILON, True, True)) -> None:
         from ..gl import Renderer, create_context
 
         self.ctx = create_context()
-        self.renderer = Renderer(self.ctx)
+        self.renderer = Renderer(self.ctx, *skips)
 
     def info(self) -> str:
         return f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']} via {self.ctx.extra['backend']}"
@@ -89,9 +101,12 @@ class FixedFunctionEngine:
 
 
 def open_engine(name: str) -> Engine:
-    """The engine called ``name`` ("ours", "fixed-function" or "vtk"); ImportError if VTK is missing."""
+    """The engine called ``name`` ("ours", one of SKIP_ENGINES, "fixed-function" or "vtk");
+    ImportError if VTK is missing."""
     if name == "ours":
         return OursEngine()
+    if name in SKIP_ENGINES:
+        return OursEngine(SKIP_ENGINES[name])
     if name == "fixed-function":
         return FixedFunctionEngine()
     from .vtk_peer import VtkEngine

@@ -101,8 +101,8 @@ def machine_lines(result: BenchResult) -> list[str]:
     before, after = (", ".join(f"{v:.2f}" for v in m[key]) for key in ("load_average_before", "load_average_after"))
     lines = [f"machine: {m['platform']}, {m['cpu_count']} cores; load average (1, 5, 15 min) before {before}, "
              f"after {after}"]
-    lines += [f"{ENGINE_NAMES[engine]}: {info}" for engine, info in m["renderers"].items()]
-    lines += [f"{ENGINE_NAMES[engine]}: not run: {why}" for engine, why in result.unavailable.items()]
+    lines += [f"{ENGINE_NAMES.get(engine, engine)}: {info}" for engine, info in m["renderers"].items()]
+    lines += [f"{ENGINE_NAMES.get(engine, engine)}: not run: {why}" for engine, why in result.unavailable.items()]
     lines.append(f"{result.rounds} rounds x {result.frames} frames per case, interleaved; RGBA8, readback "
                  "excluded; medians of all frames; ours / peer = ratio of medians (wall clock, and process CPU time)")
     return lines
@@ -122,13 +122,13 @@ def write_chart(result: BenchResult, path: Path) -> None:
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "vtk": "tab:green"}
+    colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "vtk": "tab:green"}  # the skips: grey
     figure, axes = plt.subplots(1, len(result.scenes), figsize=(3.2 * len(result.scenes), 4.2), squeeze=False)
     for ax, scene in zip(axes[0], result.scenes):
         rows = [r for r in result.results if r.scene is scene]
         x = range(len(rows))
         stats = [r.stats for r in rows]
-        ax.bar(x, [s.wall.median if s else 0.0 for s in stats], color=[colors[r.case.engine] for r in rows])
+        ax.bar(x, [s.wall.median if s else 0.0 for s in stats], color=[colors.get(r.case.engine, "tab:gray") for r in rows])
         ax.plot([i for i, s in zip(x, stats) if s], [s.wall.min for s in stats if s], "k.")
         ax.set_xticks(list(x), [r.case.name + ("" if s else f"\n({r.status})") for r, s in zip(rows, stats)],
                       rotation=60, ha="right", fontsize=7)
@@ -143,7 +143,7 @@ def write_chart(result: BenchResult, path: Path) -> None:
 def summary_text(result: BenchResult) -> str:
     """The terminal summary: the machine, then per scene a line per case (median, CPU, ratio, image)."""
     lines = machine_lines(result)
-    width = max(len(c.name) for c in ALL_CASES)
+    width = max((len(r.case.name) for r in result.results), default=0)
     for scene in result.scenes:
         lights = len(scene.scene.lights)
         lines += ["", f"{scene.name}: {scene.size[0]}x{scene.size[1]}, {scene.triangles} triangles, "

@@ -14,6 +14,7 @@ from typing import Any, Protocol
 
 from . import BenchError
 from .cases import Case, select_cases
+from .engines import SKIP_ENGINES
 from .images import ImageDifference, image_difference
 from .scenes import BenchScene
 from .timing import FrameStats, Sample, interleave
@@ -90,8 +91,9 @@ class BenchResult:
 
 
 def run_bench(scenes: list[BenchScene], frames: int, rounds: int, peers: bool,
-              progress: Callable[[str, int], ProgressBar] | None = None) -> BenchResult:
-    """Measure ``scenes``: ``rounds`` rounds of ``frames`` frames per case, with the peers if ``peers``;
+              progress: Callable[[str, int], ProgressBar] | None = None, skips: bool = False) -> BenchResult:
+    """Measure ``scenes``: ``rounds`` rounds of ``frames`` frames per case, with the peers if ``peers``
+    and our renderer without each of its skips if ``skips``;
     ``progress(description, total)`` makes a progress bar (tqdm does), none by default. The renderers
     run in spawned processes, so a script calling this must do so under ``if __name__ == "__main__":``."""
     progress = progress or (lambda description, total: _Silent())
@@ -99,7 +101,7 @@ def run_bench(scenes: list[BenchScene], frames: int, rounds: int, peers: bool,
     processes: dict[str, EngineProcess] = {}
     unavailable: dict[str, str] = {}
     try:
-        for engine in ("ours", *(PEER_ENGINES if peers else ())):
+        for engine in ("ours", *(PEER_ENGINES if peers else ()), *(SKIP_ENGINES if skips else ())):
             try:
                 processes[engine] = EngineProcess(engine)
             except EngineUnavailable as exc:

@@ -71,14 +71,15 @@ class _Target:
 
 class Renderer:
     """Renders scenes on one context; programs, meshes and targets are created once and reused.
-    ``light_epsilon`` and ``cull_outside_view`` say what the render plan may skip
-    (``pygl_lighting.culling``; 0 and False skip nothing)."""
+    ``light_epsilon``, ``cull_outside_view`` and ``cull_back_faces`` say what the render plan may
+    skip (``pygl_lighting.culling``; 0 and False skip nothing)."""
 
     def __init__(self, ctx: moderngl.Context, light_epsilon: float = LIGHT_EPSILON,
-                 cull_outside_view: bool = True) -> None:
+                 cull_outside_view: bool = True, cull_back_faces: bool = True) -> None:
         self.ctx = ctx
         self.light_epsilon = light_epsilon
         self.cull_outside_view = cull_outside_view
+        self.cull_back_faces = cull_back_faces
         self.programs = ProgramCache(ctx)
         self._meshes: dict[MeshSource, _GpuMesh] = {}
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
@@ -117,9 +118,10 @@ class Renderer:
         """Draw ``scene`` into the cached target for (size, dtype, ids) without reading it back;
         returns that framebuffer (e.g. to blit it to a window). The plan of the last scene drawn
         is kept, so redrawing an unchanged scene plans nothing."""
-        key = (scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view)
+        key = (scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view, self.cull_back_faces)
         if self._last_plan is None or self._last_plan[0] != key:
-            self._last_plan = (key, plan_render(scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view))
+            plan = plan_render(scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view, self.cull_back_faces)
+            self._last_plan = (key, plan)
         return self.execute(self._last_plan[1])
 
     @property
