@@ -10,7 +10,6 @@ llvmpipe filters those exactly (within 1e-6 of ``sample``), while it blends RGBA
 
 from __future__ import annotations
 
-import stat
 from functools import lru_cache
 from pathlib import Path
 
@@ -18,12 +17,14 @@ import numpy as np
 from PIL import Image
 
 from .errors import TextureError
+from .files import check_regular_file
 from .model import Filter, Wrap
 
-# The largest width or height accepted: GL_MAX_TEXTURE_SIZE of most GPUs and of llvmpipe. Pillow's
-# decompression-bomb check also refuses images of more than 2 * Image.MAX_IMAGE_PIXELS pixels
-# (about 179 M, e.g. 13,000 x 13,000); each texel takes 16 bytes in memory (float32 RGBA).
+# The largest width or height accepted: GL_MAX_TEXTURE_SIZE of most GPUs and of llvmpipe.
 MAX_TEXTURE_SIZE = 16384
+# The memory budget, checked from the file's header before decoding: each texel takes 16 bytes
+# (float32 RGBA), so a map takes at most 1 GiB (plus 256 MiB while decoding), e.g. 8192 x 8192.
+MAX_TEXTURE_TEXELS = 8192 * 8192
 
 # Pillow modes of 8-bit images, all of which convert to RGBA exactly: L -> (L, L, L, 1),
 # LA -> (L, L, L, A), RGB -> A = 1, P -> its palette's colours, transparency kept.
@@ -35,18 +36,19 @@ def load_texture(path: Path) -> np.ndarray:
     row (t = 0 in OpenGL), values c / 255 rounded to float32 (no sRGB decoding), as the GPU gets them.
 
     Any format Pillow reads, in an 8-bit mode: L, LA, RGB, RGBA or palette; at most
-    MAX_TEXTURE_SIZE texels a side. Each file is read once until it changes (the cache key has its
-    modification time and size); the array returned is read-only. Raises TextureError, naming the
-    file and what is wrong, for a missing, unreadable or corrupt file or an unsupported image.
+    MAX_TEXTURE_SIZE texels a side and MAX_TEXTURE_TEXELS in all, checked before decoding. Each file
+    is read once until it changes (the cache key has its modification time and size); the array
+    returned is read-only. Raises TextureError, naming the file and what is wrong, for a missing,
+    unreadable, corrupt or non-regular file (a FIFO is not opened) or an unsupported image.
     """
     try:
-        status = path.stat()
+        status = check_regular_file(path)
     except FileNotFoundError:
         raise TextureError(f"{path}: texture file not found") from None
+    except IsADirectoryError:
+        raise TextureError(f"{path}: is a directory, not an image") from None
     except OSError as exc:
         raise TextureError(f"{path}: cannot read texture ({exc.strerror or exc})") from None
-    if not stat.S_ISREG(status.st_mode):
-        raise TextureError(f"{path}: {'is a directory' if path.is_dir() else 'is not a regular file'}, not an image")
     return _load(path, status.st_mtime_ns, status.st_size)
 
 
@@ -55,19 +57,36 @@ def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
     """``load_texture``'s work, cached by the file's identity as well as its path."""
     try:
         with Image.open(path) as image:
-            if image.mode not in _MODES:
-                raise TextureError(f"{path}: image mode {image.mode!r} is not supported: use an 8-bit L, LA, RGB, "
+            mode = _stored_mode(image)
+            if mode not in _MODES:
+                raise TextureError(f"{path}: image mode {mode!r} is not supported: use an 8-bit L, LA, RGB, "
                                    "RGBA or palette image")
             width, height = image.size
             if not (0 < width <= MAX_TEXTURE_SIZE and 0 < height <= MAX_TEXTURE_SIZE):
                 raise TextureError(f"{path}: the image is {width}x{height}; a texture must have 1 to "
                                    f"{MAX_TEXTURE_SIZE} texels a side")
+            if width * height > MAX_TEXTURE_TEXELS:
+                raise TextureError(f"{path}: the image is {width}x{height}, {width * height * 16:,} bytes as float32 "
+                                   f"RGBA; a texture may have at most {MAX_TEXTURE_TEXELS:,} texels (MAX_TEXTURE_TEXELS)")
             rgba = np.asarray(image.convert("RGBA"))  # decodes the pixels: a truncated file fails here
     except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:  # Pillow's ways to fail
         raise TextureError(f"{path}: cannot read the image ({type(exc).__name__}: {exc})") from None
-    texels = np.ascontiguousarray((rgba[::-1] / 255.0).astype(np.float32))  # the file's first row is the top
+    # Divided in float32, c / 255 is the float64 quotient rounded to float32 for every c (IEEE division
+    # rounds correctly), without a float64 copy of the image; the file's first row is the top.
+    texels = np.ascontiguousarray(rgba[::-1].astype(np.float32) / np.float32(255.0))
     texels.flags.writeable = False  # shared by every caller through the cache
     return texels
+
+
+def _stored_mode(image: Image.Image) -> str:
+    """The mode of the pixels as the file stores them: Pillow opens a 16-bit RGB(A) or LA PNG as mode
+    RGB(A), keeping each channel's high byte, and only its decoder's raw mode ('RGB;16B') says so."""
+    if image.mode in _MODES:
+        for tile in image.tile:
+            raw = tile.args[0] if isinstance(tile.args, tuple) and tile.args else tile.args
+            if isinstance(raw, str) and ";16" in raw:
+                return raw
+    return image.mode
 
 
 def sample(texels: np.ndarray, uv: np.ndarray, filter: Filter, wrap: tuple[Wrap, Wrap],

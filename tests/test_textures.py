@@ -271,3 +271,44 @@ def test_sample_matches_the_driver(ctx, filter, wrap):
         assert near_boundary.mean() < 0.01
         error = error[~near_boundary]
     assert error.max() <= _GPU_TOLERANCE, f"{filter} {wrap}: max error {error.max():.3g}"
+
+
+# ---- inputs refused before they are decoded (issue 10 §4) -----------------------------------------
+
+
+def _png_16bit(path, colour_type: int, channels: int):
+    """A 2x2 PNG of 16 bits a channel, which Pillow opens as mode RGB(A) keeping each high byte."""
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    rows = b"".join(b"\x00" + b"\x12\x34" * channels * 2 for _ in range(2))
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 2, 2, 16, colour_type, 0, 0, 0))
+                     + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+    return path
+
+
+@pytest.mark.parametrize(("colour_type", "channels", "stored"), [(2, 3, "RGB;16B"), (6, 4, "RGBA;16B"), (4, 2, "LA;16B")])
+def test_16_bit_colour_is_refused_like_16_bit_grey(tmp_path, colour_type, channels, stored):
+    path = _png_16bit(tmp_path / "t.png", colour_type, channels)
+    message = rf"image mode '{re.escape(stored)}' is not supported: use an 8-bit L, LA, RGB, RGBA or palette image$"
+    with pytest.raises(TextureError, match=about(path, message)):
+        load_texture(path)
+
+
+def test_over_the_texel_budget(tmp_path, monkeypatch):
+    monkeypatch.setattr(textures, "MAX_TEXTURE_TEXELS", 5)
+    path = save(Image.fromarray(PIXELS), tmp_path / "t.png")
+    with pytest.raises(TextureError, match=about(path, r"the image is 3x2, 96 bytes as float32 RGBA; a texture may "
+                                                       r"have at most 5 texels")):
+        load_texture(path)
+
+
+def test_a_fifo_is_refused_without_opening_it(tmp_path):
+    import os
+
+    os.mkfifo(tmp_path / "t.png")
+    with pytest.raises(TextureError, match=about(tmp_path / "t.png", r"cannot read texture \(is a FIFO, not a regular file\)$")):
+        load_texture(tmp_path / "t.png")
