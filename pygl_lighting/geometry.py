@@ -7,7 +7,7 @@ format's own convention. No OpenGL here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -15,7 +15,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .errors import MeshError
-from .model import Attribute, FileMesh, MeshSource
+from .files import check_regular_file
+from .mesh_files import check_mesh_file
+from .model import Attribute, FileMesh, MeshSource, PrimitiveMesh
 
 if TYPE_CHECKING:
     import trimesh
@@ -23,6 +25,24 @@ if TYPE_CHECKING:
 # The largest texture coordinate a mesh file may hold, as scene files limit their numbers. Beyond a
 # few thousand, float32 cannot place a sample within a texel of a large map: expect failed checks.
 MAX_TEXCOORD = 1e6
+# The largest vertex coordinate, in the file and placed by its scene nodes: scene files' limit too.
+MAX_POSITION = 1e6
+# The memory budget of one mesh: what building it takes at its peak, estimated before building it
+# from a primitive's parameters or a file's size (rendering and checking it take a few times more).
+MAX_MESH_BYTES = 2**30
+# Peak bytes of building a mesh, measured with tracemalloc and rounded up: per vertex and per
+# triangle of a primitive (a plane of 361 k vertices and 720 k triangles took 77.9 MB, spheres and
+# tori less), and per byte of a mesh file (OBJ 8.7, STL 7.6-12.5, PLY 10.6-12.7, GLB 10.2-11.9,
+# ASCII and binary), which limits files to 64 MiB.
+BYTES_PER_VERTEX = 100
+BYTES_PER_TRIANGLE = 60
+BYTES_PER_FILE_BYTE = 16
+MAX_MESH_FILE_BYTES = MAX_MESH_BYTES // BYTES_PER_FILE_BYTE
+# A triangle is dropped as having zero area when twice its area is at most this fraction of its
+# longest edge squared: float32's epsilon, below which the shader cannot tell it from a line.
+FLAT_TRIANGLE = 2.0**-23
+# The shortest vertex normal accepted (the shader normalises them).
+MIN_NORMAL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,7 +50,8 @@ class Mesh:
     """Indexed triangles: ``positions`` and ``normals`` (n, 3) float64, ``indices`` (m, 3) uint32,
     and optional per-vertex attributes, None where the mesh has none: ``texcoords`` (n, 2) float64,
     (0, 0) at the image's bottom-left; ``colors`` (n, 4) float64 RGBA in [0, 1]; ``gloss`` (n,)
-    float64 in [0, 1], the factor that scales shininess."""
+    float64 in [0, 1], the factor that scales shininess. No triangle has zero area: those a source
+    has are left out, and counted in ``dropped_triangles``."""
 
     positions: np.ndarray
     normals: np.ndarray
@@ -38,6 +59,7 @@ class Mesh:
     texcoords: np.ndarray | None = None
     colors: np.ndarray | None = None
     gloss: np.ndarray | None = None
+    dropped_triangles: int = 0  # triangles of zero area (see FLAT_TRIANGLE) that the source had
 
 
 # How require() names each attribute, and where a mesh file can carry it.
@@ -91,11 +113,10 @@ def _sphere(radius: float, segments: int, rings: int) -> Mesh:
         np.broadcast_arrays(np.sin(theta) * np.sin(phi), np.cos(theta), np.sin(theta) * np.cos(phi)), -1
     ).reshape(-1, 3)
     texcoords = np.stack(np.broadcast_arrays(phi / (2.0 * np.pi), 1.0 - theta / np.pi), -1).reshape(-1, 2)
-    indices = _grid_indices(rings, segments)
-    # Drop the zero-area triangles that touch the poles.
-    p = normals[indices]
-    area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    return Mesh(normals * radius, normals, indices[area2 > 1e-12], texcoords)
+    # Leave out the grid's triangles with two corners on a pole: the first row's first triangle of
+    # each cell (see _grid_indices), and the last row's second.
+    indices = _grid_indices(rings, segments)[segments:-segments]
+    return Mesh(normals * radius, normals, indices, texcoords)
 
 
 def _torus(major_radius: float, minor_radius: float, segments: int, sides: int) -> Mesh:
@@ -147,21 +168,32 @@ def _cube(size: float) -> Mesh:
 def _load_file(path: Path) -> Mesh:
     import trimesh  # imported here: loading it takes a while and only mesh files need it
 
-    if not path.is_file():
-        raise MeshError(f"{path}: mesh file not found")
+    try:
+        check_regular_file(path, MAX_MESH_FILE_BYTES)
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise MeshError(f"{path}: mesh file not found") from None
+    except OSError as exc:  # a FIFO, a device, a file over MAX_MESH_FILE_BYTES
+        raise MeshError(f"{path}: cannot read mesh ({exc.strerror or exc})") from None
+    check_mesh_file(path, data, MAX_MESH_BYTES)
     # A PLY keeps the file's vertex order: trimesh would otherwise re-index the vertices by their
     # texture coordinates and leave the properties it does not map (gloss, colours) on the wrong ones.
     options = {"fix_texture": False} if path.suffix.lower() == ".ply" else {}
-    try:
-        scene = trimesh.load(path, force="scene", process=False, **options)
-    except Exception as exc:  # trimesh raises many types for unreadable files
-        raise MeshError(f"{path}: cannot read mesh ({type(exc).__name__}: {exc})") from None
-    parts = []
-    for node in scene.graph.nodes_geometry:
-        transform, name = scene.graph[node]
-        geometry = scene.geometry[name]
-        if isinstance(geometry, trimesh.Trimesh) and len(geometry.faces):
-            parts.append(_file_part(path, geometry, transform))
+    # trimesh computes with what the checks refuse (NaN, 1e300): without NumPy's warnings on stderr.
+    with np.errstate(all="ignore"):
+        try:
+            scene = trimesh.load(path, force="scene", process=False, **options)
+        except ImportError:  # trimesh guesses the encoding of text that is not UTF-8 with an optional module
+            raise MeshError(f"{path}: cannot read mesh (not a valid binary file, and its text is not UTF-8)") from None
+        except Exception as exc:  # trimesh raises many types for unreadable files
+            reason = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+            raise MeshError(f"{path}: cannot read mesh ({reason})") from None
+        parts = []
+        for node in scene.graph.nodes_geometry:
+            transform, name = scene.graph[node]
+            geometry = scene.geometry[name]
+            if isinstance(geometry, trimesh.Trimesh) and len(geometry.faces):
+                parts.append(_file_part(path, geometry, transform))
     if not parts:
         raise MeshError(f"{path}: the file holds no triangles")
     return _concatenate(parts)
@@ -170,15 +202,49 @@ def _load_file(path: Path) -> Mesh:
 def _file_part(path: Path, geometry: trimesh.Trimesh, transform: np.ndarray) -> Mesh:
     """One mesh of a file placed by its scene node, as trimesh.Scene.to_mesh places it. The attributes
     are read from ``geometry`` itself: its copy loses a textured glTF primitive's vertex colours."""
+    count = len(geometry.vertices)
+    _check_positions(path, np.asarray(geometry.vertices, np.float64), "")
+    faces = np.asarray(geometry.faces)
+    _check_faces(path, geometry, faces, count)
+    if not np.isfinite(transform).all():
+        raise MeshError(f"{path}: a scene node's transform is not finite")
     placed = geometry.copy(include_cache=True)  # the cache holds the file's own normals
     placed.apply_transform(transform)
     positions = np.asarray(placed.vertices, np.float64)
+    _check_positions(path, positions, " placed by its scene node")
     normals = np.asarray(placed.vertex_normals, np.float64)
-    if not (np.isfinite(positions).all() and np.isfinite(normals).all()):
-        raise MeshError(f"{path}: vertex positions or normals are not finite")
-    count = len(positions)
-    return Mesh(positions, normals, np.asarray(placed.faces).astype(np.uint32), _file_texcoords(path, geometry, count),
+    if not np.isfinite(normals).all():
+        raise MeshError(f"{path}: the normal of vertex {_first(~np.isfinite(normals))} is not finite")
+    return Mesh(positions, normals, faces.astype(np.uint32), _file_texcoords(path, geometry, count),
                 _file_colors(path, geometry, count), _file_gloss(path, geometry, count))
+
+
+def _check_positions(path: Path, positions: np.ndarray, placed: str) -> None:
+    """Finite and at most MAX_POSITION in magnitude: checked before anything computes with them."""
+    bad = ~(np.abs(positions) <= MAX_POSITION)  # NaN compares false
+    if bad.any():
+        vertex = _first(bad)
+        raise MeshError(f"{path}: vertex {vertex}{placed} is at {tuple(float(c) for c in positions[vertex])}: "
+                        f"coordinates must be finite and at most {MAX_POSITION:g} in magnitude")
+
+
+def _check_faces(path: Path, geometry: trimesh.Trimesh, faces: np.ndarray, count: int) -> None:
+    """Every index names a vertex; every binary PLY face list is as long as the first, the only
+    length trimesh reads (it checks an ASCII file's lines before, in mesh_files)."""
+    bad = (faces < 0) | (faces >= count)
+    if bad.any():
+        face = _first(bad)
+        index = int(faces[face][bad[face]][0])
+        raise MeshError(f"{path}: face {face} refers to vertex {index} of {count}")
+    records = geometry.metadata.get("_ply_raw", {}).get("face", {}).get("data")
+    for name in getattr(getattr(records, "dtype", None), "names", None) or ():
+        if records.dtype[name].names:  # a binary PLY list: records of (length, values)
+            lengths = records[name]["f0"]
+            wrong = lengths != lengths[0]
+            if wrong.any():
+                face = _first(wrong)
+                raise MeshError(f"{path}: face {face}'s list {name!r} has {lengths[face]} entries and face 0's "
+                                f"{lengths[0]}: a binary PLY is read with one length for all")
 
 
 def _file_texcoords(path: Path, geometry: trimesh.Trimesh, count: int) -> np.ndarray | None:
@@ -278,13 +344,83 @@ def _concatenate(parts: list[Mesh]) -> Mesh:
 
 @lru_cache(maxsize=64)
 def build_mesh(source: MeshSource) -> Mesh:
-    """The triangles of a mesh source, built once per distinct source."""
+    """The triangles of a mesh source, built once per distinct source, without those of zero area.
+
+    Raises MeshError, naming the mesh and what is wrong, for a primitive over MAX_MESH_BYTES (before
+    building it); a mesh file that is missing, not a regular file, over MAX_MESH_FILE_BYTES or
+    malformed (an index beyond its vertices, a coordinate beyond MAX_POSITION, ...); a mesh whose
+    triangles all have zero area; and a vertex normal shorter than MIN_NORMAL.
+    """
     if isinstance(source, FileMesh):
-        return _load_file(source.path)
+        mesh = _load_file(source.path)
+    else:
+        check_budget(source)
+        builders = {"sphere": _sphere, "torus": _torus, "plane": _plane, "cube": _cube}
+        mesh = builders[source.kind](**_primitive_values(source))
+    flat = _flat_triangles(mesh.positions, mesh.indices)
+    if flat.all():
+        raise MeshError(f"{describe(source)}: no triangle has a non-zero area (of {len(flat)})")
+    if flat.any():
+        mesh = replace(mesh, indices=mesh.indices[~flat], dropped_triangles=int(flat.sum()))
+    _check_normals(source, mesh)
+    return mesh
+
+
+def _check_normals(source: MeshSource, mesh: Mesh) -> None:
+    """Every vertex a triangle uses has a normal of length at least MIN_NORMAL: the shader's float32
+    cannot normalise a shorter one (its square underflows), nor give a zero one a direction."""
+    used = np.zeros(len(mesh.positions), bool)
+    used[mesh.indices.ravel()] = True
+    short = used & ~(np.linalg.norm(mesh.normals, axis=1) >= MIN_NORMAL)
+    if short.any():
+        vertex = _first(short)
+        raise MeshError(f"{describe(source)}: the normal of vertex {vertex} is "
+                        f"{tuple(float(c) for c in mesh.normals[vertex])}, shorter than {MIN_NORMAL:g}: the file gives "
+                        "a zero normal, or the faces around the vertex face opposite ways")
+
+
+def _primitive_values(source: PrimitiveMesh) -> dict[str, float | int]:
+    """Every parameter of a primitive, its default where not given; counts as integers."""
     defaults = PRIMITIVE_PARAMS[source.kind]
     values = {name: default for name, (default, _) in defaults.items()} | dict(source.params)
-    builders = {"sphere": _sphere, "torus": _torus, "plane": _plane, "cube": _cube}
-    kwargs = {
-        name: int(value) if defaults[name][1] is not None else float(value) for name, value in values.items()
-    }
-    return builders[source.kind](**kwargs)
+    return {name: int(value) if defaults[name][1] is not None else float(value) for name, value in values.items()}
+
+
+def primitive_counts(source: PrimitiveMesh) -> tuple[int, int]:
+    """The numbers of vertices and triangles a primitive builds (before any of zero area is dropped)."""
+    v = _primitive_values(source)
+    if source.kind == "sphere":  # less the triangles with two corners on a pole
+        return int((v["rings"] + 1) * (v["segments"] + 1)), int(2 * (v["rings"] - 1) * v["segments"])
+    if source.kind == "torus":
+        return int((v["segments"] + 1) * (v["sides"] + 1)), int(2 * v["segments"] * v["sides"])
+    if source.kind == "plane":
+        return int((v["divisions"] + 1) ** 2), int(2 * v["divisions"] ** 2)
+    return 24, 12
+
+
+def check_budget(source: PrimitiveMesh) -> None:
+    """Raise MeshError, before anything is built, when building ``source`` would take more than
+    MAX_MESH_BYTES at its peak (BYTES_PER_VERTEX and BYTES_PER_TRIANGLE estimate it)."""
+    vertices, triangles = primitive_counts(source)
+    needed = vertices * BYTES_PER_VERTEX + triangles * BYTES_PER_TRIANGLE
+    if needed > MAX_MESH_BYTES:
+        counts = " or ".join(name for name, (_, minimum) in PRIMITIVE_PARAMS[source.kind].items() if minimum)
+        raise MeshError(f"{describe(source)}: {vertices:,} vertices and {triangles:,} triangles take about "
+                        f"{needed / 2**30:.1f} GiB to build, more than the {MAX_MESH_BYTES / 2**30:g} GiB a mesh may "
+                        f"(MAX_MESH_BYTES): use fewer {counts}")
+
+
+_CHUNK = 1 << 16  # triangles at a time: their corners take 72 bytes each
+
+
+def _flat_triangles(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Whether each triangle has zero area: twice its area at most FLAT_TRIANGLE times the square
+    of its longest edge. Two corners at one point, or three on a line, give exactly zero."""
+    flat = np.empty(len(indices), bool)
+    for start in range(0, len(indices), _CHUNK):
+        corners = positions[indices[start:start + _CHUNK]]  # (k, 3 corners, xyz)
+        edges = corners[:, [1, 2, 0]] - corners
+        twice_area = np.linalg.norm(np.cross(edges[:, 0], edges[:, 1]), axis=1)
+        longest = np.einsum("kij,kij->ki", edges, edges).max(axis=1)
+        flat[start:start + _CHUNK] = twice_area <= FLAT_TRIANGLE * longest
+    return flat

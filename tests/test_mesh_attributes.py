@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import base64
+import copy
 import itertools
-import re
 import json
+import re
 import struct
 from pathlib import Path
 
@@ -368,3 +369,120 @@ def test_texture_coordinates_on_only_some_parts_of_a_file_are_named_as_such(obj_
     assert len(build_mesh(FileMesh(path)).positions) == 6 and build_mesh(FileMesh(path)).texcoords is None
     with pytest.raises(MeshError, match=r"a file of several parts needs them on every part\)$"):
         require(FileMesh(path), "texcoords", "the texture")
+
+
+# ---- zero-area triangles, and what a file must not hold (issue 10 §4) -----------------------------
+
+
+def test_zero_area_triangles_are_dropped_and_counted(obj_mesh):
+    """A repeated corner and three corners on a line: the oracle could not interpolate over them."""
+    mesh = obj_mesh("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\nf 1 2 4\n")
+    np.testing.assert_array_equal(mesh.indices, [[0, 1, 2]])
+    assert mesh.dropped_triangles == 2 and len(mesh.positions) == 4
+
+
+def test_a_file_of_zero_area_triangles_only_is_refused(obj_mesh):
+    with pytest.raises(MeshError, match=r"m0\.obj: no triangle has a non-zero area \(of 2\)$"):
+        obj_mesh("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 3 2 1\n")
+
+
+@pytest.mark.parametrize("source", PRIMITIVES, ids=lambda s: s.kind)
+def test_primitives_have_no_zero_area_triangles_to_drop(source):
+    assert build_mesh(source).dropped_triangles == 0
+
+
+def test_a_torus_whose_tube_meets_its_axis_drops_the_triangles_there():
+    """Minor radius = major radius: the tube's inner ring of vertices is one point, and each of the
+    8 x 2 cells beside it has a triangle with two corners there."""
+    mesh = build_mesh(PrimitiveMesh("torus", (("major_radius", 1.0), ("minor_radius", 1.0), ("segments", 8.0),
+                                              ("sides", 6.0))))
+    assert mesh.dropped_triangles == 16 and len(mesh.indices) == 2 * 8 * 6 - 16
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", r"line 4: a face refers to index 0 \(OBJ indices count from 1"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", r"line 4: a face refers to vertex 9 of 3: 'f 1 2 9'$"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", r"line 5: a face refers to texture coordinate 2 of 1"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", r"line 4: a face refers to vertex -4, before the first \(3 so far\)"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", r"line 4: a face needs at least 3 vertices: 'f 1 2'$"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3.5\n", r"line 4: each corner must be v, v/vt, v/vt/vn or v//vn, each an integer"),
+    ("v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", r"line 2: not all numbers: 'v 1 x 0'$"),
+    ("v 1e300 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", r"vertex 0 is at \(1e\+300, 0\.0, 0\.0\): coordinates must be finite"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 2\n", r"the normal of vertex 0 is \(0\.0, 0\.0, 0\.0\), shorter than"),
+])
+def test_obj_faces_and_vertices_are_checked(obj_mesh, text, message):
+    with pytest.raises(MeshError, match=r"m0\.obj: " + message):
+        obj_mesh(text)
+
+
+PLY_XYZ = [("float", "x"), ("float", "y"), ("float", "z")]
+
+
+@pytest.mark.parametrize("binary", [False, True], ids=["ascii", "binary"])
+@pytest.mark.parametrize("index", [3, 2**31 - 1, -1])
+def test_ply_face_indices_must_name_a_vertex(tmp_path, binary, index):
+    path = write_ply(tmp_path / "m.ply", PLY_XYZ, [tuple(p) for p in POSITIONS], [(0, 1, index)], binary)
+    with pytest.raises(MeshError, match=rf"m\.ply: face 0 refers to vertex {index} of 3$"):
+        load(path)
+
+
+def test_ascii_ply_lines_must_match_the_header(tmp_path):
+    path = tmp_path / "m.ply"
+    path.write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n255 0 1 2\n")
+    with pytest.raises(MeshError, match=r"m\.ply: line 13 \(face 0\): 4 values, where the header and the list "
+                                        r"lengths say 256$"):
+        load(path)
+
+
+def test_binary_ply_face_lists_must_all_have_the_first_length(tmp_path):
+    path = write_ply(tmp_path / "m.ply", PLY_XYZ, [tuple(p) for p in POSITIONS], [(0, 1, 2), (0, 1, 2)], binary=True)
+    data = bytearray(path.read_bytes())
+    data[-13] = 2  # the second face's list length: 3 -> 2, its bytes unchanged
+    path.write_bytes(bytes(data))
+    with pytest.raises(MeshError, match=r"m\.ply: face 1's list 'vertex_indices' has 2 entries and face 0's 3"):
+        load(path)
+
+
+@pytest.mark.parametrize("suffix", [".gltf", ".glb"])
+def test_gltf_indices_and_buffers_are_checked(tmp_path, suffix):
+    document, blob = gltf_document({"POSITION": POSITIONS}, material=False)
+    with pytest.raises(MeshError, match=r"buffers\[0\]: holds \d+ bytes, fewer than its byteLength \d+$"):
+        load(write_gltf(tmp_path / f"short{suffix}", copy.deepcopy(document), blob[:-4]))
+    big = np.frombuffer(blob, np.uint8).copy()
+    index_view = next(v for v in document["bufferViews"] if v["byteLength"] == 6)  # the uint16 indices
+    big[index_view["byteOffset"] + 4:index_view["byteOffset"] + 6] = [0xFF, 0xFF]
+    with pytest.raises(MeshError, match=r"face 0 refers to vertex 65535 of 3$"):
+        load(write_gltf(tmp_path / f"index{suffix}", copy.deepcopy(document), big.tobytes()))
+
+
+def test_a_mesh_file_over_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    from pygl_lighting import geometry
+
+    monkeypatch.setattr(geometry, "MAX_MESH_FILE_BYTES", 10)
+    path = tmp_path / "m.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(MeshError, match=r"m\.obj: cannot read mesh \(is 32 bytes, more than the 10 allowed\)$"):
+        load(path)
+
+
+def test_a_primitive_over_the_memory_budget_is_refused_before_it_is_built(monkeypatch):
+    from pygl_lighting import geometry
+
+    monkeypatch.setattr(geometry, "MAX_MESH_BYTES", 2**28)
+    source = PrimitiveMesh("plane", (("divisions", 1200.0),))
+    assert geometry.primitive_counts(source) == (1201**2, 2 * 1200**2)
+    with pytest.raises(MeshError, match=r"^the plane primitive: 1,442,401 vertices and 2,880,000 triangles take about "
+                                        r"0\.3 GiB to build, more than the 0\.25 GiB a mesh may \(MAX_MESH_BYTES\): use "
+                                        r"fewer divisions$"):
+        build_mesh(source)
+
+
+@pytest.mark.parametrize("source", [
+    PrimitiveMesh("sphere", (("rings", 5.0), ("segments", 7.0))), PrimitiveMesh("torus", (("segments", 5.0), ("sides", 4.0))),
+    PrimitiveMesh("plane", (("divisions", 6.0),)), PrimitiveMesh("cube")], ids=lambda s: s.kind)
+def test_primitive_counts_are_what_is_built(source):
+    from pygl_lighting.geometry import primitive_counts
+
+    mesh = build_mesh(source)
+    assert primitive_counts(source) == (len(mesh.positions), len(mesh.indices))
