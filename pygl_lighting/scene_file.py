@@ -16,7 +16,8 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from .errors import MeshError, SceneError, TextureError
-from .geometry import PRIMITIVE_PARAMS, require
+from .files import check_regular_file
+from .geometry import PRIMITIVE_PARAMS, build_mesh, check_budget, require
 from .model import (
     MATERIAL_TERMS,
     MAX_LIGHTS,
@@ -67,6 +68,7 @@ MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M tr
 MAX_MAGNITUDE = 1e6  # coordinates, colours, scales, attenuation coefficients
 MIN_MAGNITUDE = 1e-6  # the smallest non-zero scale or attenuation coefficient
 MAX_DEPTH_RATIO = 1e6  # far / near
+MAX_SCENE_BYTES = 16 * 2**20  # a scene file's size: decoded, JSON took 6 to 10 times as much memory
 # A term from the vertex or a map multiplies its factor by that source; without a factor the source
 # alone gives the term (as GL_COLOR_MATERIAL does), and a gloss of 1 gives this shininess:
 DEFAULT_GLOSS_SHININESS = 128.0  # OpenGL 2.1's largest shininess
@@ -84,6 +86,7 @@ def load_scene(path: str | Path | None = None) -> Scene:
     """Read and validate a scene file; ``None`` loads the built-in default scene."""
     path = Path(path) if path is not None else default_scene_path()
     try:
+        check_regular_file(path, MAX_SCENE_BYTES)  # a FIFO would block the read, /dev/zero never end it
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise SceneError("", "scene file not found", str(path)) from None
@@ -138,13 +141,20 @@ def _json_type(value: Any) -> str:
     )
 
 
+def _brief(value: Any) -> str:
+    """``repr(value)``, cut to 60 characters: a message stays one readable line."""
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:50]}... ({len(text)} characters)"
+
+
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"must be a number, not {_json_type(value)}")
     try:
-        number = float(value)  # an integer too large for a float overflows here
+        number = float(value)
     except OverflowError:
-        number = math.inf
+        raise SceneError(where, f"is an integer too large to be a float: must be at most {MAX_MAGNITUDE:g} in "
+                         "magnitude (the shader computes in float32)") from None
     if not math.isfinite(number):
         raise SceneError(where, "must be finite (NaN and Infinity are not allowed)")
     if abs(number) > MAX_MAGNITUDE:
@@ -194,7 +204,7 @@ def _unit_color(value: Any, where: str) -> Color:
 def _choice(options: tuple[str, ...]) -> Callable[[Any, str], str]:
     def parse(value: Any, where: str) -> str:
         if value not in options:
-            raise SceneError(where, f"must be one of {', '.join(repr(o) for o in options)}, not {value!r}")
+            raise SceneError(where, f"must be one of {', '.join(repr(o) for o in options)}, not {_brief(value)}")
         return value
 
     return parse
@@ -204,10 +214,10 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     f = _Fields(data, "")
     fmt = f.take("format", lambda v, w: v)
     if fmt != FORMAT:
-        raise SceneError("format", f"must be {FORMAT!r}, not {fmt!r}")
+        raise SceneError("format", f"must be {FORMAT!r}, not {_brief(fmt)}")
     version = f.take("version", lambda v, w: v)
     if type(version) is not int or version != VERSION:
-        raise SceneError("version", f"unsupported version {version!r}: this build reads version {VERSION}")
+        raise SceneError("version", f"unsupported version {_brief(version)}: this build reads version {VERSION}")
     profile_name = f.take("profile", _choice(tuple(PROFILES)), "lecture")
     profile = PROFILES[profile_name]
     defaults = Scene()
@@ -333,10 +343,11 @@ def _objects(data: Any, where: str, base_dir: Path, profile: Profile) -> tuple[S
     if not isinstance(data, list) or not data:
         raise SceneError(where, "must be a non-empty array of objects")
     objects = tuple(_object(item, f"{where}[{i}]", base_dir, profile) for i, item in enumerate(data))
-    names = [o.name for o in objects]
-    for i, name in enumerate(names):
-        if name in names[:i]:
-            raise SceneError(f"{where}[{i}].name", f"duplicate object name {name!r}")
+    seen: set[str] = set()
+    for i, obj in enumerate(objects):
+        if obj.name in seen:
+            raise SceneError(f"{where}[{i}].name", f"duplicate object name {_brief(obj.name)}")
+        seen.add(obj.name)
     return objects
 
 
@@ -380,9 +391,9 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
         path = f.take("file", _name)
         f.finish(["file"])
         resolved = _resolve(base_dir, path, f"{where}.file")
-        if not resolved.is_file():
+        if not resolved.exists() or resolved.is_dir():
             raise SceneError(f"{where}.file", f"mesh file not found: {resolved}")
-        return FileMesh(resolved)
+        return _built(FileMesh(resolved), f"{where}.file")
     kind = f.take("primitive", _choice(tuple(PRIMITIVE_PARAMS)))
     params = []
     for name, (_, minimum) in PRIMITIVE_PARAMS[kind].items():
@@ -391,11 +402,27 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
             continue
         if minimum is None and value <= 0.0:
             raise SceneError(f"{where}.{name}", "must be > 0")
+        if minimum is None and value < MIN_MAGNITUDE:
+            raise SceneError(f"{where}.{name}", f"must be at least {MIN_MAGNITUDE:g} (float32 would lose it)")
         if minimum is not None and (value != int(value) or not minimum <= value <= MAX_DIVISIONS):
             raise SceneError(f"{where}.{name}", f"must be an integer in [{minimum}, {MAX_DIVISIONS}]")
         params.append((name, value))
     f.finish(["primitive", *PRIMITIVE_PARAMS[kind]])
-    return PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]
+    mesh = PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]
+    try:
+        check_budget(mesh)
+    except MeshError as exc:
+        raise SceneError(where, str(exc)) from None
+    return mesh
+
+
+def _built(mesh: FileMesh, where: str) -> FileMesh:
+    """A mesh file, read now (build_mesh keeps it), so that what is wrong in it is reported with its field."""
+    try:
+        build_mesh(mesh)
+    except MeshError as exc:
+        raise SceneError(where, str(exc)) from None
+    return mesh
 
 
 def _resolve(base_dir: Path, name: str, where: str) -> Path:

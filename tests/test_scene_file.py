@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 from pathlib import Path
 
 import pytest
 
+from pygl_lighting import scene_file
 from pygl_lighting.errors import SceneError
 from pygl_lighting.model import FileMesh, Light, Material, PrimitiveMesh
 from pygl_lighting.scene_file import default_scene_path, load_scene, parse_scene
@@ -884,3 +886,86 @@ def test_two_sided_lighting_and_back_material():
     assert scene.objects[0].back_material.ambient == (0.2, 0.2, 0.2, 1.0)  # OpenGL's default, not the front's
     assert_error(scene_error(broken(put("objects", 0, "back_material", {"shininess": -1}))),
                  "objects[0].back_material.shininess", "must be in [0, 10000]")
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs that must not hang, mislead or exhaust memory (issue 10 §4).
+
+
+@pytest.mark.parametrize("make", ["fifo", "device"])
+def test_a_scene_that_is_not_a_regular_file_is_refused_before_it_is_opened(tmp_path, make):
+    path = Path("/dev/zero") if make == "device" else tmp_path / "scene.json"
+    if make == "fifo":
+        os.mkfifo(path)  # opening it for reading would block until a writer comes
+    kind = "a character device" if make == "device" else "a FIFO"
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert str(info.value) == f"{path}: cannot read the scene file (is {kind}, not a regular file)"
+
+
+def test_a_scene_over_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(scene_file, "MAX_SCENE_BYTES", 100)
+    path = write_scene(tmp_path / "scene.json", base())
+    size = path.stat().st_size
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert str(info.value) == f"{path}: cannot read the scene file (is {size:,} bytes, more than the 100 allowed)"
+
+
+def test_an_integer_too_large_for_a_float_is_named_as_such(tmp_path):
+    path = write_scene(tmp_path / "scene.json", broken(put("camera", "fov_y_deg", "@X@")), {"X": "9" * 400})
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert_error(info.value, "camera.fov_y_deg", "is an integer too large to be a float: must be at most 1e+06 in "
+                 "magnitude (the shader computes in float32)", source=str(path))
+
+
+def test_a_long_value_is_cut_short_in_the_message():
+    err = scene_error(broken(put("objects", 0, "mesh", "primitive", "x" * 1000)))
+    assert err.rule == f"must be one of {PRIMITIVES}, not 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx... (1002 characters)"
+
+
+def test_a_duplicate_name_among_many_objects_is_found(tmp_path):
+    data = base()
+    data["objects"] = [{"name": f"o{i}", "mesh": {"primitive": "cube"}} for i in range(20_000)]
+    data["objects"].append({"name": "o123", "mesh": {"primitive": "cube"}})
+    assert_error(scene_error(data), "objects[20000].name", "duplicate object name 'o123'")
+
+
+@pytest.mark.parametrize(("params", "where"), [
+    ({"primitive": "plane", "divisions": 4096}, "the plane primitive: 16,785,409 vertices and 33,554,432 triangles"),
+    ({"primitive": "sphere", "segments": 4096, "rings": 4096}, "the sphere primitive: 16,785,409 vertices"),
+])
+def test_a_primitive_over_the_memory_budget_is_refused_before_it_is_built(params, where):
+    err = scene_error(broken(put("objects", 0, "mesh", params)))
+    assert err.where == "objects[0].mesh"
+    assert err.rule.startswith(where) and "more than the 1 GiB a mesh may (MAX_MESH_BYTES)" in err.rule
+
+
+def test_a_primitive_size_too_small_for_float32():
+    err = scene_error(broken(put("objects", 0, "mesh", "radius", 1e-300)))
+    assert_error(err, "objects[0].mesh.radius", "must be at least 1e-06 (float32 would lose it)")
+
+
+@pytest.mark.parametrize(("name", "content", "rule"), [
+    ("mesh.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                 b"element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                 b"3 0 1 2147483647\n", "face 0 refers to vertex 2147483647 of 3"),
+    ("mesh.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+     "line 4: a face refers to index 0 (OBJ indices count from 1, or back from -1): 'f 0 1 2'"),
+    ("mesh.obj", b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "no triangle has a non-zero area (of 1)"),
+])
+def test_what_is_wrong_in_a_mesh_file_names_the_scene_field_and_the_mesh_file(tmp_path, name, content, rule):
+    (tmp_path / name).write_bytes(content)
+    path = write_scene(tmp_path / "scene.json", _file_mesh_scene(name))
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert info.value.source == str(path) and info.value.where == "objects[0].mesh.file"
+    assert str((tmp_path / name).resolve()) in info.value.rule and info.value.rule.endswith(rule)
+
+
+def test_a_mesh_file_that_is_a_fifo_is_refused_without_opening_it(tmp_path):
+    os.mkfifo(tmp_path / "mesh.obj")
+    err = scene_error(_file_mesh_scene("mesh.obj"), tmp_path)
+    assert_error(err, "objects[0].mesh.file",
+                 f"{(tmp_path / 'mesh.obj').resolve()}: cannot read mesh (is a FIFO, not a regular file)")
