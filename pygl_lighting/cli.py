@@ -9,6 +9,7 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -16,10 +17,33 @@ from .errors import PglError
 
 DEFAULT_SIZE = (960, 540)
 MAX_SIZE = 8192  # the oracle holds a few float64 images of this size: 2 GB each at 8192x8192
+# The memory budget of a command's images, refused from --size before anything is allocated. Peak
+# bytes per pixel, measured on the default scene (llvmpipe), rounded up: render 48 (RGBA8, then
+# float32 for --float), check 260 (the oracle's float64 images and maps); the gallery keeps 4 a
+# panel and 4 a panel for its contact sheet.
+MAX_IMAGE_BYTES = 4 * 2**30
+RENDER_BYTES_PER_PIXEL = 64
+CHECK_BYTES_PER_PIXEL = 320
 
 
 class UsageError(PglError):
     """A bad command-line value."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """Reports a bad command line in one line, as every other error, the usage at its end."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"pygl-lighting: error: {message} ({' '.join(self.format_usage().split())})\n")
+
+
+def _check_memory(size: tuple[int, int], bytes_per_pixel: int) -> None:
+    """Refuse a --size whose images would take more than MAX_IMAGE_BYTES."""
+    needed = size[0] * size[1] * bytes_per_pixel
+    if needed > MAX_IMAGE_BYTES:
+        raise UsageError(f"--size {size[0]}x{size[1]}: the images take about {needed / 2**30:.1f} GiB "
+                         f"({bytes_per_pixel} bytes a pixel), more than the {MAX_IMAGE_BYTES / 2**30:g} GiB allowed "
+                         "(MAX_IMAGE_BYTES): try a smaller size")
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -33,7 +57,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="pygl-lighting", description=__doc__)
+    parser = _Parser(prog="pygl-lighting", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
 
     def common(p: argparse.ArgumentParser) -> None:
@@ -120,6 +144,7 @@ def _render(args: argparse.Namespace) -> int:
 
     png = _output(args.output, ".png", "-o")
     npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
+    _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     renderer = Renderer(create_context(args.backend))
     color8 = renderer.render(scene, args.size, "f1").color
@@ -135,6 +160,7 @@ def _check(args: argparse.Namespace) -> int:
     from .scene_file import load_scene
     from .verify import check_scene
 
+    _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     ctx = create_context(args.backend)
     start = time.perf_counter()
@@ -178,8 +204,10 @@ def _gallery(args: argparse.Namespace) -> int:
     if args.output.exists() and not args.output.is_dir():
         raise UsageError(f"-o: {args.output}: is not a folder")
     size = args.size or PANEL_SIZE
+    scenes = lecture_panels()
+    _check_memory(size, RENDER_BYTES_PER_PIXEL + 8 * len(scenes))
     renderer = Renderer(create_context(args.backend))
-    panels = [(label, renderer.render(scene, size, "f1").color) for label, scene in lecture_panels()]
+    panels = [(label, renderer.render(scene, size, "f1").color) for label, scene in scenes]
     for i, (label, image) in enumerate(panels):
         name = f"{i:02d}_" + "".join(ch if ch.isalnum() else "_" for ch in label).strip("_") + ".png"
         _write(args.output / "panels" / name, "-o", lambda path, image=image: Image.fromarray(image, "RGBA").save(path))
@@ -199,9 +227,10 @@ def main(argv: list[str] | None = None) -> int:
     except PglError as exc:
         print(f"pygl-lighting: error: {exc}", file=sys.stderr)
         return 2
-    except MemoryError:
-        where = f"--size {args.size[0]}x{args.size[1]}: out of memory; try a smaller size" if hasattr(args, "size") \
-            else f"{args.actual}, {args.expected}: out of memory comparing the images"
+    except MemoryError:  # within the budgets, which --size and each mesh are refused beyond
+        where = f"{args.actual}, {args.expected}: out of memory comparing the images" if args.command == "diff" \
+            else "out of memory: the images and each mesh are within their budgets (MAX_IMAGE_BYTES, " \
+                 "MAX_MESH_BYTES), all together not within this machine's memory"
         print(f"pygl-lighting: error: {where}", file=sys.stderr)
         return 2
 
