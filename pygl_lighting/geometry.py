@@ -182,7 +182,7 @@ def _load_file(path: Path) -> Mesh:
     # trimesh computes with what the checks refuse (NaN, 1e300): without NumPy's warnings on stderr.
     with np.errstate(all="ignore"):
         try:
-            scene = trimesh.load(path, force="scene", process=False, **options)
+            scene = trimesh.load(path, force="scene", process=False, resolver=_resolver(path), **options)
         except ImportError:  # trimesh guesses the encoding of text that is not UTF-8 with an optional module
             raise MeshError(f"{path}: cannot read mesh (not a valid binary file, and its text is not UTF-8)") from None
         except Exception as exc:  # trimesh raises many types for unreadable files
@@ -197,6 +197,22 @@ def _load_file(path: Path) -> Mesh:
     if not parts:
         raise MeshError(f"{path}: the file holds no triangles")
     return _concatenate(parts)
+
+
+def _resolver(path: Path) -> trimesh.resolvers.FilePathResolver:
+    """trimesh's reader of the files a mesh file names (an OBJ's material library and its images),
+    refusing one that is not a regular file, which could block it: trimesh then reads the mesh
+    without it, as without a missing one. (mesh_files checks a glTF's files before.)"""
+    import trimesh
+
+    class RegularFiles(trimesh.resolvers.FilePathResolver):
+        def absolute(self, name: str) -> Path:
+            target = super().absolute(name)
+            if target.exists():
+                check_regular_file(target)  # raises an OSError, which trimesh takes for a missing file
+            return target
+
+    return RegularFiles(str(path))
 
 
 def _file_part(path: Path, geometry: trimesh.Trimesh, transform: np.ndarray) -> Mesh:

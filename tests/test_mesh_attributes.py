@@ -486,3 +486,27 @@ def test_primitive_counts_are_what_is_built(source):
 
     mesh = build_mesh(source)
     assert primitive_counts(source) == (len(mesh.positions), len(mesh.indices))
+
+
+def test_a_material_library_that_is_a_fifo_is_skipped_without_blocking(tmp_path):
+    """trimesh would block opening it; it reads the mesh as without a missing library."""
+    import os
+    import signal
+
+    os.mkfifo(tmp_path / "m.mtl")
+    path = tmp_path / "m.obj"
+    path.write_text("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    blocked = []
+
+    def unblock(signum, frame):  # trimesh swallows what this raises: the list says it came
+        blocked.append(signum)
+        raise InterruptedError
+
+    previous = signal.signal(signal.SIGALRM, unblock)
+    signal.alarm(20)
+    try:
+        np.testing.assert_array_equal(load(path).indices, [[0, 1, 2]])
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    assert not blocked
