@@ -31,6 +31,7 @@ from typing import Union
 import numpy as np
 
 from .errors import ImageError, ImageMismatchError
+from .files import check_regular_file
 from .verdict import LSB8, Report, Tolerance, format_values, to_rgba8
 
 ImageLike = Union[np.ndarray, str, "os.PathLike[str]"]
@@ -247,6 +248,7 @@ def _read_file(path: Path, name: str) -> np.ndarray:
     if path.is_dir():
         raise ImageError(f"{name}: is a directory, not an image file")
     try:
+        check_regular_file(path)  # a FIFO or a device would block the read, or never end
         if path.suffix.lower() == ".npy":
             return np.load(path, allow_pickle=False)
         with Image.open(path) as image:

@@ -240,7 +240,7 @@ def test_every_tool_reads_sizes_with_the_one_parser(tmp_path, tool, size, messag
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2, result.stdout + result.stderr
     assert "Traceback" not in result.stderr
-    assert result.stderr.splitlines()[-1].endswith(f"error: argument --size: {message}"), result.stderr
+    assert f"error: argument --size: {message}" in result.stderr.splitlines()[-1], result.stderr
     assert not (tmp_path / "out.png").exists()
 
 

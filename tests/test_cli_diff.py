@@ -179,7 +179,9 @@ def test_a_threshold_out_of_range_is_refused_before_any_comparison(tmp_path, ima
     result = run_cli("diff", "noise.png", "base.png", "--threshold", "3", cwd=tmp_path)
     assert result.returncode == 2, result.stdout + result.stderr
     assert result.stdout == "" and "Traceback" not in result.stderr
-    assert result.stderr.splitlines()[-1] == f"pygl-lighting diff: error: argument --threshold: {IN_RANGE}, not '3'"
+    assert result.stderr.splitlines() == [f"pygl-lighting: error: argument --threshold: {IN_RANGE}, not '3' "
+                                          "(usage: pygl-lighting diff [-h] [-o DIFF.png] [--threshold T] "
+                                          "[--allowed-bad-pixels N] A B)"]
 
 
 @pytest.mark.parametrize(
