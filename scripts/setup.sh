@@ -6,7 +6,7 @@ set -eu
 cd "$(dirname "$0")/.."
 
 need=""
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb; do
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb xdotool; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need="$need $pkg"
 done
 # Debian's own python3 needs python3-venv for `python3 -m venv` to bring pip.

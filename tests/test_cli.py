@@ -219,7 +219,7 @@ def test_no_command_is_an_argparse_error(capsys):
 # Every tool that takes --size reads it with the one parser, pygl_lighting.image_size.parse_size.
 SIZE_TOOLS = {
     "cli": ["-m", "pygl_lighting", "render", "-o", "out.png"],
-    "viewer": [str(REPO / "demos" / "viewer.py")],
+    "lab": [str(REPO / "demos" / "lab.py")],
     "bench_frame": [str(REPO / "benchmarks" / "bench_frame.py")],
 }
 

@@ -1,0 +1,106 @@
+"""The oracle for the frame on screen, in a background thread, so that the window stays responsive.
+
+The window renders the frame's float32 image with its coverage and its RGBA8 image (GL calls stay
+on the window's thread); the job then does what ``pygl_lighting.verify.check_scene`` does after
+rendering: the oracle's reference image, batch by batch through ``interpolate`` and ``shade`` (so
+that it can say how far it is), the float32 allowance where the error exceeds the tolerance, and
+the report. No GL here.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from pygl_lighting.image_diff import diff_heatmap
+from pygl_lighting.model import Scene
+from pygl_lighting.oracle import float32_allowance, interpolate, shade
+from pygl_lighting.oracle_report import OracleReport, abs_error, compare_to_oracle
+from pygl_lighting.verdict import Tolerance
+
+_REFERENCE_SHARE = 0.9  # of the progress bar: the reference image; the rest is the allowance
+_SMALLEST_SCALE = 1e-9  # the automatic full scale of an image equal to the oracle everywhere
+
+
+HeatmapSource = Literal["float32", "rgba8"]  # the float32 render, or the RGBA8 image on screen
+
+
+@dataclass(frozen=True)
+class Checked:
+    """A finished check: the report, and the renders and the oracle's reference it compares."""
+
+    report: OracleReport
+    color: np.ndarray  # float32 (H, W, 4), top row first
+    color8: np.ndarray  # uint8 (H, W, 4): what the window shows
+    reference: np.ndarray  # float64 (H, W, 4)
+    covered: np.ndarray  # bool (H, W): the pixels an object covers
+
+
+    def heatmap(self, source: HeatmapSource, full_scale: float | None) -> np.ndarray:
+        """The signed error of ``source`` as RGBA8 (H, W, 4) for an overlay: red where the render is
+        brighter than the oracle, blue where darker, ``full_scale`` (default: the largest error) at
+        full brightness, and transparent where the two agree exactly and on the background (which
+        the report holds to the float32 background colour exactly)."""
+        image = self.color.astype(np.float64) if source == "float32" else self.color8 / 255.0
+        error = np.where(self.covered, abs_error(image, self.reference), 0.0)
+        largest = float(error[np.isfinite(error)].max(initial=0.0))
+        scale = full_scale or max(largest, _SMALLEST_SCALE)
+        rgb = diff_heatmap(image, self.reference, full_scale=scale)
+        alpha = np.where(rgb.any(axis=-1) & self.covered, 255, 0).astype(np.uint8)
+        return np.concatenate([rgb, alpha[..., None]], axis=-1)
+
+
+class OracleJob:
+    """Checks ``scene``'s render (``color`` float32 and ``ids`` coverage, ``color8`` RGBA8) in a
+    daemon thread. ``progress`` runs from 0 to 1; when ``done``, ``result`` or ``error`` is set,
+    and ``wake`` has been called (e.g. glfw.post_empty_event, to wake a waiting event loop)."""
+
+    def __init__(self, scene: Scene, color: np.ndarray, ids: np.ndarray, color8: np.ndarray,
+                 wake: Callable[[], None], tolerance: Tolerance = Tolerance()) -> None:
+        self.scene = scene
+        self.progress = 0.0
+        self.result: Checked | None = None
+        self.error: str | None = None
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._run, args=(color, ids, color8, tolerance, wake), daemon=True)
+        self._thread.start()
+
+    @property
+    def done(self) -> bool:
+        return self._done.is_set()
+
+    def wait(self, timeout: float | None = None) -> bool:
+        """Block until the job is done (at most ``timeout`` seconds); whether it is."""
+        return self._done.wait(timeout)
+
+    def _run(self, color: np.ndarray, ids: np.ndarray, color8: np.ndarray, tolerance: Tolerance,
+             wake: Callable[[], None]) -> None:
+        try:
+            reference = self._reference(ids)
+            suspects = (ids[..., 0] > 0) & (abs_error(color, reference) > tolerance.max_abs)
+            allowance = float32_allowance(self.scene, ids, suspects) if suspects.any() else None
+            report = compare_to_oracle(color, reference, ids, self.scene.background, color8, allowance, tolerance)
+            self.result = Checked(report, color, color8, reference, ids[..., 0] > 0)
+            self.progress = 1.0
+        except Exception as exc:  # shown in the panel: the window must survive a failed check
+            self.error = f"{type(exc).__name__}: {exc}"
+        finally:
+            self._done.set()
+            wake()
+
+    def _reference(self, ids: np.ndarray) -> np.ndarray:
+        """``oracle.reference_image(scene, ids)``, updating ``progress`` after each batch."""
+        height, width = ids.shape[:2]
+        image = np.empty((height * width, 4))
+        image[:] = self.scene.background
+        covered = max(int((ids[..., 0] > 0).sum()), 1)
+        shaded = 0
+        for samples in interpolate(self.scene, ids):
+            image[samples.pixels] = shade(samples, self.scene)
+            shaded += len(samples.pixels)
+            self.progress = _REFERENCE_SHARE * shaded / covered
+        return image.reshape(height, width, 4)
