@@ -42,15 +42,15 @@ class Checked:
 
     def heatmap(self, source: HeatmapSource, full_scale: float | None) -> np.ndarray:
         """The signed error of ``source`` as RGBA8 (H, W, 4) for an overlay: red where the render is
-        brighter than the oracle, blue where darker, ``full_scale`` (default: the largest error) at
-        full brightness, and transparent where the two agree exactly and on the background (which
-        the report holds to the float32 background colour exactly)."""
+        brighter than the oracle, blue where darker (green: NaN/Inf), ``full_scale`` (default: the
+        largest error) at full brightness and full opacity, smaller errors as much more transparent,
+        and the background transparent (the report holds it to the float32 background exactly)."""
         image = self.color.astype(np.float64) if source == "float32" else self.color8 / 255.0
         error = np.where(self.covered, abs_error(image, self.reference), 0.0)
         largest = float(error[np.isfinite(error)].max(initial=0.0))
         scale = full_scale or max(largest, _SMALLEST_SCALE)
         rgb = diff_heatmap(image, self.reference, full_scale=scale)
-        alpha = np.where(rgb.any(axis=-1) & self.covered, 255, 0).astype(np.uint8)
+        alpha = np.where(self.covered, rgb.max(axis=-1), 0).astype(np.uint8)
         return np.concatenate([rgb, alpha[..., None]], axis=-1)
 
 

@@ -25,7 +25,8 @@ from .oracle_job import Checked, HeatmapSource, OracleJob
 from .state import TERMS, LabState, toggle_light, toggle_term, with_scene, without_light
 
 Command = Literal["check", "reload", "save", "overwrite", "screenshot", "window_screenshot", "benchmark"]
-PANEL_WIDTH = 380
+PANEL_WIDTH = 360
+_LABEL_WIDTH = 130  # kept free for the labels right of the widgets
 _ERROR_COLOUR = imgui.ImVec4(1.0, 0.45, 0.4, 1.0)
 _DIM_COLOUR = imgui.ImVec4(0.65, 0.65, 0.65, 1.0)
 _HDR = imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.hdr
@@ -88,9 +89,10 @@ class Panel:
         imgui.set_next_window_size((PANEL_WIDTH, max(display.y - 16, 200)), imgui.Cond_.first_use_ever)
         expanded, _ = imgui.begin("pygl_lighting lab", None, imgui.WindowFlags_.no_saved_settings)
         if expanded:
+            imgui.push_item_width(-_LABEL_WIDTH)
             self._header(info)
             self._check(info)
-            if imgui.collapsing_header("Scene file", imgui.TreeNodeFlags_.default_open):
+            if imgui.collapsing_header("Scene file"):
                 self._file()
             if imgui.collapsing_header("Light model", imgui.TreeNodeFlags_.default_open):
                 self._light_model()
@@ -102,6 +104,7 @@ class Panel:
                 self._objects()
             if imgui.collapsing_header("Shader variants"):
                 self._variants(info.plan)
+            imgui.pop_item_width()
         imgui.end()
         return self._outcome
 
@@ -238,8 +241,8 @@ class Panel:
             changed, _ = imgui.checkbox(f"{term} ({key})", term not in self._state.hidden_terms)
             if changed:
                 self._outcome.state = toggle_term(self._state, term)
-            if key < len(TERMS):
-                imgui.same_line()
+            if key % 2:
+                imgui.same_line(PANEL_WIDTH / 2)
 
     def _lights(self) -> None:
         scene = self._scene
@@ -270,7 +273,7 @@ class Panel:
         changed, k = imgui.combo("type", LIGHT_KINDS.index(kind), list(LIGHT_KINDS))
         if changed:
             self._edit(lambda s: edits.set_light_kind(s, i, LIGHT_KINDS[k]))
-        label = "towards the light" if light.type == "directional" else "position"
+        label = "towards light" if light.type == "directional" else "position"
         vector = _vec3_edit(label, light.vector, 0.02)
         if vector is not None:
             self._edit(lambda s: edits.edit_light(s, i, vector=vector))
@@ -279,7 +282,7 @@ class Panel:
             if colour is not None:
                 self._edit(lambda s: edits.edit_light(s, i, **{term: colour}))
         if light.type == "positional":
-            attenuation = _vec3_edit("attenuation c0 c1 c2", light.attenuation, 0.005, 0.0, 100.0)
+            attenuation = _vec3_edit("c0 c1 c2", light.attenuation, 0.005, 0.0, 100.0)
             if attenuation is not None:
                 self._edit(lambda s: edits.edit_light(s, i, attenuation=attenuation))
         if light.is_spot:
@@ -311,8 +314,10 @@ class Panel:
                 if scene.two_sided:
                     imgui.separator_text("back faces")
                     self._material(i, obj, "back")
+                imgui.push_style_color(imgui.Col_.text, _DIM_COLOUR)
                 for line in _sources(obj):
-                    imgui.text_colored(_DIM_COLOUR, line)
+                    imgui.text_wrapped(line)
+                imgui.pop_style_color()
                 imgui.tree_pop()
             imgui.pop_id()
         imgui.text_colored(_DIM_COLOUR, "O selects the next object; [ and ] change its shininess")
@@ -321,12 +326,14 @@ class Panel:
         material: Material = obj.material if side == "front" else obj.back_material or obj.material
         imgui.push_id(side)
         for term in ("emission", "ambient", "diffuse", "specular"):
-            colour = _color_edit(term, getattr(material, term), _UNIT if term == "diffuse" else _HDR,
+            label = term if obj.sources.of(term) == "object" else f"{term} factor"  # x its source (listed below)
+            colour = _color_edit(label, getattr(material, term), _UNIT if term == "diffuse" else _HDR,
                                  alpha=term == "diffuse")
             if colour is not None:
                 self._edit(lambda s: edits.edit_material(s, index, side, **{term: colour}))
         cap = PROFILES[self._scene.profile].max_exponent
-        changed, n = imgui.slider_float("shininess", material.shininess, 0.0, cap, "%.2f", _LOG)
+        label = "shininess" if obj.sources.shininess == "object" else "shininess factor"
+        changed, n = imgui.slider_float(label, material.shininess, 0.0, cap, "%.2f", _LOG)
         if changed:
             self._edit(lambda s: edits.edit_material(s, index, side, shininess=_from_widget(n)))
         imgui.pop_id()

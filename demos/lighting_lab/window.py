@@ -340,8 +340,17 @@ class Lab:
         self.say(f"benchmark: drawing {BENCHMARK_FRAMES} frames")
 
     def _save_window(self, size: tuple[int, int]) -> None:
-        pixels = np.frombuffer(self.ctx.screen.read(viewport=(0, 0, *size), components=3), np.uint8)
-        Image.fromarray(pixels.reshape(size[1], size[0], 3)[::-1]).save(self.window_shot)
+        """The window's back buffer to ``window_shot``, through an offscreen copy: moderngl's
+        ctx.screen.read sets glReadBuffer on the default framebuffer, GL_INVALID_OPERATION in a
+        core context."""
+        texture = self.ctx.texture(size, 4)
+        copy = self.ctx.framebuffer([texture])
+        self.ctx.copy_framebuffer(copy, self.ctx.screen)
+        pixels = np.frombuffer(copy.read(components=3), np.uint8).reshape(size[1], size[0], 3)[::-1]
+        copy.release()
+        texture.release()
+        self.ctx.screen.use()
+        Image.fromarray(pixels).save(self.window_shot)
         self.say(f"wrote {self.window_shot}")
         self.window_shot = None
 
