@@ -16,8 +16,8 @@ from typing import Literal
 
 import numpy as np
 
-from pygl_lighting.model import (MAX_LIGHTS, Camera, Color, Light, Material, ProfileName, Scene, SceneObject,
-                                 Vec3)
+from pygl_lighting.model import (MAX_LIGHTS, AttenuationForm, Camera, Color, Light, Material, ProfileName, Scene,
+                                 SceneObject, SpecularModel, Vec3)
 from pygl_lighting.scene_file import MAX_MAGNITUDE, MIN_MAGNITUDE, PROFILES
 
 LightKind = Literal["directional", "point", "spot"]  # as the panel names them; a spot is positional
@@ -49,7 +49,7 @@ def set_profile(scene: Scene, profile: ProfileName) -> Scene:
     )
 
 
-def set_attenuation(scene: Scene, form: str) -> Scene:
+def set_attenuation(scene: Scene, form: AttenuationForm) -> Scene:
     """Clamped (the lecture's min(1, ...)) or unclamped (OpenGL 2.1's) attenuation."""
     forced = PROFILES[scene.profile].attenuation
     if forced is not None and form != forced:
@@ -181,7 +181,7 @@ def step_shininess(scene: Scene, index: int, up: bool) -> Scene:
     return scene
 
 
-def set_object_specular_model(scene: Scene, index: int, model: str | None) -> Scene:
+def set_object_specular_model(scene: Scene, index: int, model: SpecularModel | None) -> Scene:
     """Object ``index``'s own specular model, or None for the scene's."""
     return _with_object(scene, index, replace(scene.objects[index], specular_model=model))
 

@@ -29,7 +29,7 @@ _SMALLEST_SCALE = 1e-9  # the automatic full scale of an image equal to the orac
 HeatmapSource = Literal["float32", "rgba8"]  # the float32 render, or the RGBA8 image on screen
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # compared by identity: one check is one object
 class Checked:
     """A finished check: the report, and the renders and the oracle's reference it compares."""
 

@@ -75,7 +75,7 @@ class Panel:
         self.heatmap_scale_lsb = 2.0
         self.heatmap_opacity = 0.85
         self.spin = False
-        self._outcome = PanelOutcome(LabState(Scene()))
+        self._outcome: PanelOutcome  # of the frame being drawn
 
     @property
     def heatmap_full_scale(self) -> float | None:
@@ -118,9 +118,10 @@ class Panel:
     def _scene(self) -> Scene:
         return self._outcome.state.scene
 
-    def _edit(self, edit: Callable[[Scene], Scene]) -> None:
+    def _edit(self, edit: Callable[..., Scene], *args: object, **changes: object) -> None:
+        """The state with ``edit(scene, *args, **changes)`` applied; a refusal is reported instead."""
         try:
-            self._outcome.state = with_scene(self._state, edit(self._scene))
+            self._outcome.state = with_scene(self._state, edit(self._scene, *args, **changes))
         except EditRefused as exc:
             self._outcome.refusal = str(exc)
 
@@ -184,7 +185,9 @@ class Panel:
         _, self.heatmap_opacity = imgui.slider_float("opacity", self.heatmap_opacity, 0.0, 1.0)
 
     def _file(self) -> None:
-        _, self.save_path = imgui.input_text("save to", self.save_path)
+        changed, self.save_path = imgui.input_text("save to", self.save_path)
+        if changed:
+            self.confirm_overwrite = False  # the confirmation was for the file named before
         if self.confirm_overwrite:
             imgui.text_colored(_ERROR_COLOUR, "this file exists:")
             imgui.same_line()
@@ -198,43 +201,47 @@ class Panel:
         imgui.same_line()
         if imgui.button("Reload (R)"):
             self._command("reload")
-        imgui.same_line()
-        if imgui.button("Screenshot (S)"):
-            self._command("screenshot")
         _, self.save_toggled_view = imgui.checkbox("save the toggled view (terms and lights off)",
                                                    self.save_toggled_view)
+        imgui.text("screenshot:")
+        imgui.same_line()
+        if imgui.button("scene (S)"):
+            self._command("screenshot")
+        imgui.same_line()
+        if imgui.button("window (Shift+S)"):
+            self._command("window_screenshot")
 
     def _light_model(self) -> None:
         scene = self._scene
         for label, model in (("Blinn-Phong", "blinn-phong"), ("Phong (P)", "phong")):
             if imgui.radio_button(label, scene.specular_model == model):
-                self._edit(lambda s: replace(s, specular_model=model))
+                self._edit(replace, specular_model=model)
             imgui.same_line()
         imgui.new_line()
         for label, form in (("clamped", "clamped"), ("unclamped (A)", "unclamped")):
             if imgui.radio_button(label, scene.attenuation == form):
-                self._edit(lambda s: edits.set_attenuation(s, form))
+                self._edit(edits.set_attenuation, form)
             imgui.same_line()
         imgui.text("attenuation")
         for label, where in (("per fragment", "fragment"), ("per vertex (G)", "vertex")):
             if imgui.radio_button(label, scene.shading == where):
-                self._edit(lambda s: replace(s, shading=where))
+                self._edit(replace, shading=where)
             imgui.same_line()
         imgui.new_line()
         for label, name in _SWITCHES:
             changed, _ = imgui.checkbox(label, getattr(scene, name))
             if changed:
-                self._edit(lambda s: edits.toggled(s, name))
+                self._edit(edits.toggled, name)
         profiles = list(PROFILES)
         changed, index = imgui.combo("profile", profiles.index(scene.profile), profiles)
         if changed:
-            self._edit(lambda s: edits.set_profile(s, profiles[index]))  # type: ignore[arg-type]
+            self._edit(edits.set_profile, profiles[index])  # type: ignore[arg-type]
         colour = _color_edit("global ambient", scene.global_ambient, _HDR)
         if colour is not None:
-            self._edit(lambda s: edits.set_global_ambient(s, colour))
+            self._edit(edits.set_global_ambient, colour)
         colour = _color_edit("background", scene.background, _UNIT)
         if colour is not None:
-            self._edit(lambda s: edits.set_background(s, colour))
+            self._edit(edits.set_background, colour)
 
     def _terms(self) -> None:
         for key, term in enumerate(TERMS, start=1):
@@ -263,7 +270,7 @@ class Panel:
             self._outcome.state = without_light(self._state, removed, edits.remove_light(self._scene, removed))
         for kind in LIGHT_KINDS:
             if imgui.button(f"add {kind}"):
-                self._edit(lambda s: edits.add_light(s, kind))
+                self._edit(edits.add_light, kind)
             imgui.same_line()
         imgui.new_line()
 
@@ -272,30 +279,30 @@ class Panel:
         kind = edits.light_kind(light)
         changed, k = imgui.combo("type", LIGHT_KINDS.index(kind), list(LIGHT_KINDS))
         if changed:
-            self._edit(lambda s: edits.set_light_kind(s, i, LIGHT_KINDS[k]))
+            self._edit(edits.set_light_kind, i, LIGHT_KINDS[k])
         label = "towards light" if light.type == "directional" else "position"
         vector = _vec3_edit(label, light.vector, 0.02)
         if vector is not None:
-            self._edit(lambda s: edits.edit_light(s, i, vector=vector))
+            self._edit(edits.edit_light, i, vector=vector)
         for term in ("ambient", "diffuse", "specular"):
             colour = _color_edit(term, getattr(light, term), _HDR)
             if colour is not None:
-                self._edit(lambda s: edits.edit_light(s, i, **{term: colour}))
+                self._edit(edits.edit_light, i, **{term: colour})
         if light.type == "positional":
             attenuation = _vec3_edit("c0 c1 c2", light.attenuation, 0.005, 0.0, 100.0)
             if attenuation is not None:
-                self._edit(lambda s: edits.edit_light(s, i, attenuation=attenuation))
+                self._edit(edits.edit_light, i, attenuation=attenuation)
         if light.is_spot:
             axis = _vec3_edit("spot direction", light.spot_direction, 0.02)
             if axis is not None:
-                self._edit(lambda s: edits.edit_light(s, i, spot_direction=axis))
+                self._edit(edits.edit_light, i, spot_direction=axis)
             changed, cutoff = imgui.slider_float("cutoff (deg)", light.spot_cutoff_deg, 0.0, 90.0)
             if changed:
-                self._edit(lambda s: edits.edit_light(s, i, spot_cutoff_deg=_from_widget(cutoff)))
+                self._edit(edits.edit_light, i, spot_cutoff_deg=_from_widget(cutoff))
             cap = PROFILES[self._scene.profile].max_exponent
             changed, e = imgui.slider_float("spot exponent", light.spot_exponent, 0.0, cap, "%.2f", _LOG)
             if changed:
-                self._edit(lambda s: edits.edit_light(s, i, spot_exponent=_from_widget(e)))
+                self._edit(edits.edit_light, i, spot_exponent=_from_widget(e))
 
     def _objects(self) -> None:
         scene = self._scene
@@ -309,7 +316,7 @@ class Panel:
                 current = 0 if obj.specular_model is None else models.index(obj.specular_model)
                 changed, m = imgui.combo("specular model", current, models)
                 if changed:
-                    self._edit(lambda s: edits.set_object_specular_model(s, i, None if m == 0 else models[m]))
+                    self._edit(edits.set_object_specular_model, i, None if m == 0 else models[m])
                 self._material(i, obj, "front")
                 if scene.two_sided:
                     imgui.separator_text("back faces")
@@ -330,12 +337,12 @@ class Panel:
             colour = _color_edit(label, getattr(material, term), _UNIT if term == "diffuse" else _HDR,
                                  alpha=term == "diffuse")
             if colour is not None:
-                self._edit(lambda s: edits.edit_material(s, index, side, **{term: colour}))
+                self._edit(edits.edit_material, index, side, **{term: colour})
         cap = PROFILES[self._scene.profile].max_exponent
         label = "shininess" if obj.sources.shininess == "object" else "shininess factor"
         changed, n = imgui.slider_float(label, material.shininess, 0.0, cap, "%.2f", _LOG)
         if changed:
-            self._edit(lambda s: edits.edit_material(s, index, side, shininess=_from_widget(n)))
+            self._edit(edits.edit_material, index, side, shininess=_from_widget(n))
         imgui.pop_id()
 
     def _variants(self, plan: RenderPlan | None) -> None:

@@ -12,6 +12,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import glfw
 import moderngl
@@ -42,6 +43,7 @@ SPIN_RAD_PER_S = 0.6
 ORBIT_RAD_PER_PX = 0.01
 ORBIT_KEY_RAD = 0.05
 ZOOM_STEP = 0.9
+Window = Any  # glfw's window handle, a ctypes pointer
 _TERM_KEYS = {glfw.KEY_1: 0, glfw.KEY_2: 1, glfw.KEY_3: 2, glfw.KEY_4: 3}
 _SWITCH_KEYS = {glfw.KEY_P: "specular_model", glfw.KEY_G: "shading", glfw.KEY_A: "attenuation",
                 glfw.KEY_V: "local_viewer", glfw.KEY_T: "two_sided"}
@@ -64,7 +66,7 @@ class _Dragging:
 
 
 @contextmanager
-def glfw_window(size: tuple[int, int], title: str) -> Iterator[object]:
+def glfw_window(size: tuple[int, int], title: str) -> Iterator[Window]:
     """A resizable glfw window with an OpenGL 3.3 core context, made current, and glfw ended
     afterwards; PglError without a display or such a context."""
     if not glfw.init():
@@ -88,7 +90,7 @@ class Lab:
     ``save_path`` (asking before it replaces a file); screenshots go to ``shots``. ``continuous``
     draws every frame, as a plain render loop does (for comparing idle costs)."""
 
-    def __init__(self, window: object, state: LabState, scene_path: Path, save_path: Path, shots: Path,
+    def __init__(self, window: Window, state: LabState, scene_path: Path, save_path: Path, shots: Path,
                  continuous: bool = False) -> None:
         self.window = window
         self.ctx = create_context("current")
@@ -130,18 +132,19 @@ class Lab:
         while not glfw.window_should_close(self.window):
             self._poll()
             busy = self.continuous or self.panel.spin or self.benchmark_left > 0 or frames is not None
+            drew = False
             if busy or self.pending or self.job is not None:
                 if frames is not None and drawn + 1 == frames and screenshot is not None:
                     self.window_shot = screenshot
-                if self._frame():
-                    drawn += 1
-                    if drawn == 1:
-                        _say(f"lab: ready, X window {glfw.get_x11_window(self.window)}")
+                drew = self._frame()
+                drawn += drew
+                if drew and drawn == 1:
+                    _say(f"lab: ready{_x11_window(self.window)}")
                 if frames is not None and drawn >= frames:
                     break
-            if busy or self.pending:
+            if drew and (busy or self.pending):
                 glfw.poll_events()
-            else:
+            else:  # idle, or minimised: nothing to draw until an event comes
                 glfw.wait_events_timeout(PROGRESS_PERIOD_S if self.job is not None else WATCH_PERIOD_S)
 
     def _poll(self) -> None:
@@ -151,7 +154,8 @@ class Lab:
         if self.job is not None and self.job.done:
             job, self.job = self.job, None
             if job.result is not None:
-                self.checked = (self._frame_key(job.scene), job.result)
+                height, width = job.result.color.shape[:2]
+                self.checked = ((job.scene, (width, height)), job.result)
                 report = job.result.report
                 self.say(f"check: max {report.max_abs_error:.3e}, p99.9 {report.p999_abs_error:.3e}, "
                          f"{report.pixels_over_1lsb} pixels > 1 LSB, {'passed' if report.passed else 'FAILED'}")
@@ -160,11 +164,11 @@ class Lab:
 
     def _frame(self) -> bool:
         """Draw one frame; False when the window has no area (minimised)."""
+        self.pending = max(self.pending - 1, 0)
         size = tuple(glfw.get_framebuffer_size(self.window))
         if 0 in size:
             return False
         start = time.perf_counter()
-        self.pending = max(self.pending - 1, 0)
         self._animate(start)
         shown = shown_scene(self.state)
         self.imgui.process_inputs()
@@ -211,9 +215,6 @@ class Lab:
 
     # ---- what the frame shows -------------------------------------------------------------
 
-    def _frame_key(self, shown: Scene) -> tuple[Scene, tuple[int, int]]:
-        return (shown, tuple(glfw.get_framebuffer_size(self.window)))  # type: ignore[return-value]
-
     def _current_check(self, shown: Scene, size: tuple[int, int]) -> Checked | None:
         if self.checked is None or self.checked[0] != (shown, size):
             return None
@@ -224,7 +225,7 @@ class Lab:
         checked = self._current_check(shown, size)
         if checked is None or not self.panel.show_heatmap:
             return
-        key = (id(checked), self.panel.heatmap_source, self.panel.heatmap_full_scale)
+        key = (checked, self.panel.heatmap_source, self.panel.heatmap_full_scale)
         if self.heat is None or self.heat[0] != key:
             if self.heat is not None:
                 self.heat[1].release()
@@ -281,10 +282,10 @@ class Lab:
     def check(self) -> None:
         """Start the oracle on the frame on screen (its float32 render, coverage and RGBA8 image
         are rendered here, on the GL thread)."""
-        if self.job is not None:
-            return
         shown = shown_scene(self.state)
         size = tuple(glfw.get_framebuffer_size(self.window))
+        if self.job is not None or 0 in size:
+            return
         frame = self.renderer.render(shown, size, "f4", ids=True)  # type: ignore[arg-type]
         frame8 = self.renderer.render(shown, size, "f1")  # type: ignore[arg-type]
         assert frame.ids is not None
@@ -368,15 +369,15 @@ class Lab:
         glfw.set_window_refresh_callback(self.window, lambda *_: self.touch())
         glfw.set_window_focus_callback(self.window, lambda *_: self.touch())
 
-    def _on_char(self, window: object, char: int) -> None:
+    def _on_char(self, window: Window, char: int) -> None:
         self.imgui.char_callback(window, char)
         self.touch()
 
-    def _on_resize(self, window: object, width: int, height: int) -> None:
+    def _on_resize(self, window: Window, width: int, height: int) -> None:
         self.imgui.resize_callback(window, width, height)
         self.touch()
 
-    def _on_key(self, window: object, key: int, scancode: int, action: int, mods: int) -> None:
+    def _on_key(self, window: Window, key: int, scancode: int, action: int, mods: int) -> None:
         self.imgui.keyboard_callback(window, key, scancode, action, mods)
         self.touch()
         if action == glfw.RELEASE or imgui.get_io().want_capture_keyboard:
@@ -423,7 +424,7 @@ class Lab:
         elif key == glfw.KEY_ESCAPE:
             glfw.set_window_should_close(self.window, True)
 
-    def _on_button(self, window: object, button: int, action: int, mods: int) -> None:
+    def _on_button(self, window: Window, button: int, action: int, mods: int) -> None:
         self.imgui.mouse_button_callback(window, button, action, mods)
         self.touch()
         if button != glfw.MOUSE_BUTTON_LEFT:
@@ -437,7 +438,7 @@ class Lab:
         handle = pick(gizmos(self.state.scene, glfw.get_window_size(window)), cursor) if self.panel.show_gizmos else None
         self.drag = _Orbiting(cursor) if handle is None else _Dragging(handle, cursor, self.state.scene)
 
-    def _on_cursor(self, window: object, x: float, y: float) -> None:
+    def _on_cursor(self, window: Window, x: float, y: float) -> None:
         self.imgui.mouse_callback(window, x, y)
         self.cursor = (x, y)
         self.touch()
@@ -451,7 +452,7 @@ class Lab:
             changes = drag_changes(d.scene, glfw.get_window_size(window), d.handle, d.press, (x, y))
             self.state = with_scene(self.state, edits.edit_light(self.state.scene, d.handle.light, **changes))
 
-    def _on_scroll(self, window: object, dx: float, dy: float) -> None:
+    def _on_scroll(self, window: Window, dx: float, dy: float) -> None:
         self.imgui.scroll_callback(window, dx, dy)
         self.touch()
         if dy and not imgui.get_io().want_capture_mouse:
@@ -467,6 +468,11 @@ def _next_free(folder: Path, stem: str) -> Path:
     while (folder / f"{stem}-{number:04d}.png").exists():
         number += 1
     return folder / f"{stem}-{number:04d}.png"
+
+
+def _x11_window(window: Window) -> str:
+    """", X window ID" on X11 (what xdotool drives the window by), else nothing."""
+    return f", X window {glfw.get_x11_window(window)}" if glfw.get_platform() == glfw.PLATFORM_X11 else ""
 
 
 def _say(message: str) -> None:
