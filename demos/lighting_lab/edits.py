@@ -25,9 +25,8 @@ LIGHT_KINDS: tuple[LightKind, ...] = ("directional", "point", "spot")
 Side = Literal["front", "back"]
 NEW_SPOT_CUTOFF_DEG = 30.0
 WHITE: Color = (1.0, 1.0, 1.0, 1.0)
-BLACK: Color = (0.0, 0.0, 0.0, 1.0)
 _MIN_ELEVATION_RAD = 0.05  # the orbit stays this far from the camera's up axis (the view must not be parallel to it)
-_DISTANCE_RANGE = (0.05, 1000.0)
+_DISTANCE_RANGE = (0.05, 1000.0)  # of the eye from the target, while zooming
 
 
 class EditRefused(Exception):
