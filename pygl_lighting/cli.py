@@ -7,7 +7,7 @@ import argparse
 import shutil
 import sys
 import time
-from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import NoReturn
 
@@ -20,6 +20,7 @@ from .errors import PglError
 from .image_size import parse_size
 from .shipped import shipped_dir
 from .verdict import threshold_problem
+from .writing import Save, WriteError, write_all_atomically
 
 DEFAULT_SIZE = (960, 540)
 DESCRIPTION = ("The historical OpenGL lighting equation: render a scene, check a render against the float64 "
@@ -145,19 +146,32 @@ def _output(path: Path, suffix: str, option: str) -> Path:
     return path
 
 
-def _write(path: Path, option: str, save: Callable[[Path], object]) -> None:
-    """Create the folders and call ``save(path)``; say so, and whether a file was replaced."""
-    existed = path.exists()
+def _write(files: list[tuple[Path, str, Save]]) -> None:
+    """Create the folders and write ``files`` (path, the option that named it, save), all or none
+    (``pygl_lighting.writing``); say which were written, and which replaced a file."""
+    options = {path: option for path, option, _ in files}
+    existed = {path for path in options if path.exists()}
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        save(path)
-    except OSError as exc:
-        raise UsageError(f"{option}: {path}: cannot write ({exc.strerror or exc})") from None
-    print(f"wrote {path}" + (" (replaced the existing file)" if existed else ""))
+        for path, option, _ in files:
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise UsageError(f"{option}: {path}: cannot create its folder ({exc.strerror or exc})") from None
+        write_all_atomically([(path, save) for path, _, save in files])
+    except WriteError as exc:
+        raise UsageError(f"{options[exc.path]}: {exc.path}: cannot write ({exc.strerror}); "
+                         "no file was replaced") from None
+    for path in options:
+        print(f"wrote {path}" + (" (replaced the existing file)" if path in existed else ""))
+
+
+def _save_png(image: np.ndarray, path: Path) -> None:
+    from PIL import Image
+
+    Image.fromarray(image, "RGBA").save(path)
 
 
 def _render(args: argparse.Namespace) -> int:
-    from PIL import Image
 
     from .gl import Renderer, create_context
     from .scene_file import load_scene
@@ -168,10 +182,11 @@ def _render(args: argparse.Namespace) -> int:
     scene = load_scene(args.scene)
     renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
     color8 = renderer.render(scene, args.size, "f1").color
-    _write(png, "-o", lambda path: Image.fromarray(color8, "RGBA").save(path))
+    files: list[tuple[Path, str, Save]] = [(png, "-o", partial(_save_png, color8))]
     if npy is not None:
         color = renderer.render(scene, args.size, "f4").color
-        _write(npy, "--float", lambda path: np.save(path, color))
+        files.append((npy, "--float", lambda path: np.save(path, color)))
+    _write(files)
     return 0
 
 
@@ -213,13 +228,12 @@ def _diff(args: argparse.Namespace) -> int:
     )
     report = compare_images(args.actual, args.expected, tolerance)
     if png is not None:
-        _write(png, "-o", lambda path: write_heatmap(path, args.actual, args.expected, tolerance))
+        _write([(png, "-o", lambda path: write_heatmap(path, args.actual, args.expected, tolerance))])
     print(report.format())
     return 0 if report.passed else 1
 
 
 def _gallery(args: argparse.Namespace) -> int:
-    from PIL import Image
 
     from .gallery import PANEL_SIZE, attenuation_plot, contact_sheet, lecture_panels
     from .gl import Renderer, create_context
@@ -231,12 +245,13 @@ def _gallery(args: argparse.Namespace) -> int:
     _check_memory(size, RENDER_BYTES_PER_PIXEL + 8 * len(scenes))
     renderer = Renderer(create_context(args.backend))
     panels = [(label, renderer.render(scene, size, "f1").color) for label, scene in scenes]
+    files: list[tuple[Path, str, Save]] = []
     for i, (label, image) in enumerate(panels):
         name = f"{i:02d}_" + "".join(ch if ch.isalnum() else "_" for ch in label).strip("_") + ".png"
-        _write(args.output / "panels" / name, "-o", lambda path, image=image: Image.fromarray(image, "RGBA").save(path))
-    sheet = contact_sheet(panels)
-    _write(args.output / "gallery.png", "-o", lambda path: Image.fromarray(sheet, "RGBA").save(path))
-    _write(args.output / "attenuation.png", "-o", attenuation_plot)
+        files.append((args.output / "panels" / name, "-o", partial(_save_png, image)))
+    files.append((args.output / "gallery.png", "-o", partial(_save_png, contact_sheet(panels))))
+    files.append((args.output / "attenuation.png", "-o", attenuation_plot))
+    _write(files)
     return 0
 
 
@@ -249,8 +264,7 @@ def _examples(args: argparse.Namespace) -> int:
     if existing and not args.force:
         raise UsageError(f"-o: {out}: already holds {', '.join(existing)}; nothing was copied "
                          "(--force replaces them)")
-    for path in files:
-        _write(out / path.name, "-o", lambda target, path=path: shutil.copyfile(path, target))
+    _write([(out / path.name, "-o", partial(shutil.copyfile, path)) for path in files])
     return 0
 
 

@@ -33,6 +33,7 @@ import numpy as np
 from .errors import ImageError, ImageMismatchError
 from .files import check_regular_file
 from .verdict import LSB8, Report, Tolerance, format_values, to_rgba8
+from .writing import write_atomically
 
 ImageLike = Union[np.ndarray, str, "os.PathLike[str]"]
 TRIPTYCH_LABELS = ("actual", "expected", "diff")
@@ -321,7 +322,8 @@ def _save_png(path: str | os.PathLike[str], pixels: np.ndarray) -> Path:
     from PIL import Image
 
     path = Path(path)
-    Image.fromarray(pixels).save(path, format="PNG")  # (H, W, 3) uint8 is RGB, (H, W, 4) RGBA
+    # (H, W, 3) uint8 is RGB, (H, W, 4) RGBA
+    write_atomically(path, lambda temporary: Image.fromarray(pixels).save(temporary, format="PNG"))
     return path
 
 

@@ -63,16 +63,17 @@ beside the test's would break the test's later renders with its own context.
 from __future__ import annotations
 
 import hashlib
-import os
 import re
 import shutil
-import tempfile
 from collections import Counter
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import pytest
+
+from .writing import write_atomically
 
 if TYPE_CHECKING:  # the heavy imports (NumPy, moderngl) wait until a check runs
     import moderngl
@@ -275,14 +276,7 @@ class GoldenChecker:
 
     def _write(self, golden: Path, image: np.ndarray) -> GoldenOutcome:
         golden.parent.mkdir(parents=True, exist_ok=True)
-        # Written beside the golden, then renamed over it: no interrupted or racing write leaves half a PNG.
-        handle, temporary = tempfile.mkstemp(prefix=f".{golden.stem}.", suffix=".png", dir=golden.parent)
-        os.close(handle)
-        try:
-            _save_rgba8(Path(temporary), image)
-            os.replace(temporary, golden)
-        finally:
-            Path(temporary).unlink(missing_ok=True)
+        _save_rgba8(golden, image)  # no interrupted or racing write leaves half a PNG
         self._state.written.append((golden, self.nodeid))
         return GoldenOutcome("written", golden)
 
@@ -316,10 +310,10 @@ class GoldenChecker:
         out.mkdir(parents=True, exist_ok=True)
         paths = {Path(file).stem: out / file for file in ARTIFACT_FILES}
         _save_rgba8(paths["actual"], image)
-        shutil.copyfile(golden, paths["expected"])
+        write_atomically(paths["expected"], partial(shutil.copyfile, golden))
         write_heatmap(paths["diff"], image, golden, tolerance)
         write_triptych(paths["triptych"], image, golden, tolerance)
-        paths["report"].write_text(report.to_json() + "\n", encoding="utf-8")
+        write_atomically(paths["report"], lambda path: path.write_text(report.to_json() + "\n", encoding="utf-8"))
         listing = "\n".join(f"  {key:<9} {path}" for key, path in paths.items())
         pytest.fail(f"pgl_golden {golden.stem!r}: the render differs from the golden {golden}\n"
                     f"{report.format()}\nartifacts:\n{listing}", pytrace=False)
@@ -333,7 +327,8 @@ def _save_rgba8(path: Path, image: np.ndarray) -> None:
     from .verdict import to_rgba8
 
     pixels = image if image.dtype == np.uint8 else to_rgba8(np.nan_to_num(image, nan=0.0))
-    Image.fromarray(np.ascontiguousarray(pixels), "RGBA").save(path, format="PNG")
+    write_atomically(path, lambda temporary: Image.fromarray(np.ascontiguousarray(pixels), "RGBA").save(
+        temporary, format="PNG"))
 
 
 @pytest.fixture

@@ -12,16 +12,27 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
 from .errors import SceneError
 from .geometry import PRIMITIVE_PARAMS
-from .model import (MATERIAL_TERMS, Camera, FileMesh, Light, Material, MaterialSources, MeshSource, Scene,
-                    SceneObject, TextureMap, Transform)
+from .model import (
+    MATERIAL_TERMS,
+    Camera,
+    FileMesh,
+    Light,
+    Material,
+    MaterialSources,
+    MeshSource,
+    Scene,
+    SceneObject,
+    TextureMap,
+    Transform,
+)
 from .scene_file import FORMAT, VERSION, parse_scene
+from .writing import write_atomically
 
 _INLINE_WIDTH = 100  # an object or array that fits in this many characters is written on one line
 
@@ -68,16 +79,7 @@ def write_scene(scene: Scene, path: str | os.PathLike[str], *, overwrite: bool =
     text = scene_json(scene, folder)
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path}: already exists (not replaced)")
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as out:
-            out.write(text)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_atomically(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))
     return path
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..writing import write_atomically
 from .cases import ALL_CASES
 from .run import BenchResult, CaseResult
 
@@ -51,7 +52,8 @@ def _case_json(result: BenchResult, r: CaseResult) -> dict:
 
 
 def write_json(result: BenchResult, path: Path) -> None:
-    path.write_text(json.dumps(to_json(result), indent=1) + "\n", encoding="utf-8")
+    text = json.dumps(to_json(result), indent=1) + "\n"
+    write_atomically(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))
 
 
 def _cell(result: BenchResult, r: CaseResult | None) -> str:
@@ -112,7 +114,7 @@ def write_markdown(result: BenchResult, path: Path) -> None:
     lines = ["# pygl-lighting bench", "", *(f"- {line}" for line in machine_lines(result)), "",
              "## Median ms per frame (for the peers, ours / peer)", "", *_markdown(*summary_table(result)), "",
              "## Every case", "", *_markdown(*detail_table(result)), ""]
-    path.write_text("\n".join(lines), encoding="utf-8")
+    write_atomically(path, lambda temporary: temporary.write_text("\n".join(lines), encoding="utf-8"))
 
 
 def write_chart(result: BenchResult, path: Path) -> None:
@@ -136,7 +138,7 @@ def write_chart(result: BenchResult, path: Path) -> None:
         ax.set_ylabel("ms per frame (median; dot: min)", fontsize=7)
         ax.tick_params(axis="y", labelsize=7)
     figure.tight_layout()
-    figure.savefig(path, dpi=110)
+    write_atomically(path, lambda temporary: figure.savefig(temporary, dpi=110))
     plt.close(figure)
 
 
