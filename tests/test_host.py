@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 from dataclasses import replace
 import sys
@@ -14,7 +15,8 @@ from pygl_lighting.errors import ShaderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import MAX_TARGETS, Renderer
 from pygl_lighting.interface import LIGHT_BLOCK, LIGHT_DTYPE
-from pygl_lighting.model import Camera, FileMesh, Light, Material, MaterialSources, SceneObject, TextureMap
+from pygl_lighting.model import (Camera, FileMesh, Light, Material, MaterialSources, PrimitiveMesh, SceneObject,
+                                 TextureMap)
 from pygl_lighting.shaders import SHADER_PAIRS, read_shader, with_defines
 from pygl_lighting.variant import ShaderVariant, active_lights, variant_for
 
@@ -170,3 +172,33 @@ def test_render_targets_are_bounded_and_released(ctx):
     assert len(renderer._targets) == 0 and renderer.programs.compilations == 1
     with Renderer(ctx) as again:  # a released renderer's context renders on, unchanged
         assert np.array_equal(again.render(scene, (40, 30)).color, image)
+
+
+def _rss_bytes() -> int:
+    with open("/proc/self/statm") as statm:
+        return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_a_thousand_renders_at_varying_sizes_and_scenes_stay_within_a_memory_bound(ctx, monkeypatch):
+    """Every cache is bounded (targets, programs, meshes with their vertex arrays, maps): 1000
+    renders, each at its own size, cycling through 80 meshes and 3 variants with caches bounded at
+    a few entries, grow the process by less than 64 MiB once the caches are full."""
+    from pygl_lighting.gl import renderer as renderer_module
+
+    for name, bound in (("MAX_PROGRAMS", 2), ("MAX_MESHES", 8), ("MAX_TARGETS", 4)):
+        monkeypatch.setattr(renderer_module, name, bound)
+    ball = sphere_scene().objects[0]
+    scenes = [sphere_scene(objects=(replace(ball, mesh=PrimitiveMesh("sphere", (("rings", 8.0 + n), ("segments", 16.0)))),))
+              for n in range(80)]
+    scenes += [replace(scenes[0], shading="vertex"), replace(scenes[0], two_sided=True)]
+    renderer = Renderer(ctx)
+    for i in range(100):  # fill every cache to its bound
+        renderer.render(scenes[i % len(scenes)], (16 + i, 12 + i // 2), "f1")
+    start = _rss_bytes()
+    for i in range(1000):
+        renderer.render(scenes[i % len(scenes)], (24 + i % 400, 16 + (7 * i) % 300), "f1")
+    grown = _rss_bytes() - start
+    assert len(renderer._targets) <= 4 and len(renderer.programs) <= 2 and len(renderer._meshes) <= 8
+    assert len(renderer._vaos) <= 2 * 8
+    assert grown < 64 * 2**20, f"grew by {grown / 2**20:.1f} MiB"
+    renderer.release()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections import OrderedDict
 
 import moderngl
 
@@ -33,23 +34,38 @@ def compile_program(
 
 
 class ProgramCache:
-    """One linked program per ShaderVariant, compiled on first use."""
+    """One linked program per ShaderVariant, compiled on first use; ``trim`` releases the least
+    recently used ones beyond a bound."""
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._programs: dict[ShaderVariant, moderngl.Program] = {}
+        self._programs: OrderedDict[ShaderVariant, moderngl.Program] = OrderedDict()
         self.compilations = 0  # how many programs were compiled (the tests check caching with it)
+
+    def __len__(self) -> int:
+        return len(self._programs)
 
     def get(self, variant: ShaderVariant) -> moderngl.Program:
         """The linked program for ``variant``, compiled the first time it is asked for."""
         program = self._programs.get(variant)
-        if program is None:
+        if program is not None:
+            self._programs.move_to_end(variant)
+        else:
             names = SHADER_PAIRS[variant.shading]
             vertex, fragment = (with_defines(read_shader(name), defines(variant), name) for name in names)
             program = compile_program(self.ctx, vertex, fragment, names)
             self._programs[variant] = program
             self.compilations += 1
         return program
+
+    def trim(self, keep: int) -> list[ShaderVariant]:
+        """Release the least recently used programs beyond ``keep``; the variants released."""
+        released = []
+        while len(self._programs) > keep:
+            variant, program = self._programs.popitem(last=False)
+            program.release()
+            released.append(variant)
+        return released
 
     def release(self) -> None:
         """Free every program compiled so far."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ctypes
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import cast
 
@@ -28,7 +29,12 @@ from ..variant import ShaderVariant
 from .context import gl_function
 from .programs import ProgramCache
 
-MAX_TARGETS = 4  # render targets kept (by size, format and coverage); older ones are released
+# What a renderer keeps between renders, least recently used released first: render targets (by
+# size, format and coverage), programs (by variant), meshes (with their vertex arrays) and maps.
+MAX_TARGETS = 4
+MAX_PROGRAMS = 64
+MAX_MESHES = 64
+MAX_TEXTURES = 64
 
 # moderngl sets repeat and clamp-to-edge itself; these wraps are set through glTexParameter.
 _GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_TEXTURE_BORDER_COLOR = 0x0DE1, 0x2802, 0x2803, 0x1004
@@ -81,10 +87,10 @@ class Renderer:
         self.cull_outside_view = cull_outside_view
         self.cull_back_faces = cull_back_faces
         self.programs = ProgramCache(ctx)
-        self._meshes: dict[MeshSource, _GpuMesh] = {}
+        self._meshes: OrderedDict[MeshSource, _GpuMesh] = OrderedDict()
         self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
         self._targets: OrderedDict[tuple[tuple[int, int], str, bool], _Target] = OrderedDict()
-        self._textures: dict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = {}
+        self._textures: OrderedDict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = OrderedDict()
         self._lights: moderngl.Buffer | None = None  # every draw's light block, at aligned offsets
         self._active: dict[ShaderVariant, frozenset[str]] = {}  # checked against the tables
         self._last_plan: tuple[tuple[object, ...], RenderPlan] | None = None
@@ -168,7 +174,26 @@ class Renderer:
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING, offset=light_range[0], size=light_range[1])
             vao.render(moderngl.TRIANGLES)
         ctx.disable(moderngl.CULL_FACE)
+        self._trim()
         return target.draw
+
+    def _trim(self) -> None:
+        """Release the least recently used programs, meshes and maps beyond their bounds (after a
+        draw, so that a plan needing more than the bounds still draws)."""
+        for variant in self.programs.trim(MAX_PROGRAMS):
+            self._active.pop(variant, None)
+            self._release_vaos(lambda key: key[0] == variant)
+        while len(self._meshes) > MAX_MESHES:
+            source, gpu = self._meshes.popitem(last=False)
+            self._release_vaos(lambda key: key[1] == source)
+            for buffer in (gpu.indices, *gpu.attributes.values()):
+                buffer.release()
+        while len(self._textures) > MAX_TEXTURES:
+            self._textures.popitem(last=False)[1][1].release()
+
+    def _release_vaos(self, which: Callable[[tuple[ShaderVariant, MeshSource]], bool]) -> None:
+        for key in [key for key in self._vaos if which(key)]:
+            self._vaos.pop(key).release()
 
     def release(self) -> None:
         """Free every GL object this renderer made (programs, meshes, maps, targets)."""
@@ -227,7 +252,9 @@ class Renderer:
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
         gpu = self._meshes.get(source)
-        if gpu is None:
+        if gpu is not None:
+            self._meshes.move_to_end(source)
+        else:
             mesh = build_mesh(source)
             gpu = _GpuMesh(self.ctx.buffer(mesh.indices.astype("u4").tobytes()), {
                 "positions": self.ctx.buffer(mesh.positions.astype("f4").tobytes()),
@@ -260,7 +287,7 @@ class Renderer:
         texels: llvmpipe filters 8-bit textures with 8-bit weights (off by up to 5e-3), float32 exactly."""
         texels = load_texture(texture.path)
         uploaded, gl_texture = self._textures.get(texture, (None, None))
-        if uploaded is not texels:
+        if uploaded is not texels or gl_texture is None:
             if gl_texture is not None:
                 gl_texture.release()
             height, width = texels.shape[:2]
@@ -273,6 +300,7 @@ class Renderer:
             if set(texture.wrap) & set(_GL_WRAPS):
                 self._set_wrap(gl_texture, texture)
             self._textures[texture] = (texels, gl_texture)
+        self._textures.move_to_end(texture)
         return gl_texture
 
     def _set_wrap(self, gl_texture: moderngl.Texture, texture: TextureMap) -> None:
