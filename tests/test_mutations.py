@@ -1,0 +1,111 @@
+"""check has teeth: each mutation of the shipped shaders (a wrong exponent, a dropped term, a
+missing gate, an off-by-one light loop, swapped models, a wrong attenuation form, ...) must make
+check fail on the shipped scene set: the default scene and every example, each in both shadings.
+A mutation is applied to the text of the shipped files in memory and compiled by the renderer."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from pygl_lighting.errors import RenderError
+from pygl_lighting.gl import Renderer
+from pygl_lighting.gl import programs as programs_module
+from pygl_lighting.scene_file import load_scene
+from pygl_lighting.shaders import SHADER_PAIRS, read_shader
+from pygl_lighting.verify import check_scene
+
+EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.json"))
+SIZE = (80, 50)
+SHIPPED = [name for pair in SHADER_PAIRS.values() for name in pair]
+
+# (name, text in the shipped files, its replacement)
+MUTATIONS = [
+    ("exponent + 1", "return pgl_power(cosine, shininess);", "return pgl_power(cosine, shininess + 1.0);"),
+    ("exponent halved", "return pgl_power(cosine, shininess);", "return pgl_power(cosine, 0.5 * shininess);"),
+    ("specular gate dropped", "float gated_att = NdotL > 0.0 ? att : 0.0;", "float gated_att = att;"),
+    ("diffuse without max(N.L, 0)", "material.diffuse.rgb * max(NdotL, 0.0)", "material.diffuse.rgb * NdotL"),
+    ("diffuse with |N.L|", "material.diffuse.rgb * max(NdotL, 0.0)", "material.diffuse.rgb * abs(NdotL)"),
+    ("light ambient dropped", "term += light.ambient.rgb * material.ambient.rgb;", "term += vec3(0.0);"),
+    ("global ambient dropped", "sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;", ""),
+    ("emission dropped", "sums.primary += material.emission.rgb;", ""),
+    ("diffuse and ambient not attenuated", "sums.primary += att * term;", "sums.primary += term;"),
+    ("specular not attenuated", "vec3 specular = gated_att * light.specular.rgb",
+     "vec3 specular = (NdotL > 0.0 ? 1.0 : 0.0) * light.specular.rgb"),
+    ("linear attenuation dropped", "+ light.linearAttenuation * d", "+ 0.0 * d"),
+    ("quadratic attenuation on d", "+ light.quadraticAttenuation * d * d;", "+ light.quadraticAttenuation * d;"),
+    ("clamped form unclamped", "return denominator > 1.0 ? 1.0 / denominator : 1.0;", "return 1.0 / denominator;"),
+    ("unclamped form clamped", "return denominator > 0.0 ? 1.0 / denominator : 0.0;",
+     "return min(1.0, 1.0 / denominator);"),
+    ("spot cone inverted", "return cosine >= light.spotCosCutoff ?", "return cosine <= light.spotCosCutoff ?"),
+    ("spot exponent ignored", "pgl_power(max(cosine, 0.0), light.spotExponent) : 0.0;", "1.0 : 0.0;"),
+    ("spot factor not applied", "factor *= pgl_spot_factor(light, L);", "factor *= 1.0;"),
+    ("Phong R without the 2", "vec3 R = 2.0 * dot(L, N) * N - L;", "vec3 R = dot(L, N) * N - L;"),
+    ("Blinn-Phong H not normalised", "vec3 H = pgl_safe_normalize(L + V);", "vec3 H = L + V;"),
+    ("specular models swapped", "#if PGL_SPECULAR_MODEL == PGL_PHONG", "#if PGL_SPECULAR_MODEL != PGL_PHONG"),
+    ("first directional light skipped", "for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i)",
+     "for (int i = 1; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i)"),
+    ("last point light skipped", "for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i)",
+     "for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT - 1; ++i)"),
+    ("spotlights lit as point lights", "pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);",
+     "pgl_add_positional_light(sums, u_light[i], material, P, N, V, false);"),
+    ("V pointing away from the eye", "vec3 V = pgl_safe_normalize(-P);", "vec3 V = pgl_safe_normalize(P);"),
+    ("viewer at infinity behind", "vec3 V = vec3(0.0, 0.0, 1.0);", "vec3 V = vec3(0.0, 0.0, -1.0);"),
+    ("normal not normalised", "vec3 N = pgl_safe_normalize(normal);", "vec3 N = normal;"),
+    ("result not clamped", "return vec4(clamp(sums.primary, 0.0, 1.0), material.diffuse.a);",
+     "return vec4(sums.primary, material.diffuse.a);"),
+    ("alpha of 1", "return vec4(clamp(sums.primary, 0.0, 1.0), material.diffuse.a);",
+     "return vec4(clamp(sums.primary, 0.0, 1.0), 1.0);"),
+    ("L pointing away from the light", "vec3 to_light = light.position.xyz - P;",
+     "vec3 to_light = P - light.position.xyz;"),
+    ("directional L not normalised", "vec3 L = pgl_safe_normalize(u_light[i].position.xyz);",
+     "vec3 L = u_light[i].position.xyz;"),
+    ("texture modulation dropped", "primary *= textureLod(u_modulate_map, uv, 0.0);", ""),
+    ("separate specular dropped", "return vec4(min(primary.rgb + secondary, 1.0), primary.a);",
+     "return vec4(min(primary.rgb, 1.0), primary.a);"),
+    ("vertex colour ignored", "material.diffuse *= color;", ""),
+    ("diffuse map ignored", "material.diffuse *= textureLod(u_diffuse_map, uv, 0.0);", ""),
+    ("normal matrix replaced by the model-view", "u_normal_matrix * a_normal", "mat3(u_model_view) * a_normal"),
+]
+
+# Mutations no shipped scene can catch, and why (a survivor gets a scene that catches it, or a reason here).
+EQUIVALENT: dict[str, str] = {
+    "directional L not normalised": "the host sends unit directions (normalised in float64 by plan.pack_lights); "
+                                    "the shader's normalize is there for hosts that do not",
+}
+
+
+def _scenes():
+    for path in [None, *EXAMPLES]:
+        scene = load_scene(path)
+        for shading in ("fragment", "vertex"):
+            yield f"{'default' if path is None else path.stem}, per {shading}", replace(scene, shading=shading)
+
+
+def _passes(renderer: Renderer, scene) -> bool:
+    """check's verdict; a program whose active names differ from the interface tables (a mutation
+    that removes a uniform's or an attribute's only use) is refused, which fails the check too."""
+    try:
+        return check_scene(renderer, scene, SIZE).report.passed
+    except RenderError:
+        return False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "old", "new"), MUTATIONS, ids=[m[0] for m in MUTATIONS])
+def test_each_mutation_fails_check_on_the_shipped_scenes(ctx, monkeypatch, name, old, new):
+    assert sum(old in read_shader(file) for file in SHIPPED) >= 1, f"the mutation no longer applies: {old!r}"
+    monkeypatch.setattr(programs_module, "read_shader", lambda file: read_shader(file).replace(old, new))
+    renderer = Renderer(ctx)
+    caught = [label for label, scene in _scenes() if not _passes(renderer, scene)]
+    renderer.release()
+    if name in EQUIVALENT:
+        assert not caught, f"{name} is caught by {caught}: drop it from EQUIVALENT"
+    else:
+        assert caught, f"no shipped scene fails check with {name!r}"
+
+
+def test_there_are_at_least_30_mutations():
+    assert len(MUTATIONS) >= 30 and len({m[0] for m in MUTATIONS}) == len(MUTATIONS)
