@@ -17,17 +17,17 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, Union
+from typing import Literal
 
 import numpy as np
 
+from .float32 import gpu_float
 from .model import MATERIAL_TERMS, Color, Material, MaterialTerm
 from .transforms import normal_matrix
-from .float32 import gpu_float
 from .variant import COLOR_TERMS, ShaderVariant, SourceKind
 
 Predicate = Callable[[ShaderVariant], bool]
-DefineValue = Union[int, str]
+DefineValue = int | str
 
 
 def _always(variant: ShaderVariant) -> bool:
@@ -55,28 +55,36 @@ def _source_knob(term: MaterialTerm) -> Knob:
                 lambda v: SOURCE_DEFINES[v.source(term) or "object"],
                 f"where {term} comes from: `PGL_FROM_OBJECT` (0), `u_material`'s constant; `PGL_FROM_VERTEX` (1), "
                 + ("× `a_gloss`" if term == "shininess" else "× `a_color`")
-                + f"; `PGL_FROM_TEXTURE` (2), × the texel of `u_{term}_map`" + (" (red channel)" if term == "shininess" else ""))
+                + f"; `PGL_FROM_TEXTURE` (2), × the texel of `u_{term}_map`"
+                + (" (red channel)" if term == "shininess" else ""))
 
 
 def _use_knob(term: MaterialTerm) -> Knob:
-    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)), f"0 removes the {term} term, and the attributes, varyings and uniforms only it needs")
+    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)),
+                f"0 removes the {term} term, and the attributes, varyings and uniforms only it needs")
 
 
 KNOBS: tuple[Knob, ...] = (
     Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "0–8 directional lights (w = 0)"),
     Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
-    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot, "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
+    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot,
+         "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
          "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
     Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
-         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG", "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
+         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG",
+         "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
     Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
          "1: `min(1, 1/(c0 + c1·d + c2·d²))` (the lecture); 0: OpenGL 2.1's unclamped form"),
     *(_use_knob(term) for term in COLOR_TERMS),
-    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided), "1: back faces (`!gl_FrontFacing`) use `u_back_material` and the reversed normal"),
-    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id), "1 adds `layout(location = 1) out ivec2 o_id` = (`u_object_id`, `gl_PrimitiveID`), the coverage the oracle reads"),
+    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided),
+         "1: back faces (`!gl_FrontFacing`) use `u_back_material` and the reversed normal"),
+    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id),
+         "1 adds `layout(location = 1) out ivec2 o_id` = (`u_object_id`, `gl_PrimitiveID`), "
+         "the coverage the oracle reads"),
     *(_source_knob(term) for term in MATERIAL_TERMS),
-    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate), "1: `u_modulate_map` multiplies the lit colour (GL_MODULATE)"),
+    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate),
+         "1: `u_modulate_map` multiplies the lit colour (GL_MODULATE)"),
     Knob("PGL_SEPARATE_SPECULAR", 0, lambda v: int(v.separate_specular),
          "1: the specular sum is clamped on its own and added after the modulation (GL_SEPARATE_SPECULAR_COLOR)"),
 )
@@ -121,7 +129,7 @@ ATTRIBUTES: tuple[VertexAttribute, ...] = (
 
 # ---- uniforms -------------------------------------------------------------------------------
 
-UniformValue = Union[bytes, float, int, tuple[float, ...]]
+UniformValue = bytes | float | int | tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -192,7 +200,8 @@ def _material_uniforms(name: str, side: str, two_sided: bool) -> tuple[Uniform, 
     declared = "with PGL_TWO_SIDED" if two_sided else "always"
     return tuple(Uniform(f"{name}.{field}", glsl_type, "lighting", on_side(_always), on_side(predicate),
                          _material_value(side, field), f"{declared}; read {condition}",
-                         f"{'n' if field == 'shininess' else 'k_' + field} of the {'back' if two_sided else 'front'} material")
+                         f"{'n' if field == 'shininess' else 'k_' + field} of the "
+                         f"{'back' if two_sided else 'front'} material")
                  for field, glsl_type, predicate, condition in _MATERIAL_FIELDS)
 
 

@@ -83,7 +83,8 @@ def _check_obj_faces(path: Path, lines: list[bytes], faces: np.ndarray, elements
     counts = [len(face.split()) for face in corners]
     short = next((i for i, count in enumerate(counts) if count < 3), None)
     if short is not None:
-        raise MeshError(f"{path}: line {faces[short] + 1}: a face needs at least 3 vertices: {_quote(lines[faces[short]])}")
+        raise MeshError(f"{path}: line {faces[short] + 1}: a face needs at least 3 vertices: "
+                        f"{_quote(lines[faces[short]])}")
     fields = _corner_fields(b" ".join(corners))
     if fields is None:
         row = next(row for row, face in zip(faces, corners) if _corner_fields(face) is None)
@@ -100,7 +101,8 @@ def _check_obj_faces(path: Path, lines: list[bytes], faces: np.ndarray, elements
         i = int(np.flatnonzero(bad)[0])
         value, what = int(values[i]), _OBJ_KINDS[kind[i]]
         refers = ("index 0 (OBJ indices count from 1, or back from -1)" if value == 0 else
-                  f"{what} {value} of {total[i]}" if value > 0 else f"{what} {value}, before the first ({before[i]} so far)")
+                  f"{what} {value} of {total[i]}" if value > 0
+                  else f"{what} {value}, before the first ({before[i]} so far)")
         raise MeshError(f"{path}: line {row[i] + 1}: a face refers to {refers}: {_quote(lines[row[i]])}")
 
 
@@ -121,7 +123,8 @@ def _corner_fields(text: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray] | N
         return None
     per_corner = slashes + 1 - doubles
     values = _numbers(corners.replace(b"//", b" ").replace(b"/", b" "))
-    if values is None or len(values) != per_corner.sum() or not (np.isfinite(values) & (values == np.round(values))).all():
+    whole = values is not None and (np.isfinite(values) & (values == np.round(values))).all()
+    if values is None or len(values) != per_corner.sum() or not whole:
         return None
     token = np.repeat(np.arange(len(starts)), per_corner)
     position = np.arange(len(values)) - np.repeat(np.cumsum(per_corner) - per_corner, per_corner)

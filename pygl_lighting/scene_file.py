@@ -11,6 +11,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from functools import partial
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
@@ -359,7 +360,8 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
     name = f.take("name", _name, where)
     mesh = f.take("mesh", lambda v, w: _mesh(v, w, base_dir))
     transform = f.take("transform", _transform, Transform())
-    material, sources = f.take("material", lambda v, w: _material(v, w, profile, base_dir), (Material(), MaterialSources()))
+    material, sources = f.take("material", lambda v, w: _material(v, w, profile, base_dir),
+                               (Material(), MaterialSources()))
     back_material = f.take("back_material", lambda v, w: _back_material(v, w, profile, sources), None)
     texture = f.take("texture", lambda v, w: _texture_map(v, w, base_dir), None)
     specular_model = f.take("specular_model", _choice(SPECULAR_MODELS), None)
@@ -471,7 +473,8 @@ def _material(data: Any, where: str, profile: Profile, base_dir: Path) -> tuple[
         constant = _constant(term, profile)
         value = f.data.get(term)
         if isinstance(value, dict):
-            values[term], sources[term] = f.take(term, lambda v, w: _sourced_term(v, w, term, constant, base_dir))
+            values[term], sources[term] = f.take(term, partial(_sourced_term, term=term, constant=constant,
+                                                               base_dir=base_dir))
         else:
             values[term] = f.take(term, constant, getattr(defaults, term))
             sources[term] = "object"

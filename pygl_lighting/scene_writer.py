@@ -183,6 +183,7 @@ def _format(value: Any, indent: int, prefix: int = 0) -> str:
         return inline
     inner = indent + 2
     if isinstance(value, dict):
-        members = [f"{' ' * inner}{json.dumps(k)}: {_format(v, inner, len(json.dumps(k)) + 2)}" for k, v in value.items()]
+        members = [f"{' ' * inner}{json.dumps(k)}: {_format(v, inner, len(json.dumps(k)) + 2)}"
+                   for k, v in value.items()]
         return "{\n" + ",\n".join(members) + "\n" + " " * indent + "}"
     return "[\n" + ",\n".join(" " * inner + _format(v, inner) for v in value) + "\n" + " " * indent + "]"

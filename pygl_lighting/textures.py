@@ -1,9 +1,9 @@
 """Texture images, and OpenGL's sampling of them in float64. No OpenGL here.
 
 ``load_texture`` reads an image's texels as stored: c / 255 (in float32, exactly what the host
-uploads), no sRGB decoding, as fixed-function OpenGL used them, bottom row first (t = 0). ``sample`` is the GL 4.5 specification's level-0
-sampling (§8.14.2: GL_NEAREST and GL_LINEAR, with GL_REPEAT, GL_CLAMP_TO_EDGE and
-GL_MIRRORED_REPEAT), which the oracle uses. The host uploads textures as float32 (RGBA32F):
+uploads), no sRGB decoding, as fixed-function OpenGL used them, bottom row first (t = 0).
+``sample`` is the GL 4.5 specification's level-0 sampling (§8.14.2: GL_NEAREST and GL_LINEAR, with
+GL_REPEAT, GL_CLAMP_TO_EDGE and GL_MIRRORED_REPEAT), which the oracle uses. The host uploads textures as float32 (RGBA32F):
 llvmpipe filters those exactly (within 1e-6 of ``sample``), while it blends RGBA8 textures with
 8-bit weights (errors of 5e-3).
 """
@@ -66,8 +66,9 @@ def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
                 raise TextureError(f"{path}: the image is {width}x{height}; a texture must have 1 to "
                                    f"{MAX_TEXTURE_SIZE} texels a side")
             if width * height > MAX_TEXTURE_TEXELS:
-                raise TextureError(f"{path}: the image is {width}x{height}, {width * height * 16:,} bytes as float32 "
-                                   f"RGBA; a texture may have at most {MAX_TEXTURE_TEXELS:,} texels (MAX_TEXTURE_TEXELS)")
+                raise TextureError(f"{path}: the image is {width}x{height}, {width * height * 16:,} bytes as "
+                                   f"float32 RGBA; a texture may have at most {MAX_TEXTURE_TEXELS:,} texels "
+                                   "(MAX_TEXTURE_TEXELS)")
             rgba = np.asarray(image.convert("RGBA"))  # decodes the pixels: a truncated file fails here
     except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:  # Pillow's ways to fail
         raise TextureError(f"{path}: cannot read the image ({type(exc).__name__}: {exc})") from None

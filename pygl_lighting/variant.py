@@ -228,7 +228,8 @@ def material_variants() -> tuple[ShaderVariant, ...]:
     light_sets: tuple[tuple[int, int, int], ...] = ((0, 0, 0), (1, 1, 1))
     return _distinct(
         variant
-        for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True), light_sets)
+        for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True),
+                                                                        light_sets)
         for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
         for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True))
         if (variant := normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},

@@ -19,8 +19,8 @@ from PIL import Image
 
 import pygl_lighting
 from pygl_lighting.cli import COMMANDS, main
-from pygl_lighting.verdict import to_rgba8
 from pygl_lighting.scene_file import load_scene
+from pygl_lighting.verdict import to_rgba8
 
 REPO = Path(__file__).resolve().parents[1]
 PREFIX = "pygl-lighting: error: "

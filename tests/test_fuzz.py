@@ -210,7 +210,7 @@ def scene_cases(rng: random.Random, count: int) -> Iterator[Case]:
             parent[path[-1]] = bad
         yield Case(f"scene-{i}-{'.'.join(map(str, path))}", RENDER, {**files, "scene.json": scene_bytes(data)})
     text = scene_bytes(base)
-    for i in range(12):  # a proper prefix of a JSON object is never valid JSON
+    for _ in range(12):  # a proper prefix of a JSON object is never valid JSON
         cut = rng.randrange(0, text.rindex(b"}"))
         yield Case(f"scene-truncated-{cut}", RENDER, {**files, "scene.json": text[:cut]})
     too_many = copy.deepcopy(base)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import os
 import subprocess
-from dataclasses import replace
 import sys
 import textwrap
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -15,11 +15,18 @@ from pygl_lighting.errors import ShaderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import MAX_TARGETS, Renderer
 from pygl_lighting.interface import LIGHT_BLOCK, LIGHT_DTYPE
-from pygl_lighting.model import (Camera, FileMesh, Light, Material, MaterialSources, PrimitiveMesh, SceneObject,
-                                 TextureMap)
+from pygl_lighting.model import (
+    Camera,
+    FileMesh,
+    Light,
+    Material,
+    MaterialSources,
+    PrimitiveMesh,
+    SceneObject,
+    TextureMap,
+)
 from pygl_lighting.shaders import SHADER_PAIRS, read_shader, with_defines
 from pygl_lighting.variant import ShaderVariant, active_lights, variant_for
-
 from pygl_lighting.verify import check_scene
 
 from . import assets

@@ -9,8 +9,16 @@ import pytest
 from pygl_lighting.errors import RenderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import check_interface
-from pygl_lighting.interface import (ATTRIBUTES, KNOBS, README, SAMPLERS, UNIFORMS, defines, interface_of,
-                                     with_generated_tables)
+from pygl_lighting.interface import (
+    ATTRIBUTES,
+    KNOBS,
+    README,
+    SAMPLERS,
+    UNIFORMS,
+    defines,
+    interface_of,
+    with_generated_tables,
+)
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, read_shader, shader_dir, with_defines
 from pygl_lighting.variant import ShaderVariant
 
@@ -83,7 +91,7 @@ def test_a_needed_uniform_the_program_lacks_is_refused(ctx):
                          specular_source=None, shininess_source=None, specular_model=None, attenuation_clamp=None,
                          local_viewer=None)
     program = ProgramCache(ctx).get(flat)
-    with pytest.raises(RenderError, match="needs but the program lacks: .*u_normal_matrix"):
+    with pytest.raises(RenderError, match=r"needs but the program lacks: .*u_normal_matrix"):
         check_interface(program, ShaderVariant())
 
 

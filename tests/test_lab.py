@@ -16,8 +16,16 @@ from demos.lighting_lab.edits import EditRefused
 from demos.lighting_lab.gizmos import PICK_RADIUS_PX, drag_changes, gizmos, pick
 from demos.lighting_lab.oracle_job import OracleJob
 from demos.lighting_lab.scene_watch import FileWatch
-from demos.lighting_lab.state import (LabState, reloaded, saved_scene, shown_scene, toggle_light, toggle_term,
-                                      with_scene, without_light)
+from demos.lighting_lab.state import (
+    LabState,
+    reloaded,
+    saved_scene,
+    shown_scene,
+    toggle_light,
+    toggle_term,
+    with_scene,
+    without_light,
+)
 from pygl_lighting.model import MAX_LIGHTS, Light
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene

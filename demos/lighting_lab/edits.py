@@ -16,8 +16,19 @@ from typing import Literal
 
 import numpy as np
 
-from pygl_lighting.model import (MAX_LIGHTS, AttenuationForm, Camera, Color, Light, Material, ProfileName, Scene,
-                                 SceneObject, SpecularModel, Vec3)
+from pygl_lighting.model import (
+    MAX_LIGHTS,
+    AttenuationForm,
+    Camera,
+    Color,
+    Light,
+    Material,
+    ProfileName,
+    Scene,
+    SceneObject,
+    SpecularModel,
+    Vec3,
+)
 from pygl_lighting.scene_file import MAX_MAGNITUDE, MIN_MAGNITUDE, PROFILES
 
 LightKind = Literal["directional", "point", "spot"]  # as the panel names them; a spot is positional

@@ -246,7 +246,8 @@ class Lab:
             on = gizmo.light not in self.state.lights_off
             rgb = np.clip(light.diffuse[:3], 0.0, 1.0) if on else (0.4, 0.4, 0.4)
             fill = imgui.IM_COL32(*(int(round(255 * c)) for c in rgb), 255)
-            outline = imgui.IM_COL32(255, 220, 0, 255) if gizmo.light == selected else imgui.IM_COL32(255, 255, 255, 220)
+            chosen = gizmo.light == selected
+            outline = imgui.IM_COL32(255, 220, 0, 255) if chosen else imgui.IM_COL32(255, 255, 255, 220)
             for a, b in gizmo.segments:
                 draw.add_line(a, b, outline, 1.5)
             for handle in gizmo.handles:
@@ -435,7 +436,8 @@ class Lab:
         if imgui.get_io().want_capture_mouse:
             return
         cursor = self.cursor
-        handle = pick(gizmos(self.state.scene, glfw.get_window_size(window)), cursor) if self.panel.show_gizmos else None
+        shown = gizmos(self.state.scene, glfw.get_window_size(window)) if self.panel.show_gizmos else []
+        handle = pick(shown, cursor) if shown else None
         self.drag = _Orbiting(cursor) if handle is None else _Dragging(handle, cursor, self.state.scene)
 
     def _on_cursor(self, window: Window, x: float, y: float) -> None:

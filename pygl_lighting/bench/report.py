@@ -130,7 +130,8 @@ def write_chart(result: BenchResult, path: Path) -> None:
         rows = [r for r in result.results if r.scene is scene]
         x = range(len(rows))
         stats = [r.stats for r in rows]
-        ax.bar(x, [s.wall.median if s else 0.0 for s in stats], color=[colors.get(r.case.engine, "tab:gray") for r in rows])
+        ax.bar(x, [s.wall.median if s else 0.0 for s in stats],
+               color=[colors.get(r.case.engine, "tab:gray") for r in rows])
         ax.plot([i for i, s in zip(x, stats) if s], [s.wall.min for s in stats if s], "k.")
         ax.set_xticks(list(x), [r.case.name + ("" if s else f"\n({r.status})") for r, s in zip(rows, stats)],
                       rotation=60, ha="right", fontsize=7)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import ctypes
 from collections import OrderedDict
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import cast
 
@@ -126,7 +125,8 @@ class Renderer:
         is kept, so redrawing an unchanged scene plans nothing."""
         key = (scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view, self.cull_back_faces)
         if self._last_plan is None or self._last_plan[0] != key:
-            plan = plan_render(scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view, self.cull_back_faces)
+            plan = plan_render(scene, size, dtype, ids, self.light_epsilon, self.cull_outside_view,
+                               self.cull_back_faces)
             self._last_plan = (key, plan)
         return self.execute(self._last_plan[1])
 
@@ -182,17 +182,18 @@ class Renderer:
         draw, so that a plan needing more than the bounds still draws)."""
         for variant in self.programs.trim(MAX_PROGRAMS):
             self._active.pop(variant, None)
-            self._release_vaos(lambda key: key[0] == variant)
+            self._release_vaos(0, variant)
         while len(self._meshes) > MAX_MESHES:
             source, gpu = self._meshes.popitem(last=False)
-            self._release_vaos(lambda key: key[1] == source)
+            self._release_vaos(1, source)
             for buffer in (gpu.indices, *gpu.attributes.values()):
                 buffer.release()
         while len(self._textures) > MAX_TEXTURES:
             self._textures.popitem(last=False)[1][1].release()
 
-    def _release_vaos(self, which: Callable[[tuple[ShaderVariant, MeshSource]], bool]) -> None:
-        for key in [key for key in self._vaos if which(key)]:
+    def _release_vaos(self, part: int, value: ShaderVariant | MeshSource) -> None:
+        """Release the vertex arrays of a program (``part`` 0) or of a mesh (``part`` 1)."""
+        for key in [key for key in self._vaos if key[part] == value]:
             self._vaos.pop(key).release()
 
     def release(self) -> None:
