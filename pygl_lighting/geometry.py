@@ -7,6 +7,7 @@ format's own convention. No OpenGL here.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
@@ -149,7 +150,10 @@ def _cube(size: float) -> Mesh:
     Each face shows the whole image, upright seen from outside: u along ``u``, v along
     ``v = n x u``, so u x v = n.
     """
-    positions, normals, texcoords, indices = [], [], [], []
+    positions: list[np.ndarray] = []
+    normals: list[np.ndarray] = []
+    texcoords: list[tuple[float, float]] = []
+    indices: list[tuple[int, int, int]] = []
     for axis in range(3):
         for sign in (1.0, -1.0):
             n = np.zeros(3)
@@ -178,11 +182,11 @@ def _load_file(path: Path) -> Mesh:
     check_mesh_file(path, data, MAX_MESH_BYTES)
     # A PLY keeps the file's vertex order: trimesh would otherwise re-index the vertices by their
     # texture coordinates and leave the properties it does not map (gloss, colours) on the wrong ones.
-    options = {"fix_texture": False} if path.suffix.lower() == ".ply" else {}
+    options: dict[str, Any] = {"fix_texture": False} if path.suffix.lower() == ".ply" else {}
     # trimesh computes with what the checks refuse (NaN, 1e300): without NumPy's warnings on stderr.
     with np.errstate(all="ignore"):
         try:
-            scene = trimesh.load(path, force="scene", process=False, resolver=_resolver(path), **options)
+            scene = trimesh.load_scene(path, process=False, resolver=_resolver(path), **options)
         except ImportError:  # trimesh guesses the encoding of text that is not UTF-8 with an optional module
             raise MeshError(f"{path}: cannot read mesh (not a valid binary file, and its text is not UTF-8)") from None
         except Exception as exc:  # trimesh raises many types for unreadable files
@@ -295,8 +299,10 @@ def _check_ply_corner_texcoords(path: Path, corners: np.ndarray, faces: np.ndarr
 
 
 def _file_colors(path: Path, geometry: trimesh.Trimesh, count: int) -> np.ndarray | None:
+    from trimesh.visual import ColorVisuals  # trimesh is loaded: only mesh files come here
+
     visual = geometry.visual
-    if visual.kind == "vertex":
+    if isinstance(visual, ColorVisuals) and visual.kind == "vertex":
         values: Any = visual.vertex_colors
     else:
         # Beside texture coordinates trimesh keeps vertex colours as a vertex attribute: the mesh's
@@ -353,9 +359,12 @@ def _concatenate(parts: list[Mesh]) -> Mesh:
         arrays = [getattr(part, attribute) for part in parts]
         return None if any(a is None for a in arrays) else np.concatenate(arrays)
 
+    positions = np.concatenate([part.positions for part in parts])
+    normals = np.concatenate([part.normals for part in parts])
+
     offsets = np.cumsum([0] + [len(part.positions) for part in parts[:-1]])
     indices = np.concatenate([part.indices + offset for part, offset in zip(parts, offsets)]).astype(np.uint32)
-    return Mesh(joined("positions"), joined("normals"), indices, joined("texcoords"), joined("colors"), joined("gloss"))
+    return Mesh(positions, normals, indices, joined("texcoords"), joined("colors"), joined("gloss"))
 
 
 @lru_cache(maxsize=64)
@@ -371,7 +380,7 @@ def build_mesh(source: MeshSource) -> Mesh:
         mesh = _load_file(source.path)
     else:
         check_budget(source)
-        builders = {"sphere": _sphere, "torus": _torus, "plane": _plane, "cube": _cube}
+        builders: dict[str, Callable[..., Mesh]] = {"sphere": _sphere, "torus": _torus, "plane": _plane, "cube": _cube}
         mesh = builders[source.kind](**_primitive_values(source))
     flat = _flat_triangles(mesh.positions, mesh.indices)
     if flat.all():

@@ -146,7 +146,10 @@ def diff_heatmap(
     when the threshold is 0): a difference of exactly the threshold is half bright (128 of 255),
     so any pixel brighter than half is over tolerance. Green marks NaN/Inf in either image.
     """
-    a, e = _pair(actual, expected)
+    return _heatmap(*_pair(actual, expected), tolerance, full_scale)
+
+
+def _heatmap(a: _Image, e: _Image, tolerance: Tolerance, full_scale: float | None) -> np.ndarray:
     scale = full_scale if full_scale is not None else 2 * (tolerance.threshold or LSB8)
     if not (math.isfinite(scale) and scale > 0):
         raise ValueError(f"full_scale must be finite and > 0, not {scale!r}")
@@ -174,7 +177,7 @@ def triptych(
     grey images as grey; NaN as 0); the heatmap (:func:`diff_heatmap`) is opaque.
     """
     a, e = _pair(actual, expected)
-    heat = diff_heatmap(a, e, tolerance, full_scale=full_scale)  # type: ignore[arg-type]
+    heat = _heatmap(a, e, tolerance, full_scale)
     opaque = np.full(heat.shape[:2] + (1,), 255, np.uint8)
     panels = (_display_rgba8(a.values), _display_rgba8(e.values), np.concatenate([heat, opaque], axis=-1))
     width = heat.shape[1]

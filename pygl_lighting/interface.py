@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -322,7 +322,7 @@ def interface_of(variant: ShaderVariant, needed_only: bool = False) -> ProgramIn
 
 # ---- shaders/README.md's tables -------------------------------------------------------------
 
-def _table(header: tuple[str, ...], rows: list[tuple[object, ...]]) -> str:
+def _table(header: tuple[str, ...], rows: Sequence[tuple[object, ...]]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return "\n".join(lines)
@@ -339,9 +339,11 @@ def _code(condition: str) -> str:
 
 def markdown_tables() -> dict[str, str]:
     """The interface tables of shaders/README.md, by section name."""
+    names, fields = LIGHT_DTYPE.names, LIGHT_DTYPE.fields
+    assert names is not None and fields is not None  # a structured dtype has both
     light_fields = []
-    for name in LIGHT_DTYPE.names:
-        kind, offset = LIGHT_DTYPE.fields[name][:2]
+    for name in names:
+        kind, offset = fields[name][:2]
         light_fields.append((offset, f"`{name}`", f"`vec{kind.shape[0]}`" if kind.shape else "`float`",
                              LIGHT_FIELD_DOCS[name]))
     return {

@@ -26,18 +26,23 @@ from .model import (
     Camera,
     Color,
     FileMesh,
+    Filter,
     Light,
+    LightType,
     Material,
     MaterialSources,
     MeshSource,
     PrimitiveMesh,
+    ProfileName,
     Scene,
     SceneObject,
     Shading,
     Source,
+    SpecularModel,
     TextureMap,
     Transform,
     Vec3,
+    Wrap,
 )
 from .textures import load_texture
 
@@ -58,7 +63,7 @@ class Profile:
     first_light_only: bool  # OpenGL: light 0 is white, lights 1-7 black, unless given
 
 
-PROFILES = {
+PROFILES: dict[ProfileName, Profile] = {
     "lecture": Profile(max_exponent=10_000.0, attenuation=None, local_viewer=True, shading="fragment",
                        first_light_only=False),
     "gl21": Profile(max_exponent=128.0, attenuation="unclamped", local_viewer=False, shading="vertex",
@@ -75,6 +80,7 @@ MAX_SCENE_BYTES = 16 * 2**20  # a scene file's size: decoded, JSON took 6 to 10 
 DEFAULT_GLOSS_SHININESS = 128.0  # OpenGL 2.1's largest shininess
 
 T = TypeVar("T")
+Choice = TypeVar("Choice", bound=str)
 _MISSING = object()
 
 
@@ -171,7 +177,8 @@ def _numbers(value: Any, where: str, sizes: tuple[int, ...]) -> tuple[float, ...
 
 
 def _vec3(value: Any, where: str) -> Vec3:
-    return _numbers(value, where, (3,))  # type: ignore[return-value]
+    x, y, z = _numbers(value, where, (3,))
+    return x, y, z
 
 
 def _nonzero_vec3(value: Any, where: str) -> Vec3:
@@ -186,7 +193,7 @@ def _color(value: Any, where: str) -> Color:
     c = _numbers(value, where, (3, 4))
     if min(c) < 0.0:
         raise SceneError(where, "colour channels must be >= 0")
-    return (*c, 1.0) if len(c) == 3 else c  # type: ignore[return-value]
+    return (*c, 1.0) if len(c) == 3 else c  # type: ignore[return-value]  # 3 or 4 numbers: _numbers checked
 
 
 def _boolean(value: Any, where: str) -> bool:
@@ -202,8 +209,9 @@ def _unit_color(value: Any, where: str) -> Color:
     return c
 
 
-def _choice(options: tuple[str, ...]) -> Callable[[Any, str], str]:
-    def parse(value: Any, where: str) -> str:
+def _choice(options: tuple[Choice, ...]) -> Callable[[Any, str], Choice]:
+    """A parser of one of ``options``, typed as they are (a Literal's values give that Literal)."""
+    def parse(value: Any, where: str) -> Choice:
         if value not in options:
             raise SceneError(where, f"must be one of {', '.join(repr(o) for o in options)}, not {_brief(value)}")
         return value
@@ -211,7 +219,7 @@ def _choice(options: tuple[str, ...]) -> Callable[[Any, str], str]:
     return parse
 
 
-SPECULAR_MODELS = ("blinn-phong", "phong")
+SPECULAR_MODELS: tuple[SpecularModel, ...] = ("blinn-phong", "phong")
 
 
 def _scene(data: Any, base_dir: Path, source: str) -> Scene:
@@ -225,15 +233,16 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
     profile_name = f.take("profile", _choice(tuple(PROFILES)), "lecture")
     profile = PROFILES[profile_name]
     defaults = Scene()
-    attenuation = f.take("attenuation", _choice(("clamped", "unclamped")), profile.attenuation or defaults.attenuation)
+    attenuation: AttenuationForm = f.take("attenuation", _choice(("clamped", "unclamped")),
+                                          profile.attenuation or defaults.attenuation)
     if profile.attenuation is not None and attenuation != profile.attenuation:
         raise SceneError("attenuation", f"the {profile_name} profile uses OpenGL's {profile.attenuation} form")
     scene = Scene(
-        profile=profile_name,  # type: ignore[arg-type]
+        profile=profile_name,
         camera=f.take("camera", _camera, Camera()),
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
         specular_model=f.take("specular_model", _choice(SPECULAR_MODELS), defaults.specular_model),
-        attenuation=attenuation,  # type: ignore[arg-type]
+        attenuation=attenuation,
         shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
         two_sided=f.take("two_sided", _boolean, defaults.two_sided),
@@ -292,7 +301,8 @@ def _attenuation(value: Any, where: str) -> Vec3:
         raise SceneError(where, "coefficients must be finite and >= 0, not all zero")
     if any(0.0 < v < MIN_MAGNITUDE for v in c):
         raise SceneError(where, f"each coefficient must be 0 or at least {MIN_MAGNITUDE:g} (float32 would lose it)")
-    return c  # type: ignore[return-value]
+    constant, linear, quadratic = c
+    return constant, linear, quadratic
 
 
 def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
@@ -305,7 +315,7 @@ def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
 
 def _light(data: Any, where: str, index: int, profile: Profile) -> Light:
     f = _Fields(data, where)
-    kind = f.take("type", _choice(("directional", "positional")))
+    kind: LightType = f.take("type", _choice(("directional", "positional")))
     d = Light(kind, (0.0, 0.0, 1.0))
     if profile.first_light_only and index > 0:
         d = replace(d, diffuse=BLACK, specular=BLACK)
@@ -414,7 +424,7 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
             raise SceneError(f"{where}.{name}", f"must be an integer in [{minimum}, {MAX_DIVISIONS}]")
         params.append((name, value))
     f.finish(["primitive", *PRIMITIVE_PARAMS[kind]])
-    mesh = PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]
+    mesh = PrimitiveMesh(kind, tuple(sorted(params)))  # type: ignore[arg-type]  # kind: a PRIMITIVE_PARAMS key
     try:
         check_budget(mesh)
     except MeshError as exc:
@@ -445,7 +455,7 @@ def _scale(value: Any, where: str) -> Vec3:
         raise SceneError(where, "scale must be non-zero on every axis (a zero scale leaves normals undefined)")
     if min(abs(v) for v in s) < MIN_MAGNITUDE:
         raise SceneError(where, f"scale must be at least {MIN_MAGNITUDE:g} in magnitude on every axis")
-    return s  # type: ignore[return-value]
+    return s
 
 
 def _transform(data: Any, where: str) -> Transform:
@@ -532,17 +542,17 @@ def _texture_fields(f: _Fields, base_dir: Path) -> TextureMap:
         load_texture(path)
     except TextureError as exc:
         raise SceneError(where, str(exc)) from None
-    filter_ = f.take("filter", _choice(("bilinear", "nearest")), "bilinear")
+    filter_: Filter = f.take("filter", _choice(("bilinear", "nearest")), "bilinear")
     wrap = f.take("wrap", _wrap, ("repeat", "repeat"))
     border = f.take("border_color", _unit_color, None)
     if border is not None and "border" not in wrap:
         raise SceneError(f.path("border_color"), "is only used with the wrap mode 'border'")
-    return TextureMap(path, filter_, wrap, border or TextureMap(path).border_color)  # type: ignore[arg-type]
+    return TextureMap(path, filter_, wrap, border or TextureMap(path).border_color)
 
 
-def _wrap(value: Any, where: str) -> tuple[str, str]:
+def _wrap(value: Any, where: str) -> tuple[Wrap, Wrap]:
     """One wrap mode for both axes, or [along u, along v]."""
-    modes = _choice(("repeat", "clamp", "mirror", "border"))
+    modes: Callable[[Any, str], Wrap] = _choice(("repeat", "clamp", "mirror", "border"))
     if isinstance(value, list):
         if len(value) != 2:
             raise SceneError(where, "must be a wrap mode or an array of 2 (along u, along v)")

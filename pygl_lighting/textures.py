@@ -3,9 +3,9 @@
 ``load_texture`` reads an image's texels as stored: c / 255 (in float32, exactly what the host
 uploads), no sRGB decoding, as fixed-function OpenGL used them, bottom row first (t = 0).
 ``sample`` is the GL 4.5 specification's level-0 sampling (§8.14.2: GL_NEAREST and GL_LINEAR, with
-GL_REPEAT, GL_CLAMP_TO_EDGE and GL_MIRRORED_REPEAT), which the oracle uses. The host uploads textures as float32 (RGBA32F):
-llvmpipe filters those exactly (within 1e-6 of ``sample``), while it blends RGBA8 textures with
-8-bit weights (errors of 5e-3).
+GL_REPEAT, GL_CLAMP_TO_EDGE and GL_MIRRORED_REPEAT), which the oracle uses. The host uploads
+textures as float32 (RGBA32F): llvmpipe filters those exactly (within 1e-6 of ``sample``), while it
+blends RGBA8 textures with 8-bit weights (errors of 5e-3).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageFile
 
 from .errors import TextureError
 from .files import check_regular_file
@@ -79,7 +79,7 @@ def _load(path: Path, mtime_ns: int, size: int) -> np.ndarray:
     return texels
 
 
-def _stored_mode(image: Image.Image) -> str:
+def _stored_mode(image: ImageFile.ImageFile) -> str:
     """The mode of the pixels as the file stores them: Pillow opens a 16-bit RGB(A) or LA PNG as mode
     RGB(A), keeping each channel's high byte, and only its decoder's raw mode ('RGB;16B') says so."""
     if image.mode in _MODES:

@@ -162,15 +162,17 @@ class Renderer:
             for name, value in item.uniforms:
                 if name not in active:
                     continue  # declared, not needed, and dropped by the driver (check_interface said so)
+                # The plan's uniforms are plain uniforms; moderngl's stub types program[name] as any member.
+                uniform = cast(moderngl.Uniform, program[name])
                 if isinstance(value, bytes):
-                    program[name].write(value)
+                    uniform.write(value)
                 else:
-                    program[name].value = value
+                    uniform.value = value
             for unit, gl_texture in units:
                 gl_texture.use(unit)
             if light_range is not None:
                 assert self._lights is not None
-                program[LIGHT_BLOCK].binding = LIGHT_BLOCK_BINDING
+                cast(moderngl.UniformBlock, program[LIGHT_BLOCK]).binding = LIGHT_BLOCK_BINDING  # a block, by name
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING, offset=light_range[0], size=light_range[1])
             vao.render(moderngl.TRIANGLES)
         ctx.disable(moderngl.CULL_FACE)
