@@ -36,14 +36,15 @@ def cpu_seconds(pid: int) -> float:
 
 def start_xvfb() -> tuple[subprocess.Popen[bytes], str]:
     read_end, write_end = os.pipe()
-    server = subprocess.Popen(["Xvfb", "-displayfd", str(write_end), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"],
-                              pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    command = ["Xvfb", "-displayfd", str(write_end), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"]
+    server = subprocess.Popen(command, pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_end)
     with os.fdopen(read_end) as pipe:
         return server, f":{pipe.readline().strip()}"
 
 
-def measure(display: str, size: tuple[int, int], extra: list[str], seconds: float, server_pid: int) -> tuple[float, float]:
+def measure(display: str, size: tuple[int, int], extra: list[str], seconds: float,
+            server_pid: int) -> tuple[float, float]:
     """CPU % of one core used by a lab of this kind and by the X server, over ``seconds`` idle."""
     env = {**os.environ, "DISPLAY": display}
     lab = subprocess.Popen([sys.executable, str(LAB), "--size", "x".join(map(str, size)), *extra], env=env,
@@ -68,7 +69,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=10.0, help="idle time measured per run (default 10)")
     parser.add_argument("--rounds", type=int, default=3, help="runs of each kind, interleaved (default 3)")
-    parser.add_argument("--size", type=parse_size, default=(960, 540), metavar="WxH", help="window size (default 960x540)")
+    parser.add_argument("--size", type=parse_size, default=(960, 540), metavar="WxH",
+                        help="window size (default 960x540)")
     args = parser.parse_args()
     server, display = start_xvfb()
     results: dict[str, list[tuple[float, float]]] = {kind: [] for kind in KINDS}

@@ -256,7 +256,8 @@ class Panel:
         removed = None
         for i, light in enumerate(scene.lights):
             imgui.push_id(f"light{i}")
-            if imgui.tree_node(f"light {i}: {edits.light_kind(light)}###light"):  # ### : the id stays when the type changes
+            # ### : the id stays when the type changes
+            if imgui.tree_node(f"light {i}: {edits.light_kind(light)}###light"):
                 changed, _ = imgui.checkbox("on", i not in self._state.lights_off)
                 if changed:
                     self._outcome.state = toggle_light(self._state, i)

@@ -234,7 +234,7 @@ class Lab:
             texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self.heat = (key, texture)
         display = imgui.get_io().display_size
-        alpha = int(round(255 * self.panel.heatmap_opacity))
+        alpha = round(255 * self.panel.heatmap_opacity)
         imgui.get_background_draw_list().add_image(imgui.ImTextureRef(self.heat[1].glo), (0, 0),
                                                    (display.x, display.y), col=imgui.IM_COL32(255, 255, 255, alpha))
 
@@ -245,7 +245,7 @@ class Lab:
             light = self.state.scene.lights[gizmo.light]
             on = gizmo.light not in self.state.lights_off
             rgb = np.clip(light.diffuse[:3], 0.0, 1.0) if on else (0.4, 0.4, 0.4)
-            fill = imgui.IM_COL32(*(int(round(255 * c)) for c in rgb), 255)
+            fill = imgui.IM_COL32(*(int(round(255 * c)) for c in rgb), 255)  # noqa: RUF046 (NumPy 1.x rounds to float64)
             chosen = gizmo.light == selected
             outline = imgui.IM_COL32(255, 220, 0, 255) if chosen else imgui.IM_COL32(255, 255, 255, 220)
             for a, b in gizmo.segments:
