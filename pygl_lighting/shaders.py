@@ -19,6 +19,7 @@ SHADER_PAIRS = {
     "vertex": ("pgl_per_vertex.vert", "pgl_per_vertex.frag"),  # Gouraud shading
 }
 SOURCE_DIR = "src"  # the sources the shipped files are flattened from (they #include parts)
+ES_DIR = "es300"  # the same pairs in GLSL ES 3.00 (WebGL2), made from the desktop files by to_es300
 _INCLUDE = '#include "'
 
 
@@ -82,12 +83,63 @@ def flatten(name: str) -> str:
     return "\n".join([first, note, *rest]) + "\n"
 
 
-def main() -> None:
-    """Rewrite every shipped shader from its sources."""
+# GLSL ES 3.00 has no gl_PrimitiveID: with PGL_OUTPUT_ID the host feeds every vertex the index of
+# its triangle (a de-indexed mesh, three vertices a triangle) and the fragment stage reads it flat.
+ES_PRIMITIVE_ID_ATTRIBUTE = "a_primitive_id"
+ES_PRIMITIVE_ID_LOCATION = 5
+_ES_PRIMITIVE_ID_VARYING = "v_primitive_id"
+_ES_PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;")
+
+
+def _es_if_output_id(*lines: str) -> list[str]:
+    """``lines`` under PGL_OUTPUT_ID, which may still be undefined here (ES forbids undefined names in #if)."""
+    return ["#ifdef PGL_OUTPUT_ID", "#if PGL_OUTPUT_ID", *lines, "#endif", "#endif"]
+
+
+def to_es300(desktop: str, name: str) -> str:
+    """The GLSL ES 3.00 text of flattened desktop shader ``name``: ``#version 300 es``, highp
+    defaults, and the coverage id from a flat per-triangle attribute instead of gl_PrimitiveID."""
+    first, *rest = desktop.splitlines()
+    if first != "#version 330 core":
+        raise ShaderError(f"{name}:1: expected '#version 330 core', found {first!r}")
+    note = (f"// GLSL ES 3.00 (WebGL2) made from shaders/{name} by `python -m pygl_lighting.shaders`; "
+            f"PGL_OUTPUT_ID needs `in int {ES_PRIMITIVE_ID_ATTRIBUTE}` (location {ES_PRIMITIVE_ID_LOCATION}), "
+            "the triangle's index at each vertex of a de-indexed mesh.")
+    head = ["#version 300 es", note, *_ES_PRECISION]
+    if name.endswith(".vert"):
+        head += _es_if_output_id(f"layout(location = {ES_PRIMITIVE_ID_LOCATION}) in int {ES_PRIMITIVE_ID_ATTRIBUTE};",
+                                 f"flat out int {_ES_PRIMITIVE_ID_VARYING};")
+        body = "\n".join(rest)
+        main_open = "void main()\n{\n"
+        if body.count(main_open) != 1:
+            raise ShaderError(f"{name}: expected one 'void main()' followed by '{{' on its own line")
+        passed = "\n".join(_es_if_output_id(f"    {_ES_PRIMITIVE_ID_VARYING} = {ES_PRIMITIVE_ID_ATTRIBUTE};"))
+        body = body.replace(main_open, f"{main_open}{passed}\n")
+    else:
+        head += _es_if_output_id(f"flat in int {_ES_PRIMITIVE_ID_VARYING};")
+        body = "\n".join(rest).replace("gl_PrimitiveID", _ES_PRIMITIVE_ID_VARYING)
+    body = re.sub(r"compiles as-is in(\s*//)? any GL 3\.3 core app", r"compiles as-is in\1 any WebGL2 or OpenGL ES 3.0 app", body)
+    return "\n".join([*head, body]) + "\n"
+
+
+def shipped_texts() -> dict[str, str]:
+    """Every shipped file's text, by its path in the shader pack: the flattened desktop pairs and
+    their ES 3.00 versions in ``es300/``."""
+    texts = {}
     for pair in SHADER_PAIRS.values():
         for name in pair:
-            (shader_dir() / name).write_text(flatten(name), encoding="utf-8")
-            print(f"wrote shaders/{name}")
+            desktop = flatten(name)
+            texts[name] = desktop
+            texts[f"{ES_DIR}/{name}"] = to_es300(desktop, name)
+    return texts
+
+
+def main() -> None:
+    """Rewrite every shipped shader from its sources."""
+    (shader_dir() / ES_DIR).mkdir(exist_ok=True)
+    for path, text in shipped_texts().items():
+        (shader_dir() / path).write_text(text, encoding="utf-8")
+        print(f"wrote shaders/{path}")
 
 
 if __name__ == "__main__":

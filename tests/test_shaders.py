@@ -11,7 +11,16 @@ import pytest
 
 from pygl_lighting.gl.programs import ProgramCache
 from pygl_lighting.interface import defines
-from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, flatten, read_shader, shader_dir, with_defines
+from pygl_lighting.shaders import (
+    ES_DIR,
+    SHADER_PAIRS,
+    SOURCE_DIR,
+    flatten,
+    read_shader,
+    shader_dir,
+    shipped_texts,
+    with_defines,
+)
 from pygl_lighting.variant import ShaderVariant, all_variants, light_structure_variants, material_variants
 
 from .variants import stage_interface_variants
@@ -34,68 +43,86 @@ def _validate_each(*files: Path) -> str:
 
 PAIRS = list(SHADER_PAIRS.values())
 SHIPPED = [name for pair in PAIRS for name in pair]
+ES_SHIPPED = [f"{ES_DIR}/{name}" for name in SHIPPED]
+PACKS = ("", f"{ES_DIR}/")  # desktop GLSL 3.30 at the top, GLSL ES 3.00 in es300/
 
 
-def test_every_shipped_file_compiles_on_its_own():
-    files = sorted(shader_dir().glob("*.vert")) + sorted(shader_dir().glob("*.frag"))
+@pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
+def test_every_shipped_file_compiles_on_its_own(pack):
+    folder = shader_dir() / pack
+    files = sorted(folder.glob("*.vert")) + sorted(folder.glob("*.frag"))
     assert sorted(f.name for f in files) == sorted(SHIPPED)
     for f in files:
         assert _validate(f) == "", f.name
 
 
+@pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
-def test_shipped_pair_links_with_defaults(pair):
-    assert _validate(*(shader_dir() / name for name in pair)) == ""
+def test_shipped_pair_links_with_defaults(pair, pack):
+    assert _validate(*(shader_dir() / f"{pack}{name}" for name in pair)) == ""
 
 
+@pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
-def test_define_flags_as_a_foreign_app_would_pass_them(pair):
+def test_define_flags_as_a_foreign_app_would_pass_them(pair, pack):
     d = ("-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POINT_LIGHTS=3", "-DPGL_SPECULAR_MODEL=PGL_PHONG",
-         "-DPGL_ATTENUATION_CLAMP=0")
-    assert _validate(*(shader_dir() / name for name in pair), defines=d) == ""
+         "-DPGL_ATTENUATION_CLAMP=0", "-DPGL_OUTPUT_ID=1")
+    assert _validate(*(shader_dir() / f"{pack}{name}" for name in pair), defines=d) == ""
 
 
-@pytest.mark.parametrize("name", SHIPPED)
-def test_shipped_files_are_flattened_from_the_current_sources(name):
+@pytest.mark.parametrize("name", SHIPPED + ES_SHIPPED)
+def test_shipped_files_are_generated_from_the_current_sources(name):
     """The standalone files must be what `python -m pygl_lighting.shaders` makes of shaders/src."""
-    assert read_shader(name) == flatten(name), f"run: python -m pygl_lighting.shaders ({name} is stale)"
+    assert read_shader(name) == shipped_texts()[name], f"run: python -m pygl_lighting.shaders ({name} is stale)"
     assert "#include" not in read_shader(name)
-    assert (shader_dir() / SOURCE_DIR / name).is_file()
+    assert (shader_dir() / SOURCE_DIR / name.removeprefix(f"{ES_DIR}/")).is_file()
+
+
+def test_es_files_are_es_300_with_highp_and_no_primitive_id():
+    for name in ES_SHIPPED:
+        es = read_shader(name)
+        assert es.startswith("#version 300 es\n"), name
+        assert all(f"precision highp {t};" in es for t in ("float", "int", "sampler2D")), name
+        assert "gl_PrimitiveID" not in es, name
 
 
 def test_bad_knob_values_stop_compilation_with_a_message():
-    for name in SHIPPED:
+    for name in SHIPPED + ES_SHIPPED:
         out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POINT_LIGHTS=8",))
         assert "at most 8 lights" in out, name
-    out = _validate(shader_dir() / "pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
-    assert "PGL_SPECULAR_MODEL must be" in out
+    for pack in PACKS:
+        out = _validate(shader_dir() / f"{pack}pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
+        assert "PGL_SPECULAR_MODEL must be" in out
 
 
-def _write_pair(directory: Path, stem: str, variant: ShaderVariant) -> list[Path]:
+def _write_pair(directory: Path, stem: str, variant: ShaderVariant, pack: str = "") -> list[Path]:
     files = []
     for name in SHADER_PAIRS[variant.shading]:
         path = directory / f"{stem}{Path(name).suffix}"
-        path.write_text(with_defines(read_shader(name), defines(variant)))
+        path.write_text(with_defines(read_shader(f"{pack}{name}"), defines(variant)))
         files.append(path)
     return files
 
 
 @pytest.mark.slow
-def test_every_host_variant_compiles(tmp_path):
+@pytest.mark.parametrize(("pack", "stride"), [("", 1), (f"{ES_DIR}/", 8)], ids=("glsl330", "glsl300es"))
+def test_every_host_variant_compiles(tmp_path, pack, stride):
     """Each stage of every variant of both families (every light structure; every material and
     texture configuration), compiled by glslangValidator in batches (one process compiles many
-    files, each on its own), so that all 114,512 take under two minutes (107 s measured)."""
+    files, each on its own), so that all 114,512 take under two minutes (107 s measured). The ES
+    files are the same text with a fixed head, so every 8th variant of each family stands for them."""
     variants = list(all_variants())
     # shaders/README.md quotes these counts.
     assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)
     assert len(set(variants)) == len(variants) == 97312 + 17200
+    variants = variants[::stride]
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 
     def check(indexed: tuple[int, list[ShaderVariant]]) -> str:
         number, batch = indexed
         directory = tmp_path / str(number)
         directory.mkdir()
-        files = [f for i, variant in enumerate(batch) for f in _write_pair(directory, str(i), variant)]
+        files = [f for i, variant in enumerate(batch) for f in _write_pair(directory, str(i), variant, pack)]
         problem = _validate_each(*files)
         shutil.rmtree(directory)
         return problem
@@ -105,13 +132,14 @@ def test_every_host_variant_compiles(tmp_path):
     assert failures == []
 
 
-def test_every_stage_interface_links(tmp_path):
+@pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
+def test_every_stage_interface_links(tmp_path, pack):
     """The stages of a pair agree when compiled with the same defines: link one variant for each
     distinct interface between them (which varyings and outputs exist)."""
     representatives = stage_interface_variants()
     assert len(representatives) == 264
     for i, variant in enumerate(representatives):
-        assert _validate(*_write_pair(tmp_path, str(i), variant)) == "", variant
+        assert _validate(*_write_pair(tmp_path, str(i), variant, pack)) == "", variant
 
 
 def test_a_spread_of_variants_links_on_the_real_driver(ctx):
