@@ -118,7 +118,8 @@ def to_es300(desktop: str, name: str) -> str:
     else:
         head += _es_if_output_id(f"flat in int {_ES_PRIMITIVE_ID_VARYING};")
         body = "\n".join(rest).replace("gl_PrimitiveID", _ES_PRIMITIVE_ID_VARYING)
-    body = re.sub(r"compiles as-is in(\s*//)? any GL 3\.3 core app", r"compiles as-is in\1 any WebGL2 or OpenGL ES 3.0 app", body)
+    body = re.sub(r"compiles as-is in(\s*//)? any GL 3\.3 core app",
+                  r"compiles as-is in\1 any WebGL2 or OpenGL ES 3.0 app", body)
     return "\n".join([*head, body]) + "\n"
 
 

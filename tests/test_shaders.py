@@ -15,7 +15,6 @@ from pygl_lighting.shaders import (
     ES_DIR,
     SHADER_PAIRS,
     SOURCE_DIR,
-    flatten,
     read_shader,
     shader_dir,
     shipped_texts,
