@@ -79,6 +79,23 @@ def _parser() -> argparse.ArgumentParser:
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
     bench_command.add_parser(commands, parse_size)
+
+    export = commands.add_parser("export", help="write a scene's shader pairs with their defines, interface.json "
+                                                "and a README for another host program")
+    export.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+    export.add_argument("--target", choices=("glsl330", "glsl300es"), default="glsl330",
+                        help="desktop GLSL 3.30 core (default) or GLSL ES 3.00 (WebGL2)")
+    export.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
+    export.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                        help="the view's size, for the projection's aspect (default 960x540)")
+
+    defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs")
+    defines.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+    defines.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                         help="the view's size: objects outside the view are not drawn (default 960x540)")
+
+    commands.add_parser("shaders-dir", help="print the folder of the installed shader pack")
+
     return parser
 
 
@@ -226,8 +243,35 @@ def _examples(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export(args: argparse.Namespace) -> int:
+    from .export import export_scene
+    from .scene_file import load_scene
+
+    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size).files:
+        print(f"wrote {path}")
+    return 0
+
+
+def _defines(args: argparse.Namespace) -> int:
+    from .export import defines_by_object
+    from .scene_file import load_scene
+
+    for name, values in defines_by_object(load_scene(args.scene), args.size):
+        print(f"{name}:")
+        for key, value in values.items():
+            print(f"  #define {key} {value}")
+    return 0
+
+
+def _shaders_dir(args: argparse.Namespace) -> int:
+    from .shaders import shader_dir
+
+    print(shader_dir())
+    return 0
+
+
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
-            "bench": bench_command.run}
+            "bench": bench_command.run, "export": _export, "defines": _defines, "shaders-dir": _shaders_dir}
 
 
 def main(argv: list[str] | None = None) -> int:

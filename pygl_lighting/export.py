@@ -1,0 +1,249 @@
+"""A scene's shaders and their contract, written out for someone else's host program. No OpenGL here.
+
+``export_scene`` writes, for every variant the scene's render plan uses, the flattened shader
+pair of a target (desktop GLSL 3.30 or GLSL ES 3.00) with the variant's ``#define``s written in,
+an ``interface.json`` (attributes with locations, each object's uniform values, the light block's
+byte layout and each object's lights, samplers with units and maps) and a short ``README.md``.
+Everything comes from the render plan (``plan.plan_render``) and the interface tables
+(``interface``), so an exported scene is exactly what ``pygl-lighting render`` draws.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, cast
+
+import numpy as np
+
+from .errors import PglError
+from .geometry import build_mesh, require
+from .interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, LIGHT_DTYPE, LIGHT_ORDER, SAMPLERS, UniformValue, defines
+from .model import Attribute, Light, Scene, TextureMap
+from .plan import DrawItem, RenderPlan, plan_render
+from .shaders import (
+    ES_DIR,
+    ES_PRIMITIVE_ID_ATTRIBUTE,
+    ES_PRIMITIVE_ID_LOCATION,
+    SHADER_PAIRS,
+    read_shader,
+    with_defines,
+)
+from .textures import load_texture
+from .transforms import model_matrix
+from .variant import ShaderVariant, active_lights
+
+Target = Literal["glsl330", "glsl300es"]
+TARGET_DIRS: dict[Target, str] = {"glsl330": "", "glsl300es": f"{ES_DIR}/"}  # where each pack's pairs are
+INTERFACE_FORMAT = "pygl-lighting-interface/1"
+
+
+class ExportError(PglError):
+    """An export that cannot be written."""
+
+
+def variant_names(plan: RenderPlan) -> dict[ShaderVariant, str]:
+    """A file stem for each distinct variant of ``plan``, in draw order: ``variant0``, ``variant1``..."""
+    names: dict[ShaderVariant, str] = {}
+    for item in plan.items:
+        names.setdefault(item.variant, f"variant{len(names)}")
+    return names
+
+
+def shader_pair(variant: ShaderVariant, target: Target) -> dict[str, str]:
+    """The pair's text with ``variant``'s defines written in, by file suffix ("vert", "frag")."""
+    return {name.rsplit(".", 1)[1]: with_defines(read_shader(TARGET_DIRS[target] + name), defines(variant), name)
+            for name in SHADER_PAIRS[variant.shading]}
+
+
+def uniform_json(value: UniformValue) -> Any:
+    """A uniform value as JSON: matrices (float32 bytes) as their column-major floats."""
+    if isinstance(value, bytes):
+        return np.frombuffer(value, np.float32).tolist()
+    return list(value) if isinstance(value, tuple) else value
+
+
+_LIGHT_FIELDS: Mapping[str, tuple[Any, ...]] = LIGHT_DTYPE.fields or {}  # structured: never None
+
+
+def light_block_layout() -> dict[str, Any]:
+    """The std140 light block: its name, binding, the array stride, and each field's byte offset."""
+    fields = []
+    for name, (kind, offset, *_) in _LIGHT_FIELDS.items():
+        components = kind.shape[0] if kind.shape else 1
+        fields.append({"name": name, "offset": offset, "type": f"vec{components}" if components > 1 else "float",
+                       "components": components})
+    return {"block": LIGHT_BLOCK, "layout": "std140", "binding": LIGHT_BLOCK_BINDING, "array": "u_light",
+            "stride": LIGHT_DTYPE.itemsize, "order": list(LIGHT_ORDER), "fields": fields}
+
+
+def lights_json(lights: bytes) -> list[dict[str, Any]]:
+    """A draw's light block bytes as one dict of field values per light (eye space)."""
+    block = np.frombuffer(lights, LIGHT_DTYPE)
+    return [{name: np.asarray(light[name]).tolist() for name in _LIGHT_FIELDS} for light in block]
+
+
+def attributes_json(variant: ShaderVariant, item: DrawItem, target: Target) -> list[dict[str, Any]]:
+    """The vertex attributes the variant reads, with locations and the mesh field that feeds them."""
+    rows = [{"name": a.name, "location": a.location, "type": a.glsl_type, "mesh_field": a.mesh_field}
+            for a in item.attributes]
+    if target == "glsl300es" and variant.output_id:
+        rows.append({"name": ES_PRIMITIVE_ID_ATTRIBUTE, "location": ES_PRIMITIVE_ID_LOCATION, "type": "int",
+                     "mesh_field": "the triangle's index, at each of its three vertices (a de-indexed mesh)"})
+    return rows
+
+
+def _maps_json(item: DrawItem) -> list[dict[str, Any]]:
+    sampler_of = {s.unit: s for s in SAMPLERS}
+    return [{"unit": unit, "sampler": sampler_of[unit].name, "path": str(texture.path), "filter": texture.filter,
+             "wrap": list(texture.wrap), "border_color": list(texture.border_color)} for unit, texture in item.maps]
+
+
+def interface_json(plan: RenderPlan, target: Target) -> dict[str, Any]:
+    """What a host needs to draw ``plan`` with the exported pairs, as JSON-ready data."""
+    names = variant_names(plan)
+    first_item = {item.variant: item for item in reversed(plan.items)}
+    variants = {}
+    for variant, name in names.items():
+        item = first_item[variant]
+        variants[name] = {
+            "shading": variant.shading,
+            "files": {suffix: f"{name}.{suffix}" for suffix in ("vert", "frag")},
+            "defines": defines(variant),
+            "attributes": attributes_json(variant, item, target),
+            "uniforms": [uniform for uniform, _ in item.uniforms if uniform not in {s.name for s in SAMPLERS}],
+            "samplers": [{"name": s.name, "unit": s.unit, "map": s.map} for s in SAMPLERS if s.needed(variant)],
+            "light_block": bool(item.lights),
+        }
+    objects = [{"name": item.name, "object_index": item.object_index, "variant": names[item.variant],
+                "cull_back_faces": item.cull_back_faces,
+                "uniforms": {name: uniform_json(value) for name, value in item.uniforms},
+                "lights": lights_json(item.lights), "maps": _maps_json(item)} for item in plan.items]
+    return {"format": INTERFACE_FORMAT, "target": target, "size": list(plan.size),
+            "background": list(plan.background), "coordinate_space": "eye space: lights are already moved there "
+            "by the view matrix; u_model_view is view x model", "light_block": light_block_layout(),
+            "variants": variants, "objects": objects}
+
+
+def _readme(scene: Scene, plan: RenderPlan, target: Target) -> str:
+    names = variant_names(plan)
+    lines = [f"# Shaders for {scene.source}", "",
+             f"Exported by `pygl-lighting export --target {target}` for a {plan.size[0]}x{plan.size[1]} view.",
+             "Each `variantN.vert`/`.frag` pair is standalone, its `#define`s written in after `#version`.",
+             "`interface.json` lists, per variant, the attributes (location, mesh field), uniforms, samplers "
+             "(texture unit) and whether it reads the light block; per object, every uniform's value "
+             "(matrices column-major), its lights as the std140 block's fields (eye space) and its maps.",
+             "", "| object | variant | shading |", "|---|---|---|"]
+    lines += [f"| {item.name} | {names[item.variant]} | {item.variant.shading} |" for item in plan.items]
+    if target == "glsl300es":
+        lines += ["", f"GLSL ES has no gl_PrimitiveID: where `PGL_OUTPUT_ID` is 1, feed `{ES_PRIMITIVE_ID_ATTRIBUTE}` "
+                  f"(int, location {ES_PRIMITIVE_ID_LOCATION}) the triangle's index on a de-indexed mesh."]
+    return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True)
+class Export:
+    """The files ``export_scene`` wrote."""
+
+    files: tuple[Path, ...]
+
+
+def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int]) -> Export:
+    """Write the scene's shader pairs, ``interface.json`` and ``README.md`` into folder ``out``."""
+    if out.exists() and not out.is_dir():
+        raise ExportError(f"-o: {out}: is not a folder")
+    plan = plan_render(scene, size)
+    texts = {f"{name}.{suffix}": text for variant, name in variant_names(plan).items()
+             for suffix, text in shader_pair(variant, target).items()}
+    texts["interface.json"] = json.dumps(interface_json(plan, target), indent=1) + "\n"
+    texts["README.md"] = _readme(scene, plan, target)
+    written = []
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for file_name, text in texts.items():
+            (out / file_name).write_text(text, encoding="utf-8")
+            written.append(out / file_name)
+    except OSError as exc:
+        raise ExportError(f"-o: {out}: cannot write ({exc.strerror or exc})") from None
+    return Export(tuple(written))
+
+
+def defines_by_object(scene: Scene, size: tuple[int, int]) -> list[tuple[str, dict[str, int | str]]]:
+    """Each drawn object's name and the #defines its pair is compiled with, in draw order."""
+    return [(item.name, defines(item.variant)) for item in plan_render(scene, size).items]
+
+
+# ---- the WebGL2 page's scene ------------------------------------------------------------------
+
+WEB_FORMAT = "pygl-lighting-web/1"
+# The uniforms the page computes itself from the camera it orbits (all others come from the plan).
+VIEW_UNIFORMS = ("u_model_view", "u_projection", "u_normal_matrix")
+_WEBGL_WRAPS = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT"}
+
+
+def _base64(array: np.ndarray, dtype: str) -> str:
+    return base64.b64encode(np.ascontiguousarray(array, dtype).tobytes()).decode("ascii")
+
+
+def _web_attributes(item: DrawItem) -> list[dict[str, Any]]:
+    """The attributes' data de-indexed (three vertices a triangle), as the ES coverage id needs."""
+    mesh = build_mesh(item.mesh)
+    corners = mesh.indices.reshape(-1)
+    rows = []
+    for a in item.attributes:
+        if a.mesh_field in ("positions", "normals"):
+            values = getattr(mesh, a.mesh_field)
+        else:
+            values = require(item.mesh, cast(Attribute, a.mesh_field), f"object {item.name!r}'s material")
+        values = np.asarray(values, np.float64).reshape(len(mesh.positions), -1)[corners]
+        rows.append({"name": a.name, "location": a.location, "components": values.shape[1],
+                     "data": _base64(values, "<f4")})
+    return rows
+
+
+def _web_map(unit: int, texture: TextureMap, where: str) -> dict[str, Any]:
+    bad = [wrap for wrap in texture.wrap if wrap not in _WEBGL_WRAPS]
+    if bad:
+        raise ExportError(f"{where}: {texture.path}: WebGL2 has no {bad[0]!r} wrap (no CLAMP_TO_BORDER)")
+    texels = load_texture(texture.path)
+    return {"unit": unit, "width": texels.shape[1], "height": texels.shape[0], "texels": _base64(texels, "<f4"),
+            "filter": "NEAREST" if texture.filter == "nearest" else "LINEAR",
+            "wrap": [_WEBGL_WRAPS[wrap] for wrap in texture.wrap]}
+
+
+def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
+    """A light's view-independent block fields, and its world-space vectors for the page to move to eye space."""
+    return {"type": light.type, "vector": list(light.vector), "spot_direction": list(light.spot_direction),
+            "fields": fields}
+
+
+def web_scene(scene: Scene, size: tuple[int, int]) -> dict[str, Any]:
+    """What the WebGL2 page draws ``scene`` from: per object its ES pair and defines, its uniforms
+    (less ``VIEW_UNIFORMS``), model matrix, lights and de-indexed attributes, and the camera the page
+    starts from. Nothing is culled (the page orbits), so every active light and object is there."""
+    plan = plan_render(scene, size, ids=True, light_epsilon=0.0, cull_outside_view=False, cull_back_faces=False)
+    objects = []
+    for item in plan.items:
+        obj = scene.objects[item.object_index]
+        where = f"{scene.source}: object {item.name!r}"
+        objects.append({
+            "name": item.name,
+            "shaders": {name.rsplit(".", 1)[1]: f"{ES_DIR}/{name}" for name in SHADER_PAIRS[item.variant.shading]},
+            "defines": defines(item.variant),
+            "model": model_matrix(obj.transform).T.reshape(-1).tolist(),  # column-major, float64
+            "uniforms": {name: uniform_json(value) for name, value in item.uniforms if name not in VIEW_UNIFORMS},
+            "view_uniforms": [name for name, _ in item.uniforms if name in VIEW_UNIFORMS],
+            "lights": [_web_light(light, fields)
+                       for light, fields in zip(active_lights(scene, obj), lights_json(item.lights))],
+            "attributes": _web_attributes(item),
+            "primitive_id_location": ES_PRIMITIVE_ID_LOCATION,
+            "maps": [_web_map(unit, texture, where) for unit, texture in item.maps],
+        })
+    camera = scene.camera
+    return {"format": WEB_FORMAT, "source": scene.source, "background": list(scene.background),
+            "camera": {"eye": list(camera.eye), "target": list(camera.target), "up": list(camera.up),
+                       "fov_y_deg": camera.fov_y_deg, "near": camera.near, "far": camera.far},
+            "light_block": light_block_layout(), "objects": objects}

@@ -1,0 +1,105 @@
+"""``pygl-lighting export``, ``defines`` and ``shaders-dir``: what another host program is given."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pygl_lighting.cli import main
+from pygl_lighting.export import VIEW_UNIFORMS, ExportError, interface_json, web_scene
+from pygl_lighting.interface import LIGHT_DTYPE, defines
+from pygl_lighting.plan import plan_render
+from pygl_lighting.scene_file import load_scene
+from pygl_lighting.shaders import ES_DIR, shader_dir
+
+REPO = Path(__file__).resolve().parents[1]
+EXAMPLE = REPO / "examples" / "lecture_material_sources.json"  # three objects, three variants, two maps
+GLSLANG = shutil.which("glslangValidator")
+
+
+@pytest.mark.parametrize("target", ["glsl330", "glsl300es"])
+def test_export_writes_a_linkable_pair_per_variant_and_the_interface(tmp_path, capsys, target):
+    assert main(["export", str(EXAMPLE), "--target", target, "-o", str(tmp_path), "--size", "160x100"]) == 0
+    written = {line.removeprefix("wrote ") for line in capsys.readouterr().out.splitlines()}
+    data = json.loads((tmp_path / "interface.json").read_text())
+    plan = plan_render(load_scene(EXAMPLE), (160, 100))
+    assert data == json.loads(json.dumps(interface_json(plan, target)))
+    assert len(data["variants"]) == len({item.variant for item in plan.items}) == 3
+    assert written == {str(tmp_path / f) for v in data["variants"].values() for f in v["files"].values()} | {
+        str(tmp_path / "interface.json"), str(tmp_path / "README.md")}
+    for name, variant in data["variants"].items():
+        vert = (tmp_path / variant["files"]["vert"]).read_text()
+        assert vert.startswith("#version 300 es\n" if target == "glsl300es" else "#version 330 core\n")
+        assert all(f"#define {key} {value}\n" in vert for key, value in variant["defines"].items()), name
+        if GLSLANG:
+            files = [str(tmp_path / variant["files"][s]) for s in ("vert", "frag")]
+            result = subprocess.run([GLSLANG, "-l", *files], capture_output=True, text=True)
+            assert result.returncode == 0, result.stdout
+    # Each object's values are the plan's: the light block field by field, every uniform.
+    for obj, item in zip(data["objects"], plan.items):
+        block = np.frombuffer(item.lights, LIGHT_DTYPE)
+        assert [light["position"] for light in obj["lights"]] == block["position"].tolist()
+        assert set(obj["uniforms"]) == {name for name, _ in item.uniforms}
+    layout = data["light_block"]
+    assert layout["stride"] == 96 and [f["offset"] for f in layout["fields"]][:5] == [0, 16, 32, 48, 64]
+
+
+def test_es_export_names_the_primitive_id_attribute_where_the_coverage_is_on():
+    plan = plan_render(load_scene(EXAMPLE), (160, 100), ids=True)
+    es = interface_json(plan, "glsl300es")["variants"]["variant0"]["attributes"]
+    desktop = interface_json(plan, "glsl330")["variants"]["variant0"]["attributes"]
+    assert [a["name"] for a in es] == [a["name"] for a in desktop] + ["a_primitive_id"]
+    assert es[-1]["location"] == 5
+
+
+def test_defines_prints_each_objects_defines(capsys):
+    assert main(["defines", str(EXAMPLE)]) == 0
+    out = capsys.readouterr().out
+    for item in plan_render(load_scene(EXAMPLE), (960, 540)).items:
+        block = out.split(f"{item.name}:\n", 1)[1]
+        for key, value in defines(item.variant).items():
+            assert f"  #define {key} {value}\n" in block
+
+
+def test_shaders_dir_prints_the_pack_with_both_targets(capsys):
+    assert main(["shaders-dir"]) == 0
+    folder = Path(capsys.readouterr().out.strip())
+    assert folder == shader_dir()
+    assert (folder / "pgl_per_fragment.frag").is_file() and (folder / ES_DIR / "pgl_per_fragment.frag").is_file()
+
+
+def test_export_into_a_file_is_a_one_line_error(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    assert main(["export", "-o", str(tmp_path / "afile")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "afile" in err and "is not a folder" in err
+
+
+def test_web_scene_leaves_the_view_to_the_page_and_keeps_every_light():
+    scene = load_scene()
+    data = web_scene(scene, (160, 100))
+    assert sorted(o["name"] for o in data["objects"]) == sorted(o.name for o in scene.objects)  # none culled
+    for obj in data["objects"]:
+        assert not set(obj["uniforms"]) & set(VIEW_UNIFORMS)
+        assert obj["defines"]["PGL_OUTPUT_ID"] == 1
+        assert len(obj["lights"]) == obj["defines"]["PGL_NUM_DIRECTIONAL_LIGHTS"] + \
+            obj["defines"]["PGL_NUM_POINT_LIGHTS"] + obj["defines"]["PGL_NUM_SPOT_LIGHTS"]
+        positions = next(a for a in obj["attributes"] if a["name"] == "a_position")
+        assert positions["components"] == 3
+
+
+def test_web_scene_refuses_a_border_wrap_webgl_lacks(tmp_path):
+    data = json.loads(EXAMPLE.read_text())
+    for obj in data["objects"]:
+        if "texture" in obj:
+            obj["texture"]["wrap"] = ["border", "repeat"]
+    shutil.copytree(REPO / "examples", tmp_path, dirs_exist_ok=True)  # the mesh and map it reads
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ExportError, match=r"textured torus.*WebGL2 has no 'border' wrap"):
+        web_scene(load_scene(path), (160, 100))
