@@ -96,7 +96,20 @@ def _parser() -> argparse.ArgumentParser:
 
     commands.add_parser("shaders-dir", help="print the folder of the installed shader pack")
 
+    serve = commands.add_parser("serve", help="serve the WebGL2 page on 127.0.0.1 and print its URL")
+    serve.add_argument("scene", nargs="?", help="scene file (JSON) shown first; default: the built-in scene")
+    serve.add_argument("--port", type=_port, default=8000, help="port (default 8000; 0 picks a free one)")
     return parser
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a port number, not {text!r}") from None
+    if not (0 <= value <= 65535):
+        raise argparse.ArgumentTypeError(f"must be in [0, 65535], not {text!r}")
+    return value
 
 
 def _threshold(text: str) -> float:
@@ -270,8 +283,18 @@ def _shaders_dir(args: argparse.Namespace) -> int:
     return 0
 
 
+def _serve(args: argparse.Namespace) -> int:
+    from .scene_file import load_scene
+    from .web_server import serve
+
+    scene = load_scene(args.scene)  # a bad scene fails here, before anything listens
+    serve(scene.source, args.port)
+    return 0
+
+
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
-            "bench": bench_command.run, "export": _export, "defines": _defines, "shaders-dir": _shaders_dir}
+            "bench": bench_command.run, "export": _export, "defines": _defines, "shaders-dir": _shaders_dir,
+            "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,12 +1,13 @@
 #!/bin/sh
 # Everything pygl_lighting needs on a Debian machine, idempotent: the system packages (Mesa EGL,
-# OSMesa, glslangValidator, and Xvfb for the windowed demo's test) through apt where missing, then
-# a virtual environment in .venv with the package and its test and window extras.
+# OSMesa, glslangValidator, Xvfb for the windowed demo's test, Chromium for the WebGL2 page's test)
+# through apt where missing, then a virtual environment in .venv with the package and its test,
+# window and web extras.
 set -eu
 cd "$(dirname "$0")/.."
 
 need=""
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb; do
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb chromium; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need="$need $pkg"
 done
 # Debian's own python3 needs python3-venv for `python3 -m venv` to bring pip.
@@ -20,4 +21,4 @@ if [ -n "$need" ]; then
 fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
-.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[test,window]"
+.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[test,window,web]"
