@@ -39,6 +39,7 @@ from .variant import ShaderVariant, active_lights
 Target = Literal["glsl330", "glsl300es"]
 TARGET_DIRS: dict[Target, str] = {"glsl330": "", "glsl300es": f"{ES_DIR}/"}  # where each pack's pairs are
 INTERFACE_FORMAT = "pygl-lighting-interface/1"
+SCENE_DATA = "scene_data.json"  # what the example hosts (examples/hosts/) draw from
 
 
 class ExportError(PglError):
@@ -136,6 +137,9 @@ def _readme(scene: Scene, plan: RenderPlan, target: Target) -> str:
              "`interface.json` lists, per variant, the attributes (location, mesh field), uniforms, samplers "
              "(texture unit) and whether it reads the light block; per object, every uniform's value "
              "(matrices column-major), its lights as the std140 block's fields (eye space) and its maps.",
+             f"`{SCENE_DATA}` has what the example hosts (examples/hosts/ in pygl_lighting's repository) draw: "
+             "each object's de-indexed vertex attributes (base64 float32), model matrix, world-space lights, "
+             "map texels, and the camera.",
              "", "| object | variant | shading |", "|---|---|---|"]
     lines += [f"| {item.name} | {names[item.variant]} | {item.variant.shading} |" for item in plan.items]
     if target == "glsl300es":
@@ -155,10 +159,13 @@ def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int])
     """Write the scene's shader pairs, ``interface.json`` and ``README.md`` into folder ``out``."""
     if out.exists() and not out.is_dir():
         raise ExportError(f"-o: {out}: is not a folder")
-    plan = plan_render(scene, size)
-    texts = {f"{name}.{suffix}": text for variant, name in variant_names(plan).items()
+    plan = host_plan(scene, size)
+    names = variant_names(plan)
+    texts = {f"{name}.{suffix}": text for variant, name in names.items()
              for suffix, text in shader_pair(variant, target).items()}
     texts["interface.json"] = json.dumps(interface_json(plan, target), indent=1) + "\n"
+    files = {variant: {suffix: f"{name}.{suffix}" for suffix in ("vert", "frag")} for variant, name in names.items()}
+    texts[SCENE_DATA] = json.dumps(scene_data(scene, plan, target, files)) + "\n"
     texts["README.md"] = _readme(scene, plan, target)
     written = []
     try:
@@ -173,15 +180,16 @@ def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int])
 
 def defines_by_object(scene: Scene, size: tuple[int, int]) -> list[tuple[str, dict[str, int | str]]]:
     """Each drawn object's name and the #defines its pair is compiled with, in draw order."""
-    return [(item.name, defines(item.variant)) for item in plan_render(scene, size).items]
+    return [(item.name, defines(item.variant)) for item in host_plan(scene, size).items]
 
 
-# ---- the WebGL2 page's scene ------------------------------------------------------------------
+# ---- scene data: what a host draws from (the WebGL2 page, examples/hosts/) -------------------
 
-WEB_FORMAT = "pygl-lighting-web/1"
+SCENE_DATA_FORMAT = "pygl-lighting-scene-data/1"
 # The uniforms the page computes itself from the camera it orbits (all others come from the plan).
 VIEW_UNIFORMS = ("u_model_view", "u_projection", "u_normal_matrix")
-_WEBGL_WRAPS = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT"}
+# The GL names of the wraps; WebGL2 (ES 3.0) has no CLAMP_TO_BORDER.
+_GL_WRAPS = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT", "border": "CLAMP_TO_BORDER"}
 
 
 def _base64(array: np.ndarray, dtype: str) -> str:
@@ -204,14 +212,15 @@ def _web_attributes(item: DrawItem) -> list[dict[str, Any]]:
     return rows
 
 
-def _web_map(unit: int, texture: TextureMap, where: str) -> dict[str, Any]:
-    bad = [wrap for wrap in texture.wrap if wrap not in _WEBGL_WRAPS]
-    if bad:
-        raise ExportError(f"{where}: {texture.path}: WebGL2 has no {bad[0]!r} wrap (no CLAMP_TO_BORDER)")
+def _web_map(unit: int, texture: TextureMap, target: Target, where: str) -> dict[str, Any]:
+    """A map as float32 RGBA texels (row 0 the image's bottom row, as the host uploads them) and
+    its GL filter and wraps."""
+    if target == "glsl300es" and "border" in texture.wrap:
+        raise ExportError(f"{where}: {texture.path}: WebGL2 has no 'border' wrap (no CLAMP_TO_BORDER)")
     texels = load_texture(texture.path)
     return {"unit": unit, "width": texels.shape[1], "height": texels.shape[0], "texels": _base64(texels, "<f4"),
             "filter": "NEAREST" if texture.filter == "nearest" else "LINEAR",
-            "wrap": [_WEBGL_WRAPS[wrap] for wrap in texture.wrap]}
+            "wrap": [_GL_WRAPS[wrap] for wrap in texture.wrap], "border_color": list(texture.border_color)}
 
 
 def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
@@ -220,18 +229,24 @@ def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
             "fields": fields}
 
 
-def web_scene(scene: Scene, size: tuple[int, int]) -> dict[str, Any]:
-    """What the WebGL2 page draws ``scene`` from: per object its ES pair and defines, its uniforms
-    (less ``VIEW_UNIFORMS``), model matrix, lights and de-indexed attributes, and the camera the page
-    starts from. Nothing is culled (the page orbits), so every active light and object is there."""
-    plan = plan_render(scene, size, ids=True, light_epsilon=0.0, cull_outside_view=False, cull_back_faces=False)
+def host_plan(scene: Scene, size: tuple[int, int], ids: bool = False) -> RenderPlan:
+    """The plan another host draws from: nothing culled (its camera may move, and it knows nothing
+    of our culling), so every object is there with every light that can light it."""
+    return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False, cull_back_faces=False)
+
+
+def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dict[ShaderVariant, dict[str, str]]
+               ) -> dict[str, Any]:
+    """What a host draws ``plan`` from: per object its pair's files (``shader_files``, by suffix)
+    and defines, its uniforms less ``VIEW_UNIFORMS``, model matrix, lights (world-space vectors and
+    the other block fields) and de-indexed attributes; the scene's camera and background."""
     objects = []
     for item in plan.items:
         obj = scene.objects[item.object_index]
         where = f"{scene.source}: object {item.name!r}"
         objects.append({
             "name": item.name,
-            "shaders": {name.rsplit(".", 1)[1]: f"{ES_DIR}/{name}" for name in SHADER_PAIRS[item.variant.shading]},
+            "shaders": shader_files[item.variant],
             "defines": defines(item.variant),
             "model": model_matrix(obj.transform).T.reshape(-1).tolist(),  # column-major, float64
             "uniforms": {name: uniform_json(value) for name, value in item.uniforms if name not in VIEW_UNIFORMS},
@@ -239,11 +254,21 @@ def web_scene(scene: Scene, size: tuple[int, int]) -> dict[str, Any]:
             "lights": [_web_light(light, fields)
                        for light, fields in zip(active_lights(scene, obj), lights_json(item.lights))],
             "attributes": _web_attributes(item),
-            "primitive_id_location": ES_PRIMITIVE_ID_LOCATION,
-            "maps": [_web_map(unit, texture, where) for unit, texture in item.maps],
+            "primitive_id_location": ES_PRIMITIVE_ID_LOCATION if target == "glsl300es" else None,
+            "maps": [_web_map(unit, texture, target, where) for unit, texture in item.maps],
         })
     camera = scene.camera
-    return {"format": WEB_FORMAT, "source": scene.source, "background": list(scene.background),
+    return {"format": SCENE_DATA_FORMAT, "target": target, "source": scene.source,
+            "background": list(scene.background),
             "camera": {"eye": list(camera.eye), "target": list(camera.target), "up": list(camera.up),
                        "fov_y_deg": camera.fov_y_deg, "near": camera.near, "far": camera.far},
             "light_block": light_block_layout(), "objects": objects}
+
+
+def web_scene(scene: Scene, size: tuple[int, int]) -> dict[str, Any]:
+    """What the WebGL2 page draws ``scene`` from: ``scene_data`` with the pack's ES pairs (the page
+    writes the defines in) and the coverage output on, so a test can check the page's image."""
+    plan = host_plan(scene, size, ids=True)
+    files = {item.variant: {name.rsplit(".", 1)[1]: f"{ES_DIR}/{name}" for name in SHADER_PAIRS[item.variant.shading]}
+             for item in plan.items}
+    return scene_data(scene, plan, "glsl300es", files)

@@ -11,9 +11,8 @@ import numpy as np
 import pytest
 
 from pygl_lighting.cli import main
-from pygl_lighting.export import VIEW_UNIFORMS, ExportError, interface_json, web_scene
+from pygl_lighting.export import SCENE_DATA, VIEW_UNIFORMS, ExportError, host_plan, interface_json, web_scene
 from pygl_lighting.interface import LIGHT_DTYPE, defines
-from pygl_lighting.plan import plan_render
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.shaders import ES_DIR, shader_dir
 
@@ -27,11 +26,11 @@ def test_export_writes_a_linkable_pair_per_variant_and_the_interface(tmp_path, c
     assert main(["export", str(EXAMPLE), "--target", target, "-o", str(tmp_path), "--size", "160x100"]) == 0
     written = {line.removeprefix("wrote ") for line in capsys.readouterr().out.splitlines()}
     data = json.loads((tmp_path / "interface.json").read_text())
-    plan = plan_render(load_scene(EXAMPLE), (160, 100))
+    plan = host_plan(load_scene(EXAMPLE), (160, 100))
     assert data == json.loads(json.dumps(interface_json(plan, target)))
     assert len(data["variants"]) == len({item.variant for item in plan.items}) == 3
     assert written == {str(tmp_path / f) for v in data["variants"].values() for f in v["files"].values()} | {
-        str(tmp_path / "interface.json"), str(tmp_path / "README.md")}
+        str(tmp_path / "interface.json"), str(tmp_path / "README.md"), str(tmp_path / SCENE_DATA)}
     for name, variant in data["variants"].items():
         vert = (tmp_path / variant["files"]["vert"]).read_text()
         assert vert.startswith("#version 300 es\n" if target == "glsl300es" else "#version 330 core\n")
@@ -50,7 +49,7 @@ def test_export_writes_a_linkable_pair_per_variant_and_the_interface(tmp_path, c
 
 
 def test_es_export_names_the_primitive_id_attribute_where_the_coverage_is_on():
-    plan = plan_render(load_scene(EXAMPLE), (160, 100), ids=True)
+    plan = host_plan(load_scene(EXAMPLE), (160, 100), ids=True)
     es = interface_json(plan, "glsl300es")["variants"]["variant0"]["attributes"]
     desktop = interface_json(plan, "glsl330")["variants"]["variant0"]["attributes"]
     assert [a["name"] for a in es] == [a["name"] for a in desktop] + ["a_primitive_id"]
@@ -60,7 +59,7 @@ def test_es_export_names_the_primitive_id_attribute_where_the_coverage_is_on():
 def test_defines_prints_each_objects_defines(capsys):
     assert main(["defines", str(EXAMPLE)]) == 0
     out = capsys.readouterr().out
-    for item in plan_render(load_scene(EXAMPLE), (960, 540)).items:
+    for item in host_plan(load_scene(EXAMPLE), (960, 540)).items:
         block = out.split(f"{item.name}:\n", 1)[1]
         for key, value in defines(item.variant).items():
             assert f"  #define {key} {value}\n" in block

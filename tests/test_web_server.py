@@ -55,7 +55,7 @@ def test_it_serves_the_page_the_scenes_and_the_es_shaders(server):
     status, body = get(server, "/shaders/es300/pgl_per_fragment.frag")
     assert status == 200 and body.startswith(b"#version 300 es\n")
     status, body = get(server, "/scene.json?name=default_scene")
-    assert status == 200 and json.loads(body)["format"] == "pygl-lighting-web/1"
+    assert status == 200 and json.loads(body)["format"] == "pygl-lighting-scene-data/1"
 
 
 @pytest.mark.parametrize("path", [
