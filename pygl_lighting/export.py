@@ -230,9 +230,10 @@ def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
 
 
 def host_plan(scene: Scene, size: tuple[int, int], ids: bool = False) -> RenderPlan:
-    """The plan another host draws from: nothing culled (its camera may move, and it knows nothing
-    of our culling), so every object is there with every light that can light it."""
-    return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False, cull_back_faces=False)
+    """The plan another host draws from: no light or object culled (its camera may move, and it
+    knows nothing of our culling), so every object is there with every light that can light it;
+    back faces are culled where they are hidden from the scene's camera, as ``render`` does."""
+    return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False)
 
 
 def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dict[ShaderVariant, dict[str, str]]
@@ -256,6 +257,7 @@ def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dic
             "attributes": _web_attributes(item),
             "primitive_id_location": ES_PRIMITIVE_ID_LOCATION if target == "glsl300es" else None,
             "maps": [_web_map(unit, texture, target, where) for unit, texture in item.maps],
+            "cull_back_faces": item.cull_back_faces,
         })
     camera = scene.camera
     return {"format": SCENE_DATA_FORMAT, "target": target, "source": scene.source,

@@ -14,7 +14,7 @@ from pygl_lighting.shipped import shipped_dir
 
 REPO = Path(__file__).resolve().parents[1]
 PREFIX = "pygl-lighting: error: "
-SHIPPED = sorted(path.name for path in (REPO / "examples").iterdir())
+SHIPPED = sorted(path.name for path in (REPO / "examples").iterdir() if path.is_file())  # not hosts/
 
 
 def files_named(value: object) -> list[str]:

@@ -3,8 +3,6 @@ with the ES pairs, and every pixel is checked against the oracle with the browse
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from collections.abc import Iterator
 
 import numpy as np
@@ -16,45 +14,32 @@ from pygl_lighting.scene_file import load_scene
 from pygl_lighting.verdict import Tolerance, to_rgba8
 from pygl_lighting.web_server import scene_files, serve_in_thread, url_of
 
-CHROMIUM = shutil.which("chromium")
-# DESIGN.md §6: these flags give WebGL2 on SwiftShader with nothing reaching the network.
-CHROMIUM_ARGS = ["--no-sandbox", "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                 "--disable-sync", "--disable-quic"]
+from .browser import SWIFTSHADER_BAD_PIXELS, chromium_page
+
 SIZE = (160, 100)
 SCENES = list(scene_files())
-# The page renders to RGBA8 only, so the check that applies is the RGBA8 one: 1 LSB plus the float32
-# allowance, background exact. SwiftShader is coarser than llvmpipe (for which the allowance is
-# made) in two places, measured at 160x100 (bad pixels / covered): its subpixel grid on triangles
-# about a pixel across (the default scene's torus: 15 / 10056, up to 6 LSB) and its texel
-# selection (the material-sources scene's nearest-filtered checker floor flips texels at checker
-# edges, 82 / 9766; its bilinear torus up to 11 LSB); the Phong-vs-Blinn scene: 2 / 4240.
-SWIFTSHADER_BAD_PIXELS = {"default_scene": 20, "lecture_material_sources": 100, "lecture_phong_vs_blinn": 4}
+READY = "window.pgl && window.pgl.ready"
 
 
 def tolerance(name: str) -> Tolerance:
+    """The page renders to RGBA8 only, so the check that applies is the RGBA8 one: 1 LSB plus the
+    float32 allowance, background exact; and SwiftShader's measured exceptions."""
     allowed = SWIFTSHADER_BAD_PIXELS.get(name, 0)
     reason = "RGBA8 only (the float view is not checked)" + (
         f"; {allowed} pixels for SwiftShader's coarser subpixel and subtexel precision" if allowed else "")
     return Tolerance(max_abs=1.0, allowed_bad_pixels=allowed, reason=reason)
-
-playwright_api = pytest.importorskip("playwright.sync_api", reason="Playwright missing: pip install -e '.[web]'")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="chromium missing: scripts/setup.sh installs it")
 
 
 @pytest.fixture(scope="module")
 def page() -> Iterator[object]:
     """One browser for the module, on the page served from a free local port."""
     server, _ = serve_in_thread()
-    with tempfile.TemporaryDirectory() as profile, playwright_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch_persistent_context(profile, executable_path=CHROMIUM, headless=True,
-                                                                args=CHROMIUM_ARGS)
-        page = browser.new_page()
-        page.goto(url_of(server))
-        page.wait_for_function("window.pgl && window.pgl.ready")
-        yield page
-        browser.close()
-    server.shutdown()
-    server.server_close()
+    try:
+        with chromium_page(url_of(server), READY) as page:
+            yield page
+    finally:
+        server.shutdown()
+        server.server_close()
 
 
 def browser_render(page, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -105,10 +90,10 @@ def test_a_broken_shader_or_upload_fails_the_check(page, pattern, edit):
     _routed(page, pattern, edit)
     try:
         page.reload()
-        page.wait_for_function("window.pgl && window.pgl.ready")
+        page.wait_for_function(READY)
         color, ids = browser_render(page, name)
     finally:
         page.unroute(pattern)
         page.reload()
-        page.wait_for_function("window.pgl && window.pgl.ready")
+        page.wait_for_function(READY)
     assert not oracle_report(name, color, ids).passed

@@ -144,6 +144,7 @@ class DrawObject {
       gl.uniformBlockBinding(this.program, gl.getUniformBlockIndex(this.program, layout.block), LIGHT_BLOCK_BINDING);
       gl.bindBufferBase(gl.UNIFORM_BUFFER, LIGHT_BLOCK_BINDING, this.lightBuffer);
     }
+    if (this.object.cull_back_faces) gl.enable(gl.CULL_FACE); else gl.disable(gl.CULL_FACE);
     gl.bindVertexArray(this.vao);
     gl.drawArrays(gl.TRIANGLES, 0, this.vertexCount);
     gl.bindVertexArray(null);
