@@ -1,13 +1,14 @@
 #!/bin/sh
 # Everything pygl_lighting needs on a Debian machine, idempotent: the system packages (Mesa EGL,
-# OSMesa, glslangValidator, Xvfb for the windowed demo's test, Chromium for the WebGL2 page's test)
-# through apt where missing, then a virtual environment in .venv with the package and its test,
-# window and web extras.
+# OSMesa, glslangValidator, Xvfb for the windowed demo's test, Chromium for the WebGL2 page's test,
+# a C compiler with GLFW and libepoxy for the C example host) through apt where missing, then a
+# virtual environment in .venv with the package and its test, window and web extras.
 set -eu
 cd "$(dirname "$0")/.."
 
 need=""
-for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb chromium; do
+for pkg in libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 glslang-tools xvfb chromium \
+           gcc pkg-config libglfw3-dev libepoxy-dev; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need="$need $pkg"
 done
 # Debian's own python3 needs python3-venv for `python3 -m venv` to bring pip.

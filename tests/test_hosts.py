@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import functools
+import os
 import shutil
 import subprocess
 import sys
@@ -24,7 +25,8 @@ from pygl_lighting.web_server import serve_in_thread, url_of
 from .browser import chromium_page
 from .test_web import READY, browser_render
 
-HOSTS = Path(__file__).resolve().parents[1] / "examples" / "hosts"
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+HOSTS = EXAMPLES / "hosts"
 SIZE = (160, 100)
 
 
@@ -74,6 +76,54 @@ def test_the_single_file_webgl2_host_draws_the_pages_image(tmp_path):
             server.shutdown()
             server.server_close()
     report = compare_images(pixels, color, flip=False)
+    assert report.passed, report.format()
+
+
+def _c_toolchain() -> tuple[list[str], list[str]] | str:
+    """(compiler, its flags for GLFW and libepoxy), or why the C host cannot be built here."""
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        return "no C compiler (scripts/setup.sh installs gcc)"
+    if shutil.which("pkg-config") is None:
+        return "no pkg-config (scripts/setup.sh installs it)"
+    flags = subprocess.run(["pkg-config", "--cflags", "--libs", "glfw3", "epoxy"], capture_output=True, text=True)
+    if flags.returncode != 0:
+        return "GLFW or libepoxy headers missing (scripts/setup.sh installs libglfw3-dev, libepoxy-dev)"
+    return [compiler], flags.stdout.split()
+
+
+@pytest.fixture(scope="module")
+def c_host(tmp_path_factory) -> Path:
+    """examples/hosts/glfw_host.c compiled, warnings as errors."""
+    toolchain = _c_toolchain()
+    if isinstance(toolchain, str):
+        pytest.skip(toolchain)
+    if not os.environ.get("DISPLAY") and shutil.which("xvfb-run") is None:
+        pytest.skip("no display and no xvfb-run (scripts/setup.sh installs xvfb) for GLFW's window")
+    compiler, flags = toolchain
+    binary = tmp_path_factory.mktemp("c_host") / "glfw_host"
+    result = subprocess.run([*compiler, "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(binary),
+                             str(HOSTS / "glfw_host.c"), *flags, "-lm"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    return binary
+
+
+@pytest.mark.parametrize("scene_path", [None, EXAMPLES / "lecture_material_sources.json"],
+                         ids=["default scene", "maps with a mirrored wrap"])
+def test_the_c_glfw_host_draws_our_image(tmp_path, gl_context, c_host, scene_path):
+    scene = load_scene(scene_path)
+    export_scene(scene, "glsl330", tmp_path, SIZE)
+    out = tmp_path / "host.ppm"
+    command = [str(c_host), str(tmp_path), str(out), str(SIZE[0]), str(SIZE[1])]
+    if not os.environ.get("DISPLAY"):
+        command = ["xvfb-run", "-a", *command]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    with gl_context:
+        from pygl_lighting.gl import Renderer
+
+        reference = Renderer(gl_context).render(scene, SIZE, "f1").color[..., :3].copy()
+    report = compare_images(np.asarray(Image.open(out).convert("RGB")), reference, flip=False)
     assert report.passed, report.format()
 
 
