@@ -36,7 +36,8 @@ def test_wheel_contains_the_shaders_and_default_scene(wheel):
 
 def test_wheel_contains_the_examples_and_the_files_they_read(wheel):
     archive = zipfile.ZipFile(wheel)
-    examples = sorted(p.name for p in (ROOT / "examples").iterdir())
+    examples = sorted(p.relative_to(ROOT / "examples").as_posix() for p in (ROOT / "examples").rglob("*")
+                      if p.is_file())  # hosts/ too
     assert {"checker.png", "coloured_sphere.ply"} < set(examples) and len(examples) > 3
     for name in examples:  # real files, also where the source tree links them to pygl_lighting/data
         assert archive.read(f"pygl_lighting/examples/{name}") == (ROOT / "examples" / name).read_bytes(), name
