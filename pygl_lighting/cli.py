@@ -104,7 +104,37 @@ def _parser() -> argparse.ArgumentParser:
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
     bench_command.add_parser(commands, parse_size)
+
+    export = commands.add_parser("export", help="write a scene's shader pairs with their defines, interface.json "
+                                                "and a README for another host program")
+    export.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+    export.add_argument("--target", choices=("glsl330", "glsl300es"), default="glsl330",
+                        help="desktop GLSL 3.30 core (default) or GLSL ES 3.00 (WebGL2)")
+    export.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
+    export.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                        help="the view's size, for the projection's aspect (default 960x540)")
+
+    defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs")
+    defines.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+    defines.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
+                         help="the view's size: objects outside the view are not drawn (default 960x540)")
+
+    commands.add_parser("shaders-dir", help="print the folder of the installed shader pack")
+
+    serve = commands.add_parser("serve", help="serve the WebGL2 page on 127.0.0.1 and print its URL")
+    serve.add_argument("scene", nargs="?", help="scene file (JSON) shown first; default: the built-in scene")
+    serve.add_argument("--port", type=_port, default=8000, help="port (default 8000; 0 picks a free one)")
     return parser
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a port number, not {text!r}") from None
+    if not (0 <= value <= 65535):
+        raise argparse.ArgumentTypeError(f"must be in [0, 65535], not {text!r}")
+    return value
 
 
 def _threshold(text: str) -> float:
@@ -268,8 +298,45 @@ def _examples(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export(args: argparse.Namespace) -> int:
+    from .export import export_scene
+    from .scene_file import load_scene
+
+    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size).files:
+        print(f"wrote {path}")
+    return 0
+
+
+def _defines(args: argparse.Namespace) -> int:
+    from .export import defines_by_object
+    from .scene_file import load_scene
+
+    for name, values in defines_by_object(load_scene(args.scene), args.size):
+        print(f"{name}:")
+        for key, value in values.items():
+            print(f"  #define {key} {value}")
+    return 0
+
+
+def _shaders_dir(args: argparse.Namespace) -> int:
+    from .shaders import shader_dir
+
+    print(shader_dir())
+    return 0
+
+
+def _serve(args: argparse.Namespace) -> int:
+    from .scene_file import load_scene
+    from .web_server import serve
+
+    scene = load_scene(args.scene)  # a bad scene fails here, before anything listens
+    serve(scene.source, args.port)
+    return 0
+
+
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
-            "bench": bench_command.run}
+            "bench": bench_command.run, "export": _export, "defines": _defines, "shaders-dir": _shaders_dir,
+            "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:
