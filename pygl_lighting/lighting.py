@@ -48,10 +48,33 @@ class Lighting:
     attenuation_form: AttenuationForm
     eye: np.ndarray  # the viewer's position, for a local viewer
     view_direction: np.ndarray | None = None  # towards a viewer at infinity; None: local viewer
-    # Move the specular gate (N.L > gate_bias) and the spot cone's edge (-L.D >= cos(cutoff) +
-    # cone_bias): 0 in the equation; float32_allowance moves them to measure how much they matter.
-    gate_bias: float = 0.0
-    cone_bias: float = 0.0
+
+
+@dataclass(frozen=True)
+class Switches:
+    """The equation's on/off factors at k points, a row per light: the specular gate [N.L > 0],
+    and whether the point is inside a spotlight's cone (-L.D >= cos(cutoff); True for other lights).
+    ``shade`` decides them itself unless given; the oracle gives them to shade each side of an edge."""
+
+    gate: np.ndarray  # (lights, k) bool
+    cone: np.ndarray  # (lights, k) bool
+
+
+@dataclass(frozen=True)
+class Edges:
+    """Where k points lie relative to each light's switches, a row per light: ``gate`` is N.L,
+    ``cone`` is -L.D - cos(cutoff) (+inf for lights without a cone), ``distance`` the distance to
+    the light (+inf for directional lights); and ``normal_length`` (k,) is |normal| before it was
+    normalised. The oracle bounds how far float32 arithmetic may move the points across them."""
+
+    gate: np.ndarray
+    cone: np.ndarray
+    distance: np.ndarray
+    normal_length: np.ndarray
+
+    def switches(self) -> Switches:
+        """The switches as the equation decides them: N.L > 0, and -L.D >= cos(cutoff)."""
+        return Switches(self.gate > 0.0, self.cone >= 0.0)
 
 
 @dataclass(frozen=True)
@@ -122,19 +145,48 @@ def _rgb(color: tuple[float, ...]) -> np.ndarray:
     return np.asarray(color[:3], np.float64)[:, None]
 
 
-def spot_factor(L: np.ndarray, axis: np.ndarray, light: Light, bias: float = 0.0) -> np.ndarray:
-    """max(-L.D, 0)^e where -L.D >= cos(cutoff) (the cone's edge included), else 0; (k,) out."""
-    cosine = -dot(L, safe_normalize(np.asarray(axis, np.float64)[:, None]))
-    inside = cosine >= spot_cos_cutoff(light.spot_cutoff_deg) + bias
+def spot_cosine(L: np.ndarray, space_light: SpaceLight) -> np.ndarray:
+    """-L.D, the cosine of the angle between the spotlight's axis and the direction to the point; (k,)."""
+    return -dot(L, safe_normalize(np.asarray(space_light.spot_direction, np.float64)[:, None]))
+
+
+def spot_factor(cosine: np.ndarray, light: Light, inside: np.ndarray) -> np.ndarray:
+    """max(-L.D, 0)^e where ``inside`` the cone (-L.D >= cos(cutoff), the edge included), else 0;
+    ``cosine`` is -L.D, (k,) in and out."""
     return np.where(inside, power(np.maximum(cosine, 0.0), gpu_float(light.spot_exponent)), 0.0)
 
 
+def _toward(space_light: SpaceLight, P: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """L (3, k), the unit vector from the points ``P`` to the light, and their distance to it (k,),
+    None for a directional light."""
+    if space_light.light.type == "directional":
+        return safe_normalize(np.asarray(space_light.vector, np.float64)[:, None]), None
+    to_light = np.asarray(space_light.vector, np.float64)[:, None] - P
+    return safe_normalize(to_light), np.sqrt(dot(to_light, to_light))
+
+
+def edges(P: np.ndarray, normals: np.ndarray, lighting: Lighting) -> Edges:
+    """Where the points ``P`` (3, k) with ``normals`` (3, k) lie relative to each light's switches."""
+    N = safe_normalize(normals)
+    count, k = len(lighting.lights), P.shape[1]
+    gate, cone, distance = np.empty((count, k)), np.full((count, k), np.inf), np.full((count, k), np.inf)
+    for i, space_light in enumerate(lighting.lights):
+        L, d = _toward(space_light, P)
+        gate[i] = dot(N, L)
+        if d is not None:
+            distance[i] = d
+        if space_light.light.is_spot:
+            cone[i] = spot_cosine(L, space_light) - spot_cos_cutoff(space_light.light.spot_cutoff_deg)
+    return Edges(gate, cone, distance, np.sqrt(dot(normals, normals)))
+
+
 def shade(P: np.ndarray, normals: np.ndarray, material: SurfaceMaterial, lighting: Lighting,
-          separate_specular: bool = False) -> np.ndarray:
+          separate_specular: bool = False, switches: Switches | None = None) -> np.ndarray:
     """The RGBA colour (4, k), clamped to [0, 1], at surface points ``P`` (3, k) with (not
     necessarily unit) ``normals`` (3, k), all in the space of ``lighting``. With
     ``separate_specular``, (7, k): the primary colour without the specular terms, then the
-    secondary RGB colour, their sum clamped on its own."""
+    secondary RGB colour, their sum clamped on its own. ``switches``: the gates and cones as given
+    instead of as the points decide them (see ``Switches``)."""
     k = P.shape[1]
     N = safe_normalize(normals)
     if lighting.view_direction is None:
@@ -144,21 +196,17 @@ def shade(P: np.ndarray, normals: np.ndarray, material: SurfaceMaterial, lightin
     k_a, k_d, k_s = material.ambient[:3], material.diffuse[:3], material.specular[:3]
     color = np.broadcast_to(material.emission[:3] + _rgb(lighting.global_ambient) * k_a, (3, k)).copy()
     specular = np.zeros((3, k)) if separate_specular else color  # where the specular terms go
-    for space_light in lighting.lights:
+    for i, space_light in enumerate(lighting.lights):
         light = space_light.light
-        if light.type == "directional":
-            L = safe_normalize(np.asarray(space_light.vector, np.float64)[:, None])
-            att = 1.0
-        else:
-            to_light = np.asarray(space_light.vector, np.float64)[:, None] - P
-            d = np.sqrt(dot(to_light, to_light))
-            L = safe_normalize(to_light)
-            att = attenuation(light.attenuation, d, lighting.attenuation_form)
-            if light.is_spot:
-                att = att * spot_factor(L, space_light.spot_direction, light, lighting.cone_bias)
+        L, d = _toward(space_light, P)
+        att = 1.0 if d is None else attenuation(light.attenuation, d, lighting.attenuation_form)
+        if light.is_spot:
+            cosine = spot_cosine(L, space_light)
+            inside = cosine >= spot_cos_cutoff(light.spot_cutoff_deg) if switches is None else switches.cone[i]
+            att = att * spot_factor(cosine, light, inside)
         n_dot_l = dot(N, L)
-        s = np.where(n_dot_l > lighting.gate_bias,
-                     specular_factor(N, L, V, material.shininess, lighting.specular_model), 0.0)
+        gate = n_dot_l > 0.0 if switches is None else switches.gate[i]
+        s = np.where(gate, specular_factor(N, L, V, material.shininess, lighting.specular_model), 0.0)
         color += att * (_rgb(light.ambient) * k_a + _rgb(light.diffuse) * k_d * np.maximum(n_dot_l, 0.0))
         specular += _rgb(light.specular) * k_s * (att * s)  # (k,) products first: one pass over (3, k)
     alpha = np.broadcast_to(material.diffuse[3:], (1, k))

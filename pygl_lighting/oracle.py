@@ -9,14 +9,17 @@ pixel). For every covered pixel centre the oracle redoes, in float64, in two ste
 - ``shade``: the lighting of those samples, after interpolation (per fragment) or at the vertices
   with the colour clamped, then interpolated (per vertex), and the texture environment.
 
-``reference_image`` composes them; ``float32_allowance`` re-shades the same samples with the
-equation's edges moved. No OpenGL here, and no Python loop over pixels or triangles (only over
-objects, lights and batches of pixels).
+``reference_image`` composes them. ``float32_reach`` says what the GPU's float32 arithmetic may
+legitimately make of some pixels: an allowance for its smooth effects, and where a pixel sits
+within float32 reach of one of the equation's switches (the specular gate, a spotlight's cone),
+the colour of each side. No OpenGL here, and no Python loop over pixels or triangles (only over
+objects, lights, batches of pixels and the sides of switches).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import math
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, fields, replace
 from functools import partial
 from typing import Literal
@@ -24,7 +27,7 @@ from typing import Literal
 import numpy as np
 
 from .geometry import build_mesh, require
-from .lighting import Lighting, SpaceLight
+from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
 from .model import Attribute, Material, Scene, SceneObject, lit_materials, specular_model_of
 from .surface import PointAttributes, surface_material, texture_environment
@@ -34,12 +37,18 @@ LightingSpace = Literal["eye", "world"]
 _CHUNK = 8192  # pixels per batch
 
 
-# What the GPU's float32 arithmetic may legitimately change; see float32_allowance.
+# What the GPU's float32 arithmetic may legitimately change; see float32_reach.
 # A rasteriser evaluates varyings from plane equations anchored at the window origin, so its
 # effective sample position is off by a few ulps of the window coordinate:
 SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, see README)
+# The eye-space position and normal the GPU interpolates are off by a few roundings of the
+# magnitudes it computes them from (the vertex transform's products, the interpolation):
+ATTRIBUTE_EPSILON = 2.0**-22  # 2 ulps; llvmpipe needs 2**-24 (measured near a light, see docs/oracle.md)
+# Where the attributes' error moves the colour by less, shading is well-conditioned and the flat
+# tolerance (2e-5, measured for smooth shading) covers it: the allowance counts it only above this.
+AMPLIFIED_ATTRIBUTE_ERROR = 5e-6
 # N.L computed in float32 from an interpolated, normalised normal may round either way this close
-# to the specular gate [N.L > 0] (normals carry the interpolation error of grazing views):
+# to the specular gate [N.L > 0], and more where the normal is short or the light near (see _reach):
 GATE_EPSILON = 1e-5
 # -L.D against cos(cutoff) at a spotlight's rim: a few ulps of 1 (llvmpipe: about 1 ulp, 6e-8).
 # In angle that is CONE_EPSILON / sin(cutoff): 1% of the radius of a 0.5 degree cone.
@@ -51,7 +60,10 @@ POW_LOG2_EPSILON = 2.0**-21
 # coordinates: relative error a few ulps (llvmpipe filters float32 textures exactly otherwise).
 # Hardware that quantises bilinear weights to 8 bits would need 2**-9 texel (no GPU measured yet).
 TEXEL_EPSILON = 2.0**-20
-_GRADIENT_STEP = 1e-3  # pixels, for the central differences
+# The most switches within float32 reach of one pixel whose sides are enumerated (2^8 colours);
+# a pixel with more is left undetermined.
+MAX_SWITCHES = 8
+_GRADIENT_STEP = 1e-3  # pixels, for the sample position's central differences
 
 
 def pixel_centres_ndc(
@@ -84,13 +96,25 @@ def perspective_planes(clip_xyw: np.ndarray) -> np.ndarray:
     )
 
 
-def interpolation_planes(clip_xyw: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Per triangle, coefficients (3, m + 1, t) = (A, B, C) whose evaluation A + B x + C y at the
-    NDC sample (x, y) gives the numerators (m) and the denominator (last) of the
-    perspective-correct interpolation of the vertex ``values`` (t, 3, m)."""
-    planes = perspective_planes(clip_xyw)  # (t, vertex, coefficient)
-    numerator = np.einsum("tic,tim->cmt", planes, values)
-    return np.concatenate([numerator, planes.sum(axis=1).T[:, None, :]], axis=1)
+def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int]
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """The perspective-correct barycentrics (3, k) at the NDC samples (x, y) from their triangles'
+    ``perspective_planes`` ``p`` (coefficient, vertex, k), and where they are undetermined (k,):
+    where a sample SAMPLE_POSITION_EPSILON (x_w + y_w) pixels off (the float32 error of the sample
+    position) moves a weight by its whole range, 1, or more. That happens only on a triangle too
+    thin for float32 (zero area among them): the weights there are 1/3 each, a defined answer."""
+    width, height = size
+    e = p[0] + x * p[1] + y * p[2]
+    total = e.sum(axis=0)
+    x_window, y_window = (x + 1.0) * (width / 2.0), (y + 1.0) * (height / 2.0)
+    with np.errstate(all="ignore"):  # a degenerate triangle divides by 0: that is what is detected
+        weights = e / total
+        # d weight_i / d x = (q_i - weight_i sum q) / sum e, and likewise in y; NDC to pixels: 2 / size
+        slope_x = (p[1] - weights * p[1].sum(axis=0)) / total * (2.0 / width)
+        slope_y = (p[2] - weights * p[2].sum(axis=0)) / total * (2.0 / height)
+        error = SAMPLE_POSITION_EPSILON * (np.abs(slope_x) * x_window + np.abs(slope_y) * y_window)
+        undetermined = ~(error.max(axis=0) < 1.0)  # NaN included
+    return np.where(undetermined, 1.0 / 3.0, weights), undetermined
 
 
 def _material_attributes(obj: SceneObject) -> dict[Attribute, np.ndarray]:
@@ -108,11 +132,15 @@ def _points(arrays: dict[Attribute, np.ndarray]) -> PointAttributes:
 @dataclass(frozen=True)
 class SurfacePoints:
     """Points of an object's surface, component-first, in the lighting space: ``position`` and
-    ``normal`` (3, n) (the normal not necessarily unit), and the material ``attributes`` there."""
+    ``normal`` (3, n) (the normal not necessarily unit), the material ``attributes`` there, and how
+    far the GPU's float32 arithmetic may move each component of the position and of the normal
+    (n,): ATTRIBUTE_EPSILON times the magnitudes it computes them from."""
 
     position: np.ndarray
     normal: np.ndarray
     attributes: PointAttributes
+    position_error: np.ndarray
+    normal_error: np.ndarray
 
     def take(self, which: np.ndarray) -> SurfacePoints:
         """The points that ``which`` selects: a boolean mask (n,) or indices."""
@@ -121,7 +149,8 @@ class SurfacePoints:
 
         attributes = PointAttributes(**{f.name: pick(getattr(self.attributes, f.name))
                                         for f in fields(PointAttributes)})
-        return SurfacePoints(self.position[:, which], self.normal[:, which], attributes)
+        return SurfacePoints(self.position[:, which], self.normal[:, which], attributes,
+                             self.position_error[which], self.normal_error[which])
 
 
 @dataclass(frozen=True)
@@ -133,7 +162,9 @@ class SurfaceSamples:
     ``points`` columns ``corners`` (3, k), to be blended with ``weights`` (3, k), the
     perspective-correct barycentrics at the sample (negative just outside the triangle). ``front``
     (k,) says whether the pixel's triangle faces the viewer; ``texcoords`` (2, k) are the texture
-    coordinates at the samples, for the object's texture (None without one)."""
+    coordinates at the samples, for the object's texture (None without one); ``undetermined`` (k,)
+    marks the samples on triangles too thin for float32 (see ``barycentric_weights``), which are
+    given their triangle's centroid."""
 
     object: int  # the index in scene.objects
     pixels: np.ndarray  # (k,) flat indices into the image, row-major
@@ -142,8 +173,18 @@ class SurfaceSamples:
     front: np.ndarray
     points: SurfacePoints
     texcoords: np.ndarray | None
+    undetermined: np.ndarray
     corners: np.ndarray | None = None  # per vertex only
     weights: np.ndarray | None = None  # per vertex only
+
+    def take(self, which: np.ndarray) -> SurfaceSamples:
+        """The samples of the pixels that ``which`` (a boolean mask (k,)) selects."""
+        def pick(values: np.ndarray | None) -> np.ndarray | None:
+            return None if values is None else values[..., which]
+
+        points = self.points if self.weights is not None else self.points.take(which)
+        return SurfaceSamples(self.object, self.pixels[which], self.space, self.view, self.front[which], points,
+                              pick(self.texcoords), self.undetermined[which], pick(self.corners), pick(self.weights))
 
 
 def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -157,13 +198,16 @@ def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
     return values, position[indices]
 
 
-def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None, space: LightingSpace = "eye",
+def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None, space: LightingSpace = "world",
                 sample_offset: tuple[float, float] = (0.0, 0.0)) -> Iterator[SurfaceSamples]:
     """The surface ``scene`` shows at ``pixels`` (flat indices into the GPU's coverage ``ids``
     (H, W, 2), row-major; default: every covered pixel), sampled at the pixel centres moved by
     ``sample_offset`` (pixels, x right, y up), with positions and normals in ``space``: in batches
     of one object's pixels, at most _CHUNK each (in the order of ``pixels``), so that the
-    temporaries stay in the CPU's cache. Pixels that no object covers are left out."""
+    temporaries stay in the CPU's cache. Pixels that no object covers are left out.
+
+    World space is the default because the scene's own numbers are exact there: a light placed in
+    the plane of a floor is at N.L = 0 exactly, where eye space would round it to +-1e-17."""
     height, width = ids.shape[:2]
     flat_ids = ids.reshape(-1, 2)
     pixels = np.flatnonzero(flat_ids[:, 0] > 0) if pixels is None else np.asarray(pixels, np.intp)
@@ -176,12 +220,23 @@ def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None,
         if len(mine):
             model = model_matrix(obj.transform)
             yield from _object_samples(scene, index, mine, flat_ids[mine, 1], (width, height), space, view,
-                                       sample_offset, clip_from_world @ model, to_space @ model)
+                                       sample_offset, clip_from_world @ model, to_space @ model, view @ model)
+
+
+def _float32_errors(eye_from_object: np.ndarray, positions: np.ndarray, normals: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """How far the GPU's float32 eye-space position and normal of each vertex (n, 3) may be off in
+    each component (n,): ATTRIBUTE_EPSILON times the largest sum of the magnitudes of the products
+    the matrix-vector product adds (|M| |p| + |t| for positions)."""
+    position = np.abs(positions) @ np.abs(eye_from_object[:3, :3]).T + np.abs(eye_from_object[:3, 3])
+    normal = np.abs(normals) @ np.abs(normal_matrix(eye_from_object)).T
+    return ATTRIBUTE_EPSILON * position.max(axis=1), ATTRIBUTE_EPSILON * normal.max(axis=1)
 
 
 def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.ndarray, size: tuple[int, int],
                     space: LightingSpace, view: np.ndarray, sample_offset: tuple[float, float],
-                    clip_from_object: np.ndarray, space_from_object: np.ndarray) -> Iterator[SurfaceSamples]:
+                    clip_from_object: np.ndarray, space_from_object: np.ndarray,
+                    eye_from_object: np.ndarray) -> Iterator[SurfaceSamples]:
     """``interpolate``'s work for object ``index``, at its ``pixels`` covered by its ``triangles``:
     the triangles and their vertices set up once, then the pixels in batches."""
     obj = scene.objects[index]
@@ -192,36 +247,39 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     # Counter-clockwise in window space is front facing (GL's default); the sign of the
     # homogeneous determinant gives the winding, vertices behind the eye included.
     front_facing = np.linalg.det(clip_xyw) > 0.0
+    planes = np.ascontiguousarray(perspective_planes(clip_xyw).transpose(2, 1, 0))  # (coefficient, vertex, t)
     positions = transform_points(space_from_object, mesh.positions[vertices])
     normals = mesh.normals[vertices] @ normal_matrix(space_from_object).T
+    position_error, normal_error = _float32_errors(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
     batches = _batches(pixels, slot, size, sample_offset)
     if scene.shading == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
-        planes = np.ascontiguousarray(perspective_planes(clip_xyw).transpose(2, 1, 0))  # (coefficient, vertex, t)
-        vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}))
+        vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}),
+                                      position_error, normal_error)
         for chunk, triangle, x, y in batches:
-            p = np.take(planes, triangle, axis=2)  # (coefficient, vertex, k)
-            weights = p[0] + x * p[1] + y * p[2]
-            weights /= weights.sum(axis=0)
+            weights, undetermined = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
             # The vertices this batch lights, and each pixel's three among them:
             batch_triangles, batch_triangle = _distinct(triangle, len(corner))
             needed, batch_corner = _distinct(corner[batch_triangles], len(vertices))
             corners = np.take(batch_corner.T, batch_triangle, axis=1)
             points = vertex_points.take(needed)
             uv = None if obj.texture is None else _blend(points.attributes.texcoords, corners, weights)
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, corners, weights)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined,
+                                 corners, weights)
     else:  # position, normal and material attributes interpolated, to be lit
-        values = np.concatenate([positions, normals, *attributes.values()], axis=1)
-        planes = interpolation_planes(clip_xyw, values[corner])
+        # (m, vertex, t): every value the samples interpolate, of each triangle's three vertices
+        values = np.ascontiguousarray(np.concatenate([positions, normals, *attributes.values()], axis=1)[corner].T)
+        # The GPU interpolates from the three vertices: their largest errors bound the sample's.
+        triangle_errors = position_error[corner].max(axis=1), normal_error[corner].max(axis=1)
         widths = np.cumsum([v.shape[1] for v in attributes.values()])[:-1]
         for chunk, triangle, x, y in batches:
-            a, b, c = np.take(planes, triangle, axis=2)
-            plane = a + x * b + y * c
-            interpolated = plane[:-1] / plane[-1]  # (m, k): the vertex values at the samples
+            weights, undetermined = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
+            interpolated = _weighted(np.take(values, triangle, axis=2), weights)  # (m, k): the values at the samples
             points = SurfacePoints(interpolated[:3], interpolated[3:6],
-                                   _points(dict(zip(attributes, np.split(interpolated[6:], widths)))))
+                                   _points(dict(zip(attributes, np.split(interpolated[6:], widths)))),
+                                   triangle_errors[0][triangle], triangle_errors[1][triangle])
             uv = None if obj.texture is None else points.attributes.texcoords
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined)
 
 
 def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample_offset: tuple[float, float]
@@ -235,21 +293,63 @@ def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample
         yield (chunk, slot[start:start + _CHUNK], *pixel_centres_ndc(rows, cols, width, height, sample_offset))
 
 
-def _blend(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """The (c, k) sums over each pixel's three vertices of the vertex ``values`` (c, n) at ``corners``
-    (3, k) times ``weights`` (3, k)."""
-    at = np.take(values, corners, axis=1)  # (c, vertex, k)
+def _weighted(at: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """The (c, k) sums over each pixel's three vertices of ``at`` (c, vertex, k) times ``weights`` (3, k)."""
     return at[:, 0] * weights[0] + at[:, 1] * weights[1] + at[:, 2] * weights[2]
 
 
-def _lighting(scene: Scene, obj: SceneObject, samples: SurfaceSamples, gate_bias: float, cone_bias: float) -> Lighting:
-    """The scene's lights, eye and viewer in the space of ``samples``, and ``obj``'s specular model."""
+def _blend(values: np.ndarray, corners: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``_weighted`` of the vertex ``values`` (c, n) at ``corners`` (3, k)."""
+    return _weighted(np.take(values, corners, axis=1), weights)
+
+
+Nudge = tuple[Literal["position", "normal"], int, float]
+
+
+@dataclass(frozen=True)
+class Variation:
+    """How ``shade`` departs from the exact equation, for ``float32_reach``.
+
+    ``state`` sets each point's switches that lie within float32 reach (see ``_within_reach``): bit
+    r of it sets the point's r-th such switch (gates, then cones, in the order of the lights), so
+    0 sets them all off and -1 all on; None leaves every switch as the equation decides it.
+    ``nudge`` = (what, axis, sign) moves component ``axis`` of each point's "position" or "normal"
+    by its float32 error, times ``sign``; ``texel_bias`` moves texture samples (surface.sample_map).
+    ``decide_at``: points (one per point shaded) whose switches the shading takes. A nudged
+    shading takes the switches of the points before the nudge: the allowance measures the smooth
+    change, and the sides of the switches are enumerated instead."""
+
+    state: int | None = None
+    nudge: Nudge | None = None
+    texel_bias: float = 0.0
+    decide_at: SurfacePoints | None = None
+
+
+EXACT = Variation()
+
+
+@dataclass(frozen=True)
+class _SceneLights:
+    """The scene's lights as one object's samples see them: the equation's ``lighting``; each
+    light's float32 position error (ATTRIBUTE_EPSILON times its largest eye-space coordinate, 0 for
+    directional lights); and which of them the same numbers place (``groups``: an index per light,
+    ``firsts``: a light of each group), whose switches float32 therefore decides alike."""
+
+    lighting: Lighting
+    errors: np.ndarray
+    groups: np.ndarray
+    firsts: np.ndarray
+
+
+def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _SceneLights:
     view = samples.view
     to_space = view if samples.space == "eye" else np.eye(4)
     eye = transform_points(to_space, np.asarray([scene.camera.eye], np.float64))[0]
-    # Viewer at infinity: eye space's +Z, the direction back towards the camera.
-    view_direction = None if scene.local_viewer else to_space[:3, :3] @ np.linalg.inv(view[:3, :3]) @ [0.0, 0.0, 1.0]
-    return Lighting(
+    # Viewer at infinity: eye space's +Z, the direction back towards the camera (in world space,
+    # the view rotation's third row).
+    view_direction = None if scene.local_viewer else (np.array([0.0, 0.0, 1.0]) if samples.space == "eye"
+                                                      else view[2, :3].copy())
+    lighting = Lighting(
         lights=[SpaceLight(l, light_vector(to_space, l), to_space[:3, :3] @ np.asarray(l.spot_direction))
                 for l in scene.lights],
         global_ambient=scene.global_ambient,
@@ -257,99 +357,279 @@ def _lighting(scene: Scene, obj: SceneObject, samples: SurfaceSamples, gate_bias
         attenuation_form=scene.attenuation,
         eye=eye,
         view_direction=view_direction,
-        gate_bias=gate_bias,
-        cone_bias=cone_bias,
     )
+    errors = np.array([0.0 if l.type == "directional" else ATTRIBUTE_EPSILON * np.abs(light_vector(view, l)).max()
+                       for l in scene.lights])
+    keys = [(l.type, l.vector) + ((l.spot_direction, l.spot_cutoff_deg) if l.is_spot else ()) for l in scene.lights]
+    group_of: dict[tuple, int] = {}
+    groups = np.array([group_of.setdefault(key, len(group_of)) for key in keys], np.intp)
+    return _SceneLights(lighting, errors, groups, np.array([keys.index(key) for key in group_of], np.intp))
 
 
-def shade(samples: SurfaceSamples, scene: Scene, *, gate_bias: float = 0.0, cone_bias: float = 0.0,
-          texel_bias: float = 0.0, absolute_weights: bool = False) -> np.ndarray:
-    """The float64 RGBA colours (k, 4) the equation gives at ``samples``, a row per pixel in the
-    order of ``samples.pixels``. ``scene`` is the one they were interpolated for, or one that
-    differs from it only in its materials and lights (the geometry is in the samples).
-    ``gate_bias``, ``cone_bias`` (see ``lighting.Lighting``) and ``texel_bias`` (see
-    ``surface.sample_map``) move the edges and the texture samples, for ``float32_allowance``.
-    With ``absolute_weights``, per-vertex colours are blended with |b_i| instead of b_i (they differ
-    where a pixel centre lies just outside its triangle): the bound that measuring needs."""
-    obj = scene.objects[samples.object]
-    materials = lit_materials(scene, obj)  # with two-sided lighting, back faces get the last one, normal reversed
-    lit = partial(_lit, obj=obj, scene=scene, lighting=_lighting(scene, obj, samples, gate_bias, cone_bias),
-                  texel_bias=texel_bias)
-    if samples.weights is not None:  # per vertex: the vertices lit, then each pixel's three blended
-        weights = np.abs(samples.weights) if absolute_weights else samples.weights
-        blended = _blend(lit(samples.points, materials[0], 1.0), samples.corners, weights)
-        if scene.two_sided:
-            back = _blend(lit(samples.points, materials[-1], -1.0), samples.corners, weights)
-            blended = np.where(samples.front, blended, back)
-    elif scene.two_sided:
-        front = samples.front
-        blended = np.empty((7 if scene.separate_specular else 4, len(samples.pixels)))
-        blended[:, front] = lit(samples.points.take(front), materials[0], 1.0)
-        blended[:, ~front] = lit(samples.points.take(~front), materials[-1], -1.0)
-    else:
-        blended = lit(samples.points, materials[0], 1.0)
-    return texture_environment(blended, obj.texture, samples.texcoords, texel_bias).T
+def _within_reach(points: SurfacePoints, normal: np.ndarray, lights: _SceneLights) -> tuple[Switches, np.ndarray]:
+    """The switches at ``points`` (with ``normal``) as the equation decides them, and which of
+    them float32 may decide either way (2 * groups, n): each group's gate, then each group's cone.
+
+    A gate is within reach where |N.L| <= GATE_EPSILON + sqrt(3) (normal error / |normal| +
+    position error / distance to the light), a cone where |-L.D - cos(cutoff)| <= CONE_EPSILON +
+    sqrt(3) position error / distance: the first-order change of N.L and of -L.D when each
+    component of the normal and of P - light moves by its error."""
+    e: Edges = edges(points.position, normal, lights.lighting)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a zero normal or distance: reach is infinite
+        near = math.sqrt(3.0) * (points.position_error + lights.errors[:, None]) / e.distance
+        gate_reach = GATE_EPSILON + math.sqrt(3.0) * points.normal_error / e.normal_length + near
+        cone_reach = CONE_EPSILON + near
+        gate = ~(np.abs(e.gate) > gate_reach)  # NaN (0 / 0) counts as within reach
+        cone = np.isfinite(e.cone) & ~(np.abs(e.cone) > cone_reach)
+    return e.switches(), np.concatenate([gate[lights.firsts], cone[lights.firsts]])
 
 
-def _lit(points: SurfacePoints, material: Material, sign: float, obj: SceneObject, scene: Scene, lighting: Lighting,
-         texel_bias: float) -> np.ndarray:
+def _set_switches(exact: Switches, within: np.ndarray, state: int, lights: _SceneLights) -> Switches:
+    """``exact`` with the switches ``within`` reach set by the bits of ``state`` (see Variation)."""
+    rank = np.maximum(np.cumsum(within, axis=0) - 1, 0)
+    on = (np.right_shift(state, rank) & 1).astype(bool)
+    count = len(lights.firsts)
+    gate = np.where(within[:count], on[:count], exact.gate[lights.firsts])
+    cone = np.where(within[count:], on[count:], exact.cone[lights.firsts])
+    return Switches(gate[lights.groups], cone[lights.groups])
+
+
+def _nudged(points: SurfacePoints, normal: np.ndarray, nudge: Nudge | None) -> tuple[np.ndarray, np.ndarray]:
+    """The points' position and ``normal`` with ``nudge`` applied (see Variation)."""
+    if nudge is None:
+        return points.position, normal
+    what, axis, sign = nudge
+    position = points.position.copy() if what == "position" else points.position
+    normal = normal.copy() if what == "normal" else normal
+    moved, error = (position, points.position_error) if what == "position" else (normal, points.normal_error)
+    moved[axis] += sign * error
+    return position, normal
+
+
+def _lit(points: SurfacePoints, deciding: SurfacePoints, material: Material, sign: float, obj: SceneObject,
+         scene: Scene, lights: _SceneLights, variation: Variation) -> np.ndarray:
     """``lighting.shade``'s colours (4 or 7, n) at ``points`` of ``obj`` with ``material``, the
-    normal times ``sign``."""
-    surface = surface_material(material, obj.sources, points.attributes, texel_bias)
-    return lighting_equation(points.position, sign * points.normal, surface, lighting, scene.separate_specular)
+    normal times ``sign``, as ``variation`` says; the switches are those of the points
+    ``deciding`` (the same ones, or where a varied shading keeps them, see Variation)."""
+    normal = sign * points.normal
+    switches = None
+    kept = variation.nudge is not None or variation.decide_at is not None
+    if lights.lighting.lights and (variation.state is not None or kept):
+        exact, within = _within_reach(deciding, sign * deciding.normal, lights)
+        switches = exact if variation.state is None else _set_switches(exact, within, variation.state, lights)
+    position, normal = _nudged(points, normal, variation.nudge)
+    surface = surface_material(material, obj.sources, points.attributes, variation.texel_bias)
+    return lighting_equation(position, normal, surface, lights.lighting, scene.separate_specular, switches)
+
+
+def _point_colours(samples: SurfaceSamples, scene: Scene, variation: Variation) -> np.ndarray:
+    """The lit colours (sides, 4 or 7, n) at the points of ``samples``: per fragment the pixels
+    (one side: back faces, under two-sided lighting, already lit with the back material and the
+    normal reversed); per vertex the vertices, lit with each material (two sides under two-sided
+    lighting, the back one with the normal reversed)."""
+    obj = scene.objects[samples.object]
+    materials = lit_materials(scene, obj)
+    deciding = samples.points if variation.decide_at is None else variation.decide_at
+    lit = partial(_lit, obj=obj, scene=scene, lights=_scene_lights(scene, obj, samples), variation=variation)
+    if samples.weights is not None:
+        sides = zip(materials, (1.0, -1.0))
+        return np.stack([lit(samples.points, deciding, material, sign) for material, sign in sides])
+    if not scene.two_sided:
+        return lit(samples.points, deciding, materials[0], 1.0)[None]
+    front = samples.front
+    colours = np.empty((1, 7 if scene.separate_specular else 4, len(samples.pixels)))
+    colours[0][:, front] = lit(samples.points.take(front), deciding.take(front), materials[0], 1.0)
+    colours[0][:, ~front] = lit(samples.points.take(~front), deciding.take(~front), materials[-1], -1.0)
+    return colours
+
+
+def _pixel_colours(samples: SurfaceSamples, colours: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
+    """The colours (c, k) at the pixels from ``_point_colours``'s: per vertex blended with
+    ``weights`` (default: the samples'), each pixel taking its face's side."""
+    if samples.weights is None:
+        return colours[0]
+    weights = samples.weights if weights is None else weights
+    sides = [_blend(side, samples.corners, weights) for side in colours]
+    return sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
+
+
+def _finish(samples: SurfaceSamples, scene: Scene, colours: np.ndarray, texel_bias: float = 0.0) -> np.ndarray:
+    """The RGBA rows (k, 4) from the pixel colours (c, k): the object's texture environment."""
+    return texture_environment(colours, scene.objects[samples.object].texture, samples.texcoords, texel_bias).T
+
+
+def shade(samples: SurfaceSamples, scene: Scene, variation: Variation = EXACT) -> np.ndarray:
+    """The float64 RGBA colours (k, 4) the equation gives at ``samples``, a row per pixel in the
+    order of ``samples.pixels``, departing from it as ``variation`` says. ``scene`` is the one they
+    were interpolated for, or one that differs from it only in its materials and lights (the
+    geometry is in the samples)."""
+    colours = _pixel_colours(samples, _point_colours(samples, scene, variation))
+    return _finish(samples, scene, colours, variation.texel_bias)
 
 
 def reference_image(
     scene: Scene,
     ids: np.ndarray,
-    space: LightingSpace = "eye",
+    space: LightingSpace = "world",
     sample_offset: tuple[float, float] = (0.0, 0.0),
-    gate_bias: float = 0.0,
-    cone_bias: float = 0.0,
-    absolute_weights: bool = False,
     texel_bias: float = 0.0,
 ) -> np.ndarray:
     """The float64 RGBA image (H, W, 4) the equation gives for ``scene`` with the GPU's coverage
     ``ids`` (H, W, 2), sampled at the pixel centres: ``shade`` of each batch ``interpolate`` gives,
     the background elsewhere. ``space`` is where the lighting is computed; any space gives the
-    same image. ``sample_offset`` goes to ``interpolate``, the rest to ``shade``."""
+    same image. ``sample_offset`` goes to ``interpolate``, ``texel_bias`` to ``shade``."""
     height, width = ids.shape[:2]
     image = np.empty((height * width, 4))
     image[:] = scene.background
     for samples in interpolate(scene, ids, space=space, sample_offset=sample_offset):
-        image[samples.pixels] = shade(samples, scene, gate_bias=gate_bias, cone_bias=cone_bias,
-                                      texel_bias=texel_bias, absolute_weights=absolute_weights)
+        image[samples.pixels] = shade(samples, scene, Variation(texel_bias=texel_bias))
     return image.reshape(height, width, 4)
 
 
-def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.ndarray:
-    """How much each of ``pixels`` (an (H, W) mask) may differ from the exact reference because
-    the GPU computes in float32, zero outside ``pixels``. These effects, all negligible except where
-    the image is (nearly) discontinuous or steep:
+@dataclass(frozen=True)
+class Float32Reach:
+    """What the GPU's float32 arithmetic may legitimately make of the pixels ``float32_reach`` was
+    asked about (elsewhere: zero, False, the reference).
+
+    ``allowance`` (H, W): how far a pixel may be from its side beyond the tolerance. ``expected``:
+    per actual image (H, W, 4), the reference, except where a pixel lies within float32 reach of
+    a switch and another side of it is nearer that image: that side. ``ambiguous`` (H, W): where
+    some image took another side than the reference's; ``near_switch`` (H, W): where a switch is
+    within float32 reach, whichever side the images took. ``undetermined`` (H, W): where float32
+    decides nothing (see ``barycentric_weights``, and MAX_SWITCHES), so the pixel is not compared."""
+
+    allowance: np.ndarray
+    expected: tuple[np.ndarray, ...]
+    ambiguous: np.ndarray
+    near_switch: np.ndarray
+    undetermined: np.ndarray
+
+
+def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: np.ndarray | None = None,
+                  actuals: Sequence[np.ndarray] = ()) -> Float32Reach:
+    """What float32 may make of ``pixels`` (an (H, W) mask): the ``allowance`` and, for each of
+    the ``actuals`` (GPU images (H, W, 4) on the [0, 1] scale), the ``reference`` image with each
+    pixel within reach of a switch replaced by the side nearest that image, if nearer.
+
+    The allowance adds up effects that are smooth, each a first-order bound from differences taken
+    with the switches held as the pixel has them, so that no switch counts; the larger of the
+    allowance as the equation decides the switches and with every switch within reach on:
 
     - sample position: SAMPLE_POSITION_EPSILON * (|dI/dx| x_w + |dI/dy| y_w), with x_w, y_w the
-      window coordinates (origin bottom left) and the colour gradient from central differences;
-      it matters at grazing silhouettes, where a triangle is seen edge-on;
-    - the edges: |I(edges moved out) - I(edges moved in)|, by GATE_EPSILON for the specular gate
-      on the terminator (N.L = 0), where a highlight may be cut off, and by CONE_EPSILON for the
-      rim of a spotlight's cone; and by TEXEL_EPSILON for texture samples, where a nearest
-      texel may flip to its neighbour and a bilinear weight moves;
+      window coordinates (origin bottom left), from central differences; it matters at grazing
+      silhouettes;
+    - attributes: the sum over the components a of the position and the normal of the larger
+      change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints; the larger, for
+      kinks such as max(N.L, 0) at N.L = 0), counted where it exceeds AMPLIFIED_ATTRIBUTE_ERROR:
+      near a light, where L turns fast, and where opposed vertex normals make the interpolated
+      normal short;
+    - texture samples: |I(texels moved out) - I(moved in)| by TEXEL_EPSILON (nearest texels may
+      flip, bilinear weights move);
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
-      pow, which matters in bright highlights of high shininess n; and likewise the part of I from
-      each spotlight times its spot exponent.
+      pow, and likewise the part from each spotlight times its exponent.
 
-    The pixels are interpolated once and shaded again for each variant; only the gradient's moved
-    samples are interpolated anew.
+    Per vertex, the attribute effects are bounded at each vertex and blended with |weights|.
+    The switches (gates and cones) are not smoothed over: every combination of the sides of the
+    switches within reach of a pixel (per vertex: of its three vertices) is a colour float32 may
+    give, and the one nearest the image stands for the pixel.
     """
-    allowance = np.zeros(ids.shape[:2])
+    height, width = ids.shape[:2]
+    allowance = np.zeros(height * width)
+    ambiguous = np.zeros(height * width, bool)
+    near_switch = np.zeros(height * width, bool)
+    undetermined = np.zeros(height * width, bool)
+    assert reference is not None or not actuals, "the sides replace pixels of the reference"
+    expected = [reference.reshape(-1, 4).copy() for _ in actuals]
+    flat_actuals = [actual.reshape(-1, 4) for actual in actuals]
     for samples in interpolate(scene, ids, np.flatnonzero(pixels)):
-        allowance.reshape(-1)[samples.pixels] = _allowance(scene, ids, samples)
-    return allowance
+        rows = samples.pixels
+        allowance[rows] = _allowance(scene, ids, samples)
+        pixel_counts, point_counts = _switch_counts(samples, scene)
+        too_many = pixel_counts > MAX_SWITCHES
+        undetermined[rows] = samples.undetermined | too_many
+        sided = (pixel_counts > 0) & ~undetermined[rows]
+        near_switch[rows] = sided
+        if not (actuals and sided.any()):
+            continue
+        some, at = samples.take(sided), rows[sided]
+        best = [image[at] for image in expected]
+        errors = [_error(actual[at], b) for actual, b in zip(flat_actuals, best)]
+        for candidate in _sides(some, scene, point_counts, pixel_counts[sided]):
+            for b, error, actual in zip(best, errors, flat_actuals):
+                candidate_error = _error(actual[at], candidate)
+                nearer = candidate_error < error
+                b[nearer], error[nearer] = candidate[nearer], candidate_error[nearer]
+        for image, b in zip(expected, best):
+            ambiguous[at] |= (b != image[at]).any(axis=1)
+            image[at] = b
+    return Float32Reach(allowance.reshape(height, width), tuple(e.reshape(height, width, 4) for e in expected),
+                        *(mask.reshape(height, width) for mask in (ambiguous, near_switch, undetermined)))
+
+
+def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.ndarray:
+    """``float32_reach``'s allowance (H, W) for ``pixels`` (an (H, W) mask), zero elsewhere."""
+    return float32_reach(scene, ids, pixels).allowance
+
+
+def _error(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """The largest abs difference per row (k, 4) -> (k,); NaN counts as infinitely wrong."""
+    error = np.abs(actual.astype(np.float64) - expected).max(axis=-1)
+    return np.where(np.isnan(error), np.inf, error)
+
+
+def _switch_counts(samples: SurfaceSamples, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """How many switches lie within float32 reach of each pixel (k,), and of each point (n,) of
+    ``samples`` (per vertex: a pixel has its three vertices'; under two-sided lighting a vertex
+    counts those of the side that has more)."""
+    obj = scene.objects[samples.object]
+    lights = _scene_lights(scene, obj, samples)
+    points = samples.points
+    if not scene.lights:
+        counts = np.zeros(points.position.shape[1], np.intp)
+    elif samples.weights is not None:
+        signs = (1.0, -1.0)[:len(lit_materials(scene, obj))]
+        counts = np.max([_within_reach(points, sign * points.normal, lights)[1].sum(axis=0) for sign in signs], axis=0)
+    else:
+        sign = np.where(samples.front, 1.0, -1.0) if scene.two_sided else 1.0
+        counts = _within_reach(points, sign * points.normal, lights)[1].sum(axis=0)
+    pixel_counts = counts if samples.weights is None else counts[samples.corners].sum(axis=0)
+    return pixel_counts, counts
+
+
+def _sides(samples: SurfaceSamples, scene: Scene, point_counts: np.ndarray, pixel_counts: np.ndarray
+           ) -> Iterator[np.ndarray]:
+    """Every colour (k, 4) float32 may give the pixels of ``samples``, through the sides of the
+    switches within its reach (a pixel with fewer switches than others gets some colours twice)."""
+    if samples.weights is None:
+        for state in range(2 ** int(pixel_counts.max())):
+            yield shade(samples, scene, Variation(state=state))
+        return
+    # Per vertex: each vertex's colours for each state of its switches, then each pixel's three
+    # vertices in every combination of their states.
+    by_state = np.stack([_point_colours(samples, scene, Variation(state=state))
+                         for state in range(2 ** int(point_counts.max()))])  # (state, side, c, n)
+    bits = point_counts[samples.corners]  # (3, k)
+    offsets = np.cumsum(bits, axis=0) - bits
+    for combination in range(2 ** int(pixel_counts.max())):
+        states = np.right_shift(combination, offsets) & ((1 << bits) - 1)  # (3, k)
+        at = [by_state[states[j], :, :, samples.corners[j]] for j in range(3)]  # each (k, side, c)
+        blended = sum(samples.weights[j][:, None, None] * at[j] for j in range(3))
+        sides = np.moveaxis(blended, 0, -1)  # (side, c, k)
+        colours = sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
+        yield _finish(samples, scene, colours)
 
 
 def _spread(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The largest difference per pixel (row) of two sets of colours (k, 4)."""
     return np.abs(a - b).max(axis=-1)
+
+
+def _channel_bound(delta: np.ndarray) -> np.ndarray:
+    """The largest change (k,) of a final colour channel from changes ``delta`` (c, k) of the lit
+    colours: with a secondary colour (c = 7) it adds to the primary's RGB."""
+    if len(delta) == 7:
+        return np.maximum((delta[:3] + delta[4:]).max(axis=0), delta[3])
+    return delta.max(axis=0)
 
 
 def _matte(scene: Scene) -> Scene:
@@ -361,32 +641,59 @@ def _matte(scene: Scene) -> Scene:
                                         for o in scene.objects))
 
 
+def _without(scene: Scene, light: int) -> Scene:
+    """``scene`` without its light number ``light``."""
+    return replace(scene, lights=scene.lights[:light] + scene.lights[light + 1:])
+
+
+def _reads_maps(obj: SceneObject) -> bool:
+    """Whether ``obj`` samples a texture or a map for a material term."""
+    return obj.texture is not None or any(not isinstance(obj.sources.of(term), str) for term in
+                                          ("emission", "ambient", "diffuse", "specular", "shininess"))
+
+
 def _allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples) -> np.ndarray:
-    """``float32_allowance`` at the pixels of ``samples`` (k,)."""
+    """``float32_reach``'s allowance at the pixels of ``samples`` (k,): its smooth effects as the
+    equation decides the switches, or with every switch within reach on if larger (a side may
+    change faster than the exact one: a highlight the exact side gates off), and the texels'."""
+    smooth = np.maximum(_smooth_allowance(scene, ids, samples, EXACT),
+                        _smooth_allowance(scene, ids, samples, Variation(state=-1)))
+    if not _reads_maps(scene.objects[samples.object]):
+        return smooth
+    return smooth + _spread(shade(samples, scene, Variation(texel_bias=-TEXEL_EPSILON)),
+                            shade(samples, scene, Variation(texel_bias=TEXEL_EPSILON)))
+
+
+def _smooth_allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, side: Variation) -> np.ndarray:
+    """The sample position, attribute and pow terms of the allowance (k,), with the switches
+    within reach as ``side`` sets them."""
     height, width = ids.shape[:2]
-    pixels = samples.pixels
     h = _GRADIENT_STEP
+    centre = _point_colours(samples, scene, side)
+    lit = _finish(samples, scene, _pixel_colours(samples, centre))
 
-    def moved(offset: tuple[float, float]) -> np.ndarray:
-        [at] = interpolate(scene, ids, pixels, sample_offset=offset)  # the same pixels: one batch
-        return shade(at, scene)
+    def slope(offset: tuple[float, float]) -> np.ndarray:
+        def moved(sign: float) -> np.ndarray:
+            [at] = interpolate(scene, ids, samples.pixels, samples.space, (sign * offset[0], sign * offset[1]))
+            return shade(at, scene, replace(side, decide_at=samples.points))  # the same pixels: one batch
+        return _spread(moved(1.0), moved(-1.0)) / (2.0 * h)
 
-    slope_x = _spread(moved((h, 0.0)), moved((-h, 0.0))) / (2.0 * h)
-    slope_y = _spread(moved((0.0, h)), moved((0.0, -h))) / (2.0 * h)
-    rows, cols = np.divmod(pixels, width)
-    x_window, y_window = cols + 0.5, height - rows - 0.5
-    # More permissive edges only add light, so this is the bound even where weights are negative.
-    gate = _spread(
-        shade(samples, scene, gate_bias=-GATE_EPSILON, cone_bias=-CONE_EPSILON, texel_bias=-TEXEL_EPSILON,
-              absolute_weights=True),
-        shade(samples, scene, gate_bias=GATE_EPSILON, cone_bias=CONE_EPSILON, texel_bias=TEXEL_EPSILON,
-              absolute_weights=True))
-    exact = shade(samples, scene)
-    specular = _spread(exact, shade(samples, _matte(scene)))  # the specular part of each pixel
-    powered = specular * max(m.shininess for m in lit_materials(scene, scene.objects[samples.object]))
+    rows, cols = np.divmod(samples.pixels, width)
+    position = SAMPLE_POSITION_EPSILON * (slope((h, 0.0)) * (cols + 0.5) + slope((0.0, h)) * (height - rows - 0.5))
+
+    delta = np.zeros_like(centre)
+    for what in ("position", "normal"):
+        for axis in range(3):
+            plus, minus = (_point_colours(samples, scene, replace(side, nudge=(what, axis, sign)))
+                           for sign in (1.0, -1.0))
+            delta += np.maximum(np.abs(plus - centre), np.abs(centre - minus))
+    weights = None if samples.weights is None else np.abs(samples.weights)
+    attributes = _channel_bound(_pixel_colours(samples, delta, weights))
+    attributes = np.where(attributes > AMPLIFIED_ATTRIBUTE_ERROR, attributes, 0.0)
+
+    obj = scene.objects[samples.object]
+    powered = _spread(lit, shade(samples, _matte(scene), side)) * max(m.shininess for m in lit_materials(scene, obj))
     for i, light in enumerate(scene.lights):
         if light.is_spot and light.spot_exponent > 0.0:
-            spotlit = _spread(exact, shade(samples, replace(scene, lights=scene.lights[:i] + scene.lights[i + 1:])))
-            powered = powered + spotlit * light.spot_exponent
-    return (SAMPLE_POSITION_EPSILON * (slope_x * x_window + slope_y * y_window) + gate
-            + powered * np.log(2.0) * POW_LOG2_EPSILON)
+            powered = powered + _spread(lit, shade(samples, _without(scene, i), side)) * light.spot_exponent
+    return position + attributes + powered * np.log(2.0) * POW_LOG2_EPSILON

@@ -8,9 +8,9 @@ import numpy as np
 
 from .gl import Frame, Renderer
 from .model import Scene
-from .oracle import reference_image, float32_allowance
+from .oracle import float32_reach, reference_image
 from .oracle_report import abs_error, compare_to_oracle
-from .verdict import Report, Tolerance
+from .verdict import Report, Tolerance, to_rgba8
 
 
 @dataclass(frozen=True)
@@ -24,11 +24,17 @@ class Check:
 
 def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], tolerance: Tolerance = Tolerance()) -> Check:
     """Render ``scene`` to float32 (with coverage) and RGBA8, recompute it with the oracle, and
-    compare. The float32 allowance is computed only where the error exceeds the tolerance."""
+    compare. What float32 may make of a pixel (``oracle.float32_reach``: the allowance, and the
+    sides of the switches within reach) is computed only where a render is off the reference by
+    more than the tolerance."""
     frame = renderer.render(scene, size, "f4", ids=True)
     frame8 = renderer.render(scene, size, "f1")
     reference = reference_image(scene, frame.ids)
-    suspects = (frame.ids[..., 0] > 0) & (abs_error(frame.color, reference) > tolerance.max_abs)
-    allowance = float32_allowance(scene, frame.ids, suspects) if suspects.any() else None
-    report = compare_to_oracle(frame.color, reference, frame.ids, scene.background, frame8.color, allowance, tolerance)
+    lsb = np.abs(frame8.color.astype(np.int16) - to_rgba8(reference)).max(axis=-1) / 255.0
+    suspects = (frame.ids[..., 0] > 0) & ((abs_error(frame.color, reference) > tolerance.max_abs)
+                                          | (lsb > tolerance.threshold))
+    reach = float32_reach(scene, frame.ids, suspects, reference, (frame.color, frame8.color / 255.0))
+    report = compare_to_oracle(frame.color, reach.expected[0], frame.ids, scene.background, frame8.color,
+                               reach.allowance, tolerance, expected_rgba8=reach.expected[1],
+                               ambiguous=reach.ambiguous, undetermined=reach.undetermined)
     return Check(report, frame, reference)

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pygl_lighting.model import Camera, Light, Material, PrimitiveMesh, Scene, SceneObject, Transform
-from pygl_lighting.oracle import reference_image
+from pygl_lighting.oracle import float32_reach, reference_image
 from pygl_lighting.verify import check_scene
 
 SIZE = (48, 40)
@@ -78,10 +78,10 @@ def test_lighting_in_world_space_equals_eye_space(renderer, scene):
     ids = renderer.render(scene, SIZE, "f4", ids=True).ids
     eye = reference_image(scene, ids, space="eye")
     world = reference_image(scene, ids, space="world")
-    # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ.
-    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, cone_bias=-1e-12, absolute_weights=True)
-                  - reference_image(scene, ids, gate_bias=1e-12, cone_bias=1e-12, absolute_weights=True))
-    assert (np.abs(eye - world) <= 1e-9 + gate).all()
+    # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ: the
+    # world image takes one of the sides the eye image's switches have within reach.
+    sides = float32_reach(scene, ids, ids[..., 0] > 0, eye, (world,))
+    assert (np.abs(sides.expected[0] - world) <= 1e-9).all()
 
 
 def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, float, float]:
@@ -119,12 +119,11 @@ def test_rigid_motion_of_the_whole_scene_leaves_the_image_unchanged(renderer, sc
     # The oracle sees the same scene in eye space: its images agree wherever coverage does (up to
     # the specular gate, where N.L rounds to 0 in one and not in the other).
     ids = before.frame.ids
-    gate = np.abs(reference_image(scene, ids, gate_bias=-1e-12, cone_bias=-1e-12, absolute_weights=True)
-                  - reference_image(scene, ids, gate_bias=1e-12, cone_bias=1e-12, absolute_weights=True))
-    assert (np.abs(before.reference - after.reference) <= 1e-9 + gate)[same].all()
+    sides = float32_reach(scene, ids, ids[..., 0] > 0, before.reference, (after.reference,))
+    assert (np.abs(sides.expected[0] - after.reference) <= 1e-9)[same].all()
     # So the two GPU images agree within what each may differ from its oracle (both passed above);
     # away from the edges (where a highlight or cone may switch), that is within 2 x 2e-5.
-    calm = same & (gate == 0.0).all(axis=-1)
+    calm = same & ~sides.near_switch
     allowed = 2 * 2e-5 + np.maximum(before.report.max_abs_error, after.report.max_abs_error)
     assert (np.abs(before.frame.color - after.frame.color)[calm] <= allowed).all()
 
