@@ -89,7 +89,7 @@ class SurfaceMaterial:
     shininess: np.ndarray | float
 
     @classmethod
-    def constant(cls, material: Material) -> "SurfaceMaterial":
+    def constant(cls, material: Material) -> SurfaceMaterial:
         """``material``'s uniforms, the same at every point."""
         def column(color: tuple[float, ...]) -> np.ndarray:
             return np.asarray(color, np.float64)[:, None]

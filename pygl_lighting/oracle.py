@@ -63,6 +63,10 @@ TEXEL_EPSILON = 2.0**-20
 # The most switches within float32 reach of one pixel whose sides are enumerated (2^8 colours);
 # a pixel with more is left undetermined.
 MAX_SWITCHES = 8
+# A rasteriser snaps window coordinates to a subpixel grid (llvmpipe: 1/256 pixel) before it decides
+# which way a triangle faces: a triangle whose window-space area is within perimeter x this of 0
+# may face either way, so with two-sided lighting both sides are legitimate at its pixels.
+FACING_SNAP_PIXELS = 2.0**-8
 _GRADIENT_STEP = 1e-3  # pixels, for the sample position's central differences
 
 
@@ -91,7 +95,8 @@ def perspective_planes(clip_xyw: np.ndarray) -> np.ndarray:
     X, Y, W = clip_xyw[..., 0], clip_xyw[..., 1], clip_xyw[..., 2]
     j, k = [1, 2, 0], [2, 0, 1]  # e_i = u_j v_k - u_k v_j with u = X - x W, v = Y - y W
     return np.stack(
-        [X[:, j] * Y[:, k] - X[:, k] * Y[:, j], W[:, k] * Y[:, j] - W[:, j] * Y[:, k], X[:, k] * W[:, j] - X[:, j] * W[:, k]],
+        [X[:, j] * Y[:, k] - X[:, k] * Y[:, j], W[:, k] * Y[:, j] - W[:, j] * Y[:, k],
+         X[:, k] * W[:, j] - X[:, j] * W[:, k]],
         axis=-1,
     )
 
@@ -120,7 +125,8 @@ def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple
 def _material_attributes(obj: SceneObject) -> dict[Attribute, np.ndarray]:
     """The per-vertex arrays (n, c) that ``obj``'s material sources and texture read, by attribute;
     the mesh must have them (MeshError otherwise)."""
-    arrays = {attribute: require(obj.mesh, attribute, f"object {obj.name!r}'s material") for attribute in obj.attributes}
+    arrays = {attribute: require(obj.mesh, attribute, f"object {obj.name!r}'s material")
+              for attribute in obj.attributes}
     return {attribute: values.reshape(len(values), -1) for attribute, values in arrays.items()}
 
 
@@ -164,7 +170,8 @@ class SurfaceSamples:
     (k,) says whether the pixel's triangle faces the viewer; ``texcoords`` (2, k) are the texture
     coordinates at the samples, for the object's texture (None without one); ``undetermined`` (k,)
     marks the samples on triangles too thin for float32 (see ``barycentric_weights``), which are
-    given their triangle's centroid."""
+    given their triangle's centroid. ``facing_in_reach`` (k,) marks the samples on triangles so
+    nearly edge-on that a rasteriser's snapped coordinates may make them face the other way."""
 
     object: int  # the index in scene.objects
     pixels: np.ndarray  # (k,) flat indices into the image, row-major
@@ -176,6 +183,7 @@ class SurfaceSamples:
     undetermined: np.ndarray
     corners: np.ndarray | None = None  # per vertex only
     weights: np.ndarray | None = None  # per vertex only
+    facing_in_reach: np.ndarray | None = None
 
     def take(self, which: np.ndarray) -> SurfaceSamples:
         """The samples of the pixels that ``which`` (a boolean mask (k,)) selects."""
@@ -184,7 +192,8 @@ class SurfaceSamples:
 
         points = self.points if self.weights is not None else self.points.take(which)
         return SurfaceSamples(self.object, self.pixels[which], self.space, self.view, self.front[which], points,
-                              pick(self.texcoords), self.undetermined[which], pick(self.corners), pick(self.weights))
+                              pick(self.texcoords), self.undetermined[which], pick(self.corners), pick(self.weights),
+                              pick(self.facing_in_reach))
 
 
 def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -247,6 +256,7 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     # Counter-clockwise in window space is front facing (GL's default); the sign of the
     # homogeneous determinant gives the winding, vertices behind the eye included.
     front_facing = np.linalg.det(clip_xyw) > 0.0
+    facing_in_reach = _facing_in_reach(clip_xyw, size)
     planes = np.ascontiguousarray(perspective_planes(clip_xyw).transpose(2, 1, 0))  # (coefficient, vertex, t)
     positions = transform_points(space_from_object, mesh.positions[vertices])
     normals = mesh.normals[vertices] @ normal_matrix(space_from_object).T
@@ -263,9 +273,10 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
             needed, batch_corner = _distinct(corner[batch_triangles], len(vertices))
             corners = np.take(batch_corner.T, batch_triangle, axis=1)
             points = vertex_points.take(needed)
-            uv = None if obj.texture is None else _blend(points.attributes.texcoords, corners, weights)
+            texcoords = points.attributes.texcoords
+            uv = None if obj.texture is None or texcoords is None else _blend(texcoords, corners, weights)
             yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined,
-                                 corners, weights)
+                                 corners, weights, facing_in_reach[triangle])
     else:  # position, normal and material attributes interpolated, to be lit
         # (m, vertex, t): every value the samples interpolate, of each triangle's three vertices
         values = np.ascontiguousarray(np.concatenate([positions, normals, *attributes.values()], axis=1)[corner].T)
@@ -279,7 +290,20 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
                                    _points(dict(zip(attributes, np.split(interpolated[6:], widths)))),
                                    triangle_errors[0][triangle], triangle_errors[1][triangle])
             uv = None if obj.texture is None else points.attributes.texcoords
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined,
+                                 facing_in_reach=facing_in_reach[triangle])
+
+
+def _facing_in_reach(clip_xyw: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """Per triangle (t, 3, 3 clip x, y, w), whether its window-space area is within its perimeter
+    x FACING_SNAP_PIXELS of 0 (vertices behind the eye: never; clipping decides there)."""
+    w = clip_xyw[..., 2]
+    ahead = (w > 0.0).all(axis=1)
+    window = clip_xyw[..., :2] / np.where(w > 0.0, w, 1.0)[..., None] * (np.asarray(size) / 2.0)
+    edges = np.roll(window, -1, axis=1) - window
+    area = 0.5 * (edges[:, 0, 0] * edges[:, 1, 1] - edges[:, 0, 1] * edges[:, 1, 0])
+    perimeter = np.linalg.norm(edges, axis=2).sum(axis=1)
+    return ahead & (np.abs(area) <= perimeter * FACING_SNAP_PIXELS)
 
 
 def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample_offset: tuple[float, float]
@@ -448,6 +472,7 @@ def _pixel_colours(samples: SurfaceSamples, colours: np.ndarray, weights: np.nda
     ``weights`` (default: the samples'), each pixel taking its face's side."""
     if samples.weights is None:
         return colours[0]
+    assert samples.corners is not None  # per vertex, corners come with the weights
     weights = samples.weights if weights is None else weights
     sides = [_blend(side, samples.corners, weights) for side in colours]
     return sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
@@ -539,7 +564,7 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
     near_switch = np.zeros(height * width, bool)
     undetermined = np.zeros(height * width, bool)
     assert reference is not None or not actuals, "the sides replace pixels of the reference"
-    expected = [reference.reshape(-1, 4).copy() for _ in actuals]
+    expected = [] if reference is None else [reference.reshape(-1, 4).copy() for _ in actuals]
     flat_actuals = [actual.reshape(-1, 4) for actual in actuals]
     for samples in interpolate(scene, ids, np.flatnonzero(pixels)):
         rows = samples.pixels
@@ -549,6 +574,9 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
         undetermined[rows] = samples.undetermined | too_many
         sided = (pixel_counts > 0) & ~undetermined[rows]
         near_switch[rows] = sided
+        if scene.two_sided and samples.facing_in_reach is not None and actuals:
+            _take_the_nearer_facing(samples.take(samples.facing_in_reach & ~undetermined[rows]), scene,
+                                    flat_actuals, expected, ambiguous, near_switch)
         if not (actuals and sided.any()):
             continue
         some, at = samples.take(sided), rows[sided]
@@ -564,6 +592,21 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
             image[at] = b
     return Float32Reach(allowance.reshape(height, width), tuple(e.reshape(height, width, 4) for e in expected),
                         *(mask.reshape(height, width) for mask in (ambiguous, near_switch, undetermined)))
+
+
+def _take_the_nearer_facing(samples: SurfaceSamples, scene: Scene, actuals: Sequence[np.ndarray],
+                            expected: list[np.ndarray], ambiguous: np.ndarray, near_switch: np.ndarray) -> None:
+    """Where a nearly edge-on triangle may face either way (two-sided lighting), the other side's
+    colour stands for a pixel in ``expected`` when it is nearer the actual image."""
+    if not len(samples.pixels):
+        return
+    at = samples.pixels
+    near_switch[at] = True
+    flipped = shade(replace(samples, front=~samples.front), scene)
+    for image, actual in zip(expected, actuals):
+        nearer = _error(actual[at], flipped) < _error(actual[at], image[at])
+        ambiguous[at[nearer]] = True
+        image[at[nearer]] = flipped[nearer]
 
 
 def float32_allowance(scene: Scene, ids: np.ndarray, pixels: np.ndarray) -> np.ndarray:
@@ -606,14 +649,16 @@ def _sides(samples: SurfaceSamples, scene: Scene, point_counts: np.ndarray, pixe
         return
     # Per vertex: each vertex's colours for each state of its switches, then each pixel's three
     # vertices in every combination of their states.
+    corners, weights = samples.corners, samples.weights
+    assert corners is not None  # per vertex, corners come with the weights
     by_state = np.stack([_point_colours(samples, scene, Variation(state=state))
                          for state in range(2 ** int(point_counts.max()))])  # (state, side, c, n)
-    bits = point_counts[samples.corners]  # (3, k)
+    bits = point_counts[corners]  # (3, k)
     offsets = np.cumsum(bits, axis=0) - bits
     for combination in range(2 ** int(pixel_counts.max())):
         states = np.right_shift(combination, offsets) & ((1 << bits) - 1)  # (3, k)
-        at = [by_state[states[j], :, :, samples.corners[j]] for j in range(3)]  # each (k, side, c)
-        blended = sum(samples.weights[j][:, None, None] * at[j] for j in range(3))
+        at = [by_state[states[j], :, :, corners[j]] for j in range(3)]  # each (k, side, c)
+        blended = sum(weights[j][:, None, None] * at[j] for j in range(3))
         sides = np.moveaxis(blended, 0, -1)  # (side, c, k)
         colours = sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
         yield _finish(samples, scene, colours)
@@ -634,11 +679,13 @@ def _channel_bound(delta: np.ndarray) -> np.ndarray:
 
 def _matte(scene: Scene) -> Scene:
     """``scene`` with every material's specular colour black."""
-    def matte(m: Material | None) -> Material | None:
-        return None if m is None else replace(m, specular=(0.0, 0.0, 0.0, 1.0))
+    def matte(m: Material) -> Material:
+        return replace(m, specular=(0.0, 0.0, 0.0, 1.0))
 
-    return replace(scene, objects=tuple(replace(o, material=matte(o.material), back_material=matte(o.back_material))
-                                        for o in scene.objects))
+    return replace(scene, objects=tuple(
+        replace(o, material=matte(o.material),
+                back_material=None if o.back_material is None else matte(o.back_material))
+        for o in scene.objects))
 
 
 def _without(scene: Scene, light: int) -> Scene:

@@ -54,6 +54,7 @@ def surface_material(material: Material, sources: MaterialSources, points: Point
             return None
         if source == "vertex":
             return points.gloss if term == "shininess" else points.colors
+        assert points.texcoords is not None  # a mapped term's mesh has them (the scene reader checks)
         texels = sample_map(source, points.texcoords, texel_bias)
         return texels[0] if term == "shininess" else texels
 
@@ -64,7 +65,7 @@ def surface_material(material: Material, sources: MaterialSources, points: Point
     gloss = factor("shininess")
     shininess = base.shininess if gloss is None else base.shininess * gloss
     if gloss is not None:  # the float32 product, flushed to 0 where subnormal as on the GPU
-        shininess = flush_subnormals(shininess)
+        shininess = flush_subnormals(np.asarray(shininess))
     return SurfaceMaterial(shininess=shininess, **colors)
 
 
@@ -73,7 +74,11 @@ def texture_environment(lit: np.ndarray, texture: TextureMap | None, uv: np.ndar
     """The fragment colour (4, k) from ``lighting.shade``'s colours ``lit``, (4, k) or with the
     secondary colour (7, k): modulated by ``texture``'s texels at ``uv`` (GL_MODULATE), then the
     secondary added and clamped."""
-    primary = lit[:4] if texture is None else lit[:4] * sample_map(texture, uv, texel_bias)
+    if texture is None:
+        primary = lit[:4]
+    else:
+        assert uv is not None  # an object with a texture has texture coordinates (the scene reader checks)
+        primary = lit[:4] * sample_map(texture, uv, texel_bias)
     # The clamp matters even with neither: per vertex, a pixel centre a hair outside its triangle
     # extrapolates the clamped vertex colours past 1.
     rgb = primary[:3] if len(lit) == 4 else primary[:3] + lit[4:]

@@ -29,12 +29,14 @@ def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], toleran
     more than the tolerance."""
     frame = renderer.render(scene, size, "f4", ids=True)
     frame8 = renderer.render(scene, size, "f1")
-    reference = reference_image(scene, frame.ids)
+    ids = frame.ids
+    assert ids is not None  # rendered with ids=True
+    reference = reference_image(scene, ids)
     lsb = np.abs(frame8.color.astype(np.int16) - to_rgba8(reference)).max(axis=-1) / 255.0
-    suspects = (frame.ids[..., 0] > 0) & ((abs_error(frame.color, reference) > tolerance.max_abs)
+    suspects = (ids[..., 0] > 0) & ((abs_error(frame.color, reference) > tolerance.max_abs)
                                           | (lsb > tolerance.threshold))
-    reach = float32_reach(scene, frame.ids, suspects, reference, (frame.color, frame8.color / 255.0))
-    report = compare_to_oracle(frame.color, reach.expected[0], frame.ids, scene.background, frame8.color,
+    reach = float32_reach(scene, ids, suspects, reference, (frame.color, frame8.color / 255.0))
+    report = compare_to_oracle(frame.color, reach.expected[0], ids, scene.background, frame8.color,
                                reach.allowance, tolerance, expected_rgba8=reach.expected[1],
                                ambiguous=reach.ambiguous, undetermined=reach.undetermined)
     return Check(report, frame, reference)

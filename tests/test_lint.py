@@ -22,13 +22,9 @@ def _run_clean(tool: str, *args: str) -> None:
     assert result.returncode == 0, f"{' '.join((tool, *args))} exited {result.returncode}:\n{result.stdout}{result.stderr}"
 
 
-@pytest.mark.xfail(strict=True, reason="ruff findings left in pygl_lighting/lighting.py, oracle.py and verify.py "
-                   "(being edited elsewhere): remove this mark once they are fixed")
 def test_ruff_finds_nothing():
     _run_clean("ruff", "check", "pygl_lighting", "tests", "benchmarks", "demos")
 
 
-@pytest.mark.xfail(strict=True, reason="mypy errors left in pygl_lighting/lighting.py, oracle.py, surface.py and "
-                   "verify.py (being edited elsewhere): remove this mark once they are fixed")
 def test_mypy_finds_nothing():
     _run_clean("mypy")  # its files and options: [tool.mypy] in pyproject.toml

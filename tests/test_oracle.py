@@ -209,7 +209,7 @@ def _slivers(path, exact: bool):
     rng = np.random.default_rng(1)
     positions = [(-1.5, -1.0, 0.0), (1.5, -1.0, 0.0), (1.5, 1.0, 0.0), (-1.5, 1.0, 0.0)]
     faces, normals = [(0, 1, 2), (0, 2, 3)], [(0.0, 0.0, 1.0)] * 4
-    for i in range(40):
+    for _ in range(40):
         a, b = rng.uniform(-1.2, 1.2, 3), rng.uniform(-1.2, 1.2, 3)
         if exact:
             a, b = np.round(a * 8) / 8, np.round(b * 8) / 8
@@ -339,3 +339,24 @@ def test_a_tiny_up_vector_is_a_direction_like_any_other(renderer):
     np.testing.assert_allclose(view_matrix(scene.camera), view_matrix(replace(scene.camera, up=(0.0, 1.0, 0.0))))
     report = check_scene(renderer, scene, (64, 48)).report
     assert report.passed and report.covered_pixels > 500, report.format()
+
+
+def test_an_edge_on_triangle_may_face_either_way_with_two_sided_lighting(renderer):
+    """A ball inside a torus seen from above, lit from the side, two-sided: one of the ball's
+    triangles covers a pixel while almost edge-on (window area -0.0012 px^2), and llvmpipe's snapped
+    coordinates make it face away (black) where the exact winding says towards (red, 0.158). Both
+    are legitimate: the pixel is ambiguous, not an error. (Found by test_properties.)"""
+    from pygl_lighting.model import Camera, Light, Material, PrimitiveMesh, Scene, SceneObject, Transform
+    from pygl_lighting.verify import check_scene
+
+    red = Material(ambient=(0.0, 0.0, 0.0, 1.0), diffuse=(1.0, 0.0, 0.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0))
+    scene = Scene(
+        camera=Camera(eye=(1.8314285511457284, 3.0972796972811922, 0.11281816723375347), near=0.5, far=20.0),
+        lights=(Light("directional", (0.0, 0.0, 1.0), diffuse=(1.0, 0.0, 0.0, 1.0), specular=(0.0, 0.0, 0.0, 1.0)),),
+        objects=(SceneObject("torus", PrimitiveMesh("torus", (("segments", 24.0), ("sides", 12.0))), material=red),
+                 SceneObject("ball", PrimitiveMesh("sphere", (("rings", 12.0), ("segments", 24.0))),
+                             Transform(scale=(0.5, 0.5, 0.5)), red)),
+        global_ambient=(0.0, 0.0, 0.0, 1.0), specular_model="phong", local_viewer=False, two_sided=True)
+    report = check_scene(renderer, scene, (48, 40)).report
+    assert report.passed, report.format()
+    assert report.ambiguous_pixels >= 1
