@@ -32,10 +32,10 @@ from collections.abc import Callable  # noqa: E402
 import moderngl  # noqa: E402
 import numpy as np  # noqa: E402
 
+from pygl_lighting.arguments import parse_size  # noqa: E402
 from pygl_lighting.bench.timing import Sample, Stats, interleave, time_frames  # noqa: E402
 from pygl_lighting.gallery import data_file  # noqa: E402
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
-from pygl_lighting.image_size import parse_size  # noqa: E402
 from pygl_lighting.interface import defines as variant_defines  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402

@@ -19,7 +19,7 @@ import sys
 import time
 from pathlib import Path
 
-from pygl_lighting.image_size import parse_size
+from pygl_lighting.arguments import parse_size
 
 ROOT = Path(__file__).resolve().parent.parent
 LAB = ROOT / "demos" / "lab.py"

@@ -15,21 +15,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from pygl_lighting.arguments import parse_size, whole_number
 from pygl_lighting.errors import PglError
-from pygl_lighting.image_size import parse_size
 from pygl_lighting.scene_file import default_scene_path, load_scene
 
 PROG = "lab"
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
-    return value
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -39,7 +29,7 @@ def _parser() -> argparse.ArgumentParser:
                         help="the window's size at the start (default 960x540); it can be resized")
     parser.add_argument("--save", type=Path, metavar="OUT.json",
                         help="where Save writes (default: the scene file; scene.json for the built-in scene)")
-    parser.add_argument("--frames", type=_positive, metavar="N", help="draw N frames, then exit")
+    parser.add_argument("--frames", type=whole_number(1), metavar="N", help="draw N frames, then exit")
     parser.add_argument("--screenshot", type=Path, metavar="OUT.png", help="with --frames: save the window here")
     parser.add_argument("--no-panel", action="store_true", help="start with the panel hidden (H shows it)")
     parser.add_argument("--no-gizmos", action="store_true", help="start with the light gizmos hidden")

@@ -14,10 +14,10 @@ from typing import NoReturn
 import numpy as np
 
 from . import __version__
+from .arguments import parse_size, whole_number
 from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
 from .errors import PglError
-from .image_size import parse_size
 from .shipped import shipped_dir
 from .verdict import threshold_problem
 from .writing import Save, WriteError, write_all_atomically
@@ -94,7 +94,7 @@ def _parser() -> argparse.ArgumentParser:
     diff.add_argument("-o", "--output", type=Path, metavar="DIFF.png", help="write the signed diff heatmap (PNG)")
     diff.add_argument("--threshold", type=_threshold, default=None, metavar="T",
                       help="largest allowed difference per channel, in [0, 1] or as N/255 (default 1/255)")
-    diff.add_argument("--allowed-bad-pixels", type=_count, default=None, metavar="N",
+    diff.add_argument("--allowed-bad-pixels", type=whole_number(0), default=None, metavar="N",
                       help="how many pixels may be over the threshold (default 0)")
 
     examples = commands.add_parser("examples", help="copy the example scenes (and the files they read) to a folder",
@@ -103,7 +103,7 @@ def _parser() -> argparse.ArgumentParser:
                                                "Existing files are never replaced without --force.")
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
-    bench_command.add_parser(commands, parse_size)
+    bench_command.add_parser(commands)
 
     export = commands.add_parser("export", help="write a scene's shader pairs with their defines, interface.json "
                                                 "and a README for another host program")
@@ -155,16 +155,6 @@ def _epsilon(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number such as 1e-7, not {text!r}") from None
     if not (0.0 <= value <= 1.0):
         raise argparse.ArgumentTypeError(f"must be in [0, 1], not {text!r}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, not {text!r}")
     return value
 
 

@@ -216,7 +216,7 @@ def test_no_command_is_an_argparse_error(capsys):
     assert "usage: pygl-lighting" in capsys.readouterr().err
 
 
-# Every tool that takes --size reads it with the one parser, pygl_lighting.image_size.parse_size.
+# Every tool that takes --size reads it with the one parser, pygl_lighting.arguments.parse_size.
 SIZE_TOOLS = {
     "cli": ["-m", "pygl_lighting", "render", "-o", "out.png"],
     "lab": [str(REPO / "demos" / "lab.py")],

@@ -224,7 +224,7 @@ def test_the_window_shows_the_same_picture_as_a_headless_render(display, tmp_pat
 @pytest.mark.parametrize(("args", "message"), [
     (["bad.json"], "bad.json: objects: must be a non-empty array of objects"),
     (["--screenshot", "x.png"], "error: --screenshot needs --frames"),
-    (["--frames", "0"], "error: argument --frames: must be at least 1, not 0"),
+    (["--frames", "0"], "error: argument --frames: must be >= 1, not '0'"),
     (["--frames", "two"], "error: argument --frames: expected a whole number, not 'two'"),
     (["--size", "10"], "error: argument --size: expected WIDTHxHEIGHT"),
 ])

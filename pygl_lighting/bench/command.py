@@ -7,21 +7,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..arguments import parse_size, whole_number
+
 DEFAULT_OUTPUT = Path("bench_results")
 
 
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, not {text!r}")
-    return value
-
-
-def add_parser(commands: Any, size: Callable[[str], tuple[int, int]]) -> None:
-    """Add ``bench`` to the CLI's subcommands; ``size`` parses WIDTHxHEIGHT."""
+def add_parser(commands: Any) -> None:
+    """Add ``bench`` to the CLI's subcommands."""
     bench = commands.add_parser(
         "bench", help="time ours per vertex and per fragment on a set of scenes, against real peers (--peers)",
         description="Time frames (draw + glFinish, RGBA8, readback excluded) of each case on each scene, "
@@ -30,10 +22,10 @@ def add_parser(commands: Any, size: Callable[[str], tuple[int, int]]) -> None:
                     "(OSMesa) and VTK (pip install 'pygl_lighting[bench]') on the same meshes and camera; "
                     "a peer whose image is more than 1 LSB from ours is marked, not timed.")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: the benchmark set)")
-    bench.add_argument("--frames", type=_positive, default=20, metavar="N", help="timed frames per case per round "
-                       "(default 20)")
-    bench.add_argument("--rounds", type=_positive, default=3, metavar="R", help="interleaved rounds (default 3)")
-    bench.add_argument("--size", type=size, default=None, metavar="WxH",
+    bench.add_argument("--frames", type=whole_number(1), default=20, metavar="N",
+                       help="timed frames per case per round (default 20)")
+    bench.add_argument("--rounds", type=whole_number(1), default=3, metavar="R", help="interleaved rounds (default 3)")
+    bench.add_argument("--size", type=parse_size, default=None, metavar="WxH",
                        help="image size for every scene (default: the set's size per scene; 960x540 for files)")
     bench.add_argument("--peers", action="store_true", help="also time fixed-function OpenGL and VTK")
     bench.add_argument("--skips", action="store_true",
