@@ -96,25 +96,45 @@ def perspective_planes(clip_xyw: np.ndarray) -> np.ndarray:
     )
 
 
-def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int]
-                        ) -> tuple[np.ndarray, np.ndarray]:
+@dataclass(frozen=True)
+class Barycentrics:
+    """The perspective-correct barycentrics at k samples (see ``barycentric_weights``)."""
+
+    weights: np.ndarray  # (3, k)
+    undetermined: np.ndarray  # (k,) bool
+    interpolation_error: np.ndarray  # (k,): the relative float32 error of a value interpolated there
+
+
+def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int]) -> Barycentrics:
     """The perspective-correct barycentrics (3, k) at the NDC samples (x, y) from their triangles'
-    ``perspective_planes`` ``p`` (coefficient, vertex, k), and where they are undetermined (k,):
-    where a sample SAMPLE_POSITION_EPSILON (x_w + y_w) pixels off (the float32 error of the sample
-    position) moves a weight by its whole range, 1, or more. That happens only on a triangle too
-    thin for float32 (zero area among them): the weights there are 1/3 each, a defined answer."""
+    ``perspective_planes`` ``p`` (coefficient, vertex, k), with what float32 makes of them.
+
+    A GPU evaluates plane equations anchored at the window origin, which is as if each sample
+    were SAMPLE_POSITION_EPSILON (x_w + y_w) pixels off (x_w, y_w: its window coordinates):
+
+    - where that moves a weight by its whole range, 1, or more, the weights are ``undetermined``:
+      only on a triangle too thin for float32 (zero area among them); they are 1/3 each there, a
+      defined answer;
+    - perspective-correct interpolation divides two such planes, a value's over w and 1 over w,
+      which round apart: the ``interpolation_error`` of any interpolated value, relative, is that
+      offset times the relative slope of 1 / w (large on a far, steep triangle far from the origin).
+    """
     width, height = size
     e = p[0] + x * p[1] + y * p[2]
-    total = e.sum(axis=0)
+    total = e.sum(axis=0)  # proportional to 1 / w at the sample
     x_window, y_window = (x + 1.0) * (width / 2.0), (y + 1.0) * (height / 2.0)
+    # The offsets in NDC units:
+    offset_x = SAMPLE_POSITION_EPSILON * x_window * (2.0 / width)
+    offset_y = SAMPLE_POSITION_EPSILON * y_window * (2.0 / height)
     with np.errstate(all="ignore"):  # a degenerate triangle divides by 0: that is what is detected
         weights = e / total
-        # d weight_i / d x = (q_i - weight_i sum q) / sum e, and likewise in y; NDC to pixels: 2 / size
-        slope_x = (p[1] - weights * p[1].sum(axis=0)) / total * (2.0 / width)
-        slope_y = (p[2] - weights * p[2].sum(axis=0)) / total * (2.0 / height)
-        error = SAMPLE_POSITION_EPSILON * (np.abs(slope_x) * x_window + np.abs(slope_y) * y_window)
+        # d weight_i / d x = (q_i - weight_i sum q) / sum e, and likewise in y
+        error = (np.abs(p[1] - weights * p[1].sum(axis=0)) * offset_x
+                 + np.abs(p[2] - weights * p[2].sum(axis=0)) * offset_y) / np.abs(total)
         undetermined = ~(error.max(axis=0) < 1.0)  # NaN included
-    return np.where(undetermined, 1.0 / 3.0, weights), undetermined
+        interpolation = (np.abs(p[1].sum(axis=0)) * offset_x + np.abs(p[2].sum(axis=0)) * offset_y) / np.abs(total)
+    return Barycentrics(np.where(undetermined, 1.0 / 3.0, weights), undetermined,
+                        np.where(undetermined, 0.0, interpolation))
 
 
 def _material_attributes(obj: SceneObject) -> dict[Attribute, np.ndarray]:
@@ -164,7 +184,8 @@ class SurfaceSamples:
     (k,) says whether the pixel's triangle faces the viewer; ``texcoords`` (2, k) are the texture
     coordinates at the samples, for the object's texture (None without one); ``undetermined`` (k,)
     marks the samples on triangles too thin for float32 (see ``barycentric_weights``), which are
-    given their triangle's centroid."""
+    given their triangle's centroid; ``interpolation_error`` (k,) is the relative float32 error of
+    what the GPU interpolates there (see ``barycentric_weights``)."""
 
     object: int  # the index in scene.objects
     pixels: np.ndarray  # (k,) flat indices into the image, row-major
@@ -174,6 +195,7 @@ class SurfaceSamples:
     points: SurfacePoints
     texcoords: np.ndarray | None
     undetermined: np.ndarray
+    interpolation_error: np.ndarray
     corners: np.ndarray | None = None  # per vertex only
     weights: np.ndarray | None = None  # per vertex only
 
@@ -184,7 +206,8 @@ class SurfaceSamples:
 
         points = self.points if self.weights is not None else self.points.take(which)
         return SurfaceSamples(self.object, self.pixels[which], self.space, self.view, self.front[which], points,
-                              pick(self.texcoords), self.undetermined[which], pick(self.corners), pick(self.weights))
+                              pick(self.texcoords), self.undetermined[which], self.interpolation_error[which],
+                              pick(self.corners), pick(self.weights))
 
 
 def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -223,14 +246,14 @@ def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None,
                                        sample_offset, clip_from_world @ model, to_space @ model, view @ model)
 
 
-def _float32_errors(eye_from_object: np.ndarray, positions: np.ndarray, normals: np.ndarray
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """How far the GPU's float32 eye-space position and normal of each vertex (n, 3) may be off in
-    each component (n,): ATTRIBUTE_EPSILON times the largest sum of the magnitudes of the products
-    the matrix-vector product adds (|M| |p| + |t| for positions)."""
+def _float32_magnitudes(eye_from_object: np.ndarray, positions: np.ndarray, normals: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """The magnitudes the GPU computes each vertex's (n, 3) eye-space position and normal from,
+    (n,) each: the largest sum of the magnitudes of the products the matrix-vector product adds
+    (|M| |p| + |t| for positions); float32 gets each component right to a few ulps of it."""
     position = np.abs(positions) @ np.abs(eye_from_object[:3, :3]).T + np.abs(eye_from_object[:3, 3])
     normal = np.abs(normals) @ np.abs(normal_matrix(eye_from_object)).T
-    return ATTRIBUTE_EPSILON * position.max(axis=1), ATTRIBUTE_EPSILON * normal.max(axis=1)
+    return position.max(axis=1), normal.max(axis=1)
 
 
 def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.ndarray, size: tuple[int, int],
@@ -250,36 +273,39 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     planes = np.ascontiguousarray(perspective_planes(clip_xyw).transpose(2, 1, 0))  # (coefficient, vertex, t)
     positions = transform_points(space_from_object, mesh.positions[vertices])
     normals = mesh.normals[vertices] @ normal_matrix(space_from_object).T
-    position_error, normal_error = _float32_errors(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
+    position_size, normal_size = _float32_magnitudes(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
     batches = _batches(pixels, slot, size, sample_offset)
     if scene.shading == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
         vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}),
-                                      position_error, normal_error)
+                                      ATTRIBUTE_EPSILON * position_size, ATTRIBUTE_EPSILON * normal_size)
         for chunk, triangle, x, y in batches:
-            weights, undetermined = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
+            at = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
+            weights = at.weights
             # The vertices this batch lights, and each pixel's three among them:
             batch_triangles, batch_triangle = _distinct(triangle, len(corner))
             needed, batch_corner = _distinct(corner[batch_triangles], len(vertices))
             corners = np.take(batch_corner.T, batch_triangle, axis=1)
             points = vertex_points.take(needed)
             uv = None if obj.texture is None else _blend(points.attributes.texcoords, corners, weights)
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined,
-                                 corners, weights)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at.undetermined,
+                                 at.interpolation_error, corners, weights)
     else:  # position, normal and material attributes interpolated, to be lit
         # (m, vertex, t): every value the samples interpolate, of each triangle's three vertices
         values = np.ascontiguousarray(np.concatenate([positions, normals, *attributes.values()], axis=1)[corner].T)
-        # The GPU interpolates from the three vertices: their largest errors bound the sample's.
-        triangle_errors = position_error[corner].max(axis=1), normal_error[corner].max(axis=1)
+        # The GPU interpolates from the three vertices: their largest magnitudes bound the sample's error.
+        sizes = position_size[corner].max(axis=1), normal_size[corner].max(axis=1)
         widths = np.cumsum([v.shape[1] for v in attributes.values()])[:-1]
         for chunk, triangle, x, y in batches:
-            weights, undetermined = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
-            interpolated = _weighted(np.take(values, triangle, axis=2), weights)  # (m, k): the values at the samples
+            at = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
+            interpolated = _weighted(np.take(values, triangle, axis=2), at.weights)  # (m, k): the values at the samples
+            error = ATTRIBUTE_EPSILON + at.interpolation_error
             points = SurfacePoints(interpolated[:3], interpolated[3:6],
                                    _points(dict(zip(attributes, np.split(interpolated[6:], widths)))),
-                                   triangle_errors[0][triangle], triangle_errors[1][triangle])
+                                   error * sizes[0][triangle], error * sizes[1][triangle])
             uv = None if obj.texture is None else points.attributes.texcoords
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, undetermined)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at.undetermined,
+                                 at.interpolation_error)
 
 
 def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample_offset: tuple[float, float]
@@ -519,10 +545,11 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
       window coordinates (origin bottom left), from central differences; it matters at grazing
       silhouettes;
     - attributes: the sum over the components a of the position and the normal of the larger
-      change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints; the larger, for
-      kinks such as max(N.L, 0) at N.L = 0), counted where it exceeds AMPLIFIED_ATTRIBUTE_ERROR:
-      near a light, where L turns fast, and where opposed vertex normals make the interpolated
-      normal short;
+      change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints, which includes
+      the interpolation's; the larger, for kinks such as max(N.L, 0) at N.L = 0), plus |I| times
+      the interpolation error (see ``barycentric_weights``), counted where it exceeds
+      AMPLIFIED_ATTRIBUTE_ERROR: near a light, where L turns fast, where opposed vertex normals
+      make the interpolated normal short, on far steep triangles far from the window's origin;
     - texture samples: |I(texels moved out) - I(moved in)| by TEXEL_EPSILON (nearest texels may
       flip, bilinear weights move);
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
@@ -688,7 +715,8 @@ def _smooth_allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, si
                            for sign in (1.0, -1.0))
             delta += np.maximum(np.abs(plus - centre), np.abs(centre - minus))
     weights = None if samples.weights is None else np.abs(samples.weights)
-    attributes = _channel_bound(_pixel_colours(samples, delta, weights))
+    # and the interpolated colour's own (per vertex the lit colour, per fragment vertex colours)
+    attributes = _channel_bound(_pixel_colours(samples, delta, weights)) + samples.interpolation_error * lit.max(axis=-1)
     attributes = np.where(attributes > AMPLIFIED_ATTRIBUTE_ERROR, attributes, 0.0)
 
     obj = scene.objects[samples.object]

@@ -115,7 +115,7 @@ def test_the_allowance_from_reshaded_samples_is_its_definition(renderer, files, 
     ids = renderer.render(scene, SIZE, "f4", ids=True).ids
     pixels = np.random.default_rng(3).random(SIZE[::-1]) < 0.5  # covered pixels and background
     with_attributes = float32_reach(scene, ids, pixels).allowance
-    monkeypatch.setattr(oracle, "ATTRIBUTE_EPSILON", 0.0)
+    monkeypatch.setattr(oracle, "AMPLIFIED_ATTRIBUTE_ERROR", np.inf)  # the attribute term never counts
     reach = float32_reach(scene, ids, pixels)
     calm = pixels & (ids[..., 0] > 0) & ~reach.near_switch
     assert calm.sum() > 100 and (reach.allowance[calm] > 0).any() and (reach.allowance[~pixels] == 0).all()
@@ -257,9 +257,9 @@ def test_the_oracle_defines_the_pixels_of_a_zero_area_triangle(tmp_path):
 
 def test_weights_on_a_degenerate_triangle_are_the_centroid():
     planes = np.zeros((3, 3, 2))  # two triangles of zero area: every plane coefficient 0
-    weights, undetermined = barycentric_weights(planes, np.zeros(2), np.zeros(2), (64, 64))
-    np.testing.assert_array_equal(weights, 1.0 / 3.0)
-    assert undetermined.all()
+    at = barycentric_weights(planes, np.zeros(2), np.zeros(2), (64, 64))
+    np.testing.assert_array_equal(at.weights, 1.0 / 3.0)
+    assert at.undetermined.all() and (at.interpolation_error == 0.0).all()
 
 
 def test_opposed_vertex_normals_match_the_oracle(renderer, tmp_path):

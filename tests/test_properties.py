@@ -71,6 +71,13 @@ def scenes(draw) -> Scene:
     )
 
 
+def _rounding_tolerance(scene: Scene) -> float:
+    """How far two float64 evaluations of ``scene`` in different spaces may differ: 1e-9, or where
+    a shininess n < 1 makes x^n steep at x = 0, what a rounding of x there (1e-15) becomes."""
+    exponents = [m.shininess for o in scene.objects for m in (o.material, o.back_material) if m is not None]
+    return max([1e-9] + [1e-15 ** n for n in exponents if 0.0 < n < 1.0])
+
+
 @PROPERTY_SETTINGS
 @given(scene=scenes())
 def test_lighting_in_world_space_equals_eye_space(renderer, scene):
@@ -81,7 +88,7 @@ def test_lighting_in_world_space_equals_eye_space(renderer, scene):
     # Where N.L rounds to 0 in one space and not in the other, the specular gate may differ: the
     # world image takes one of the sides the eye image's switches have within reach.
     sides = float32_reach(scene, ids, ids[..., 0] > 0, eye, (world,))
-    assert (np.abs(sides.expected[0] - world) <= 1e-9).all()
+    assert (np.abs(sides.expected[0] - world) <= _rounding_tolerance(scene)).all()
 
 
 def _rotate_y(v: tuple[float, float, float], degrees: float) -> tuple[float, float, float]:
@@ -120,7 +127,7 @@ def test_rigid_motion_of_the_whole_scene_leaves_the_image_unchanged(renderer, sc
     # the specular gate, where N.L rounds to 0 in one and not in the other).
     ids = before.frame.ids
     sides = float32_reach(scene, ids, ids[..., 0] > 0, before.reference, (after.reference,))
-    assert (np.abs(sides.expected[0] - after.reference) <= 1e-9)[same].all()
+    assert (np.abs(sides.expected[0] - after.reference) <= _rounding_tolerance(scene))[same].all()
     # So the two GPU images agree within what each may differ from its oracle (both passed above);
     # away from the edges (where a highlight or cone may switch), that is within 2 x 2e-5.
     calm = same & ~sides.near_switch
