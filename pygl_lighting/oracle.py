@@ -44,8 +44,11 @@ SAMPLE_POSITION_EPSILON = 2.0**-21  # 4 ulps; llvmpipe needs 2**-23 (measured, s
 # The eye-space position and normal the GPU interpolates are off by a few roundings of the
 # magnitudes it computes them from (the vertex transform's products, the interpolation):
 ATTRIBUTE_EPSILON = 2.0**-22  # 2 ulps; llvmpipe needs 2**-24 (measured near a light, see docs/oracle.md)
-# Where the attributes' error moves the colour by less, shading is well-conditioned and the flat
-# tolerance (2e-5, measured for smooth shading) covers it: the allowance counts it only above this.
+# Each varying's plane equation also rounds on its own: by about one rounding of its largest term
+# (the slope times the window coordinate); llvmpipe needs a quarter of it (opposed vertex normals).
+VARYING_EPSILON = 2.0**-24
+# The share of the attributes' effect that the flat tolerance (2e-5, measured for smooth shading)
+# covers: the allowance counts only what exceeds it.
 AMPLIFIED_ATTRIBUTE_ERROR = 5e-6
 # N.L computed in float32 from an interpolated, normalised normal may round either way this close
 # to the specular gate [N.L > 0], and more where the normal is short or the light near (see _reach):
@@ -102,6 +105,7 @@ class Barycentrics:
 
     weights: np.ndarray  # (3, k)
     undetermined: np.ndarray  # (k,) bool
+    shift: np.ndarray  # (3, k): how far float32 may move each weight
     interpolation_error: np.ndarray  # (k,): the relative float32 error of a value interpolated there
 
 
@@ -112,6 +116,8 @@ def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple
     A GPU evaluates plane equations anchored at the window origin, which is as if each sample
     were SAMPLE_POSITION_EPSILON (x_w + y_w) pixels off (x_w, y_w: its window coordinates):
 
+    - each varying has its own plane, rounded on its own: as if its weights moved by ``shift``,
+      that offset times their slopes (``interpolate`` scales it to VARYING_EPSILON);
     - where that moves a weight by its whole range, 1, or more, the weights are ``undetermined``:
       only on a triangle too thin for float32 (zero area among them); they are 1/3 each there, a
       defined answer;
@@ -129,11 +135,11 @@ def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple
     with np.errstate(all="ignore"):  # a degenerate triangle divides by 0: that is what is detected
         weights = e / total
         # d weight_i / d x = (q_i - weight_i sum q) / sum e, and likewise in y
-        error = (np.abs(p[1] - weights * p[1].sum(axis=0)) * offset_x
+        shift = (np.abs(p[1] - weights * p[1].sum(axis=0)) * offset_x
                  + np.abs(p[2] - weights * p[2].sum(axis=0)) * offset_y) / np.abs(total)
-        undetermined = ~(error.max(axis=0) < 1.0)  # NaN included
+        undetermined = ~(shift.max(axis=0) < 1.0)  # NaN included
         interpolation = (np.abs(p[1].sum(axis=0)) * offset_x + np.abs(p[2].sum(axis=0)) * offset_y) / np.abs(total)
-    return Barycentrics(np.where(undetermined, 1.0 / 3.0, weights), undetermined,
+    return Barycentrics(np.where(undetermined, 1.0 / 3.0, weights), undetermined, np.where(undetermined, 0.0, shift),
                         np.where(undetermined, 0.0, interpolation))
 
 
@@ -298,11 +304,17 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
         widths = np.cumsum([v.shape[1] for v in attributes.values()])[:-1]
         for chunk, triangle, x, y in batches:
             at = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
-            interpolated = _weighted(np.take(values, triangle, axis=2), at.weights)  # (m, k): the values at the samples
-            error = ATTRIBUTE_EPSILON + at.interpolation_error
+            corner_values = np.take(values, triangle, axis=2)
+            interpolated = _weighted(corner_values, at.weights)  # (m, k): the values at the samples
+            # Each varying's own plane: its weights moved by their shift (see barycentric_weights),
+            # for an error of VARYING_EPSILON, not SAMPLE_POSITION_EPSILON, times the window coordinates.
+            own = _weighted(np.abs(corner_values[:6] - interpolated[:6, None]), at.shift)
+            own *= VARYING_EPSILON / SAMPLE_POSITION_EPSILON
+            relative = ATTRIBUTE_EPSILON + at.interpolation_error
             points = SurfacePoints(interpolated[:3], interpolated[3:6],
                                    _points(dict(zip(attributes, np.split(interpolated[6:], widths)))),
-                                   error * sizes[0][triangle], error * sizes[1][triangle])
+                                   relative * sizes[0][triangle] + own[:3].max(axis=0),
+                                   relative * sizes[1][triangle] + own[3:].max(axis=0))
             uv = None if obj.texture is None else points.attributes.texcoords
             yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at.undetermined,
                                  at.interpolation_error)
@@ -545,11 +557,12 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
       window coordinates (origin bottom left), from central differences; it matters at grazing
       silhouettes;
     - attributes: the sum over the components a of the position and the normal of the larger
-      change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints, which includes
-      the interpolation's; the larger, for kinks such as max(N.L, 0) at N.L = 0), plus |I| times
-      the interpolation error (see ``barycentric_weights``), counted where it exceeds
-      AMPLIFIED_ATTRIBUTE_ERROR: near a light, where L turns fast, where opposed vertex normals
-      make the interpolated normal short, on far steep triangles far from the window's origin;
+      change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints: the vertex
+      transform's, and per fragment the interpolation's, each varying's plane rounding on its
+      own; the larger change, for kinks such as max(N.L, 0) at N.L = 0), plus |I| times the
+      interpolation error (see ``barycentric_weights``), less AMPLIFIED_ATTRIBUTE_ERROR: it
+      matters near a light, where L turns fast, where opposed vertex normals make the
+      interpolated normal short, in sharp highlights, on far steep triangles far from the origin;
     - texture samples: |I(texels moved out) - I(moved in)| by TEXEL_EPSILON (nearest texels may
       flip, bilinear weights move);
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
@@ -717,7 +730,7 @@ def _smooth_allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, si
     weights = None if samples.weights is None else np.abs(samples.weights)
     # and the interpolated colour's own (per vertex the lit colour, per fragment vertex colours)
     attributes = _channel_bound(_pixel_colours(samples, delta, weights)) + samples.interpolation_error * lit.max(axis=-1)
-    attributes = np.where(attributes > AMPLIFIED_ATTRIBUTE_ERROR, attributes, 0.0)
+    attributes = np.maximum(attributes - AMPLIFIED_ATTRIBUTE_ERROR, 0.0)
 
     obj = scene.objects[samples.object]
     powered = _spread(lit, shade(samples, _matte(scene), side)) * max(m.shininess for m in lit_materials(scene, obj))

@@ -172,7 +172,7 @@ def test_float32_allowance_is_tiny_except_at_grazing_silhouettes(renderer):
     covered = frame.ids[..., 0] > 0
     allowance = float32_allowance(scene, frame.ids, covered)
     assert np.median(allowance[covered]) < 1e-6
-    assert (allowance[covered] > 2e-5).mean() < 0.01
+    assert (allowance[covered] > 2e-5).mean() < 0.015  # silhouettes, and the sphere's sharpest highlight
     assert (allowance[~covered] == 0).all()
 
 

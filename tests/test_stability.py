@@ -28,7 +28,6 @@ from pathlib import Path
 
 import mpmath as mp
 import numpy as np
-import pytest
 import trimesh
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -492,3 +491,77 @@ def test_renders_at_the_extremes_pass_and_agree_with_exact_arithmetic(renderer, 
         measured = measure(renderer, stress, shading, seed)
         assert measured.passed or measured.covered == 0, (shading, stress, measured)
         assert measured.exact_error <= 1e-6, (shading, stress, measured)
+
+
+# ---- The stability table: one stress axis at a time, from a calm base scene -------------------
+
+BASE_LIGHTS = (Light("positional", (2.0, 3.0, 2.0), attenuation=(1.0, 0.05, 0.01)),
+               Light("directional", (-0.5, 1.0, 0.3), diffuse=(0.4, 0.4, 0.5, 1.0), specular=(0.3, 0.3, 0.3, 1.0)))
+LAMP = BASE_LIGHTS[0]
+
+
+def _scaled(lights: tuple[Light, ...], scale: float) -> tuple[Light, ...]:
+    return tuple(replace(l, vector=tuple(v * scale for v in l.vector)) if l.type == "positional" else l for l in lights)
+
+
+def _placed(position) -> tuple[Light, ...]:
+    return (replace(LAMP, vector=position), BASE_LIGHTS[1])
+
+
+AXES: dict[str, list[tuple[str, StressScene]]] = {
+    "magnitude (every length times)": [(f"{s:g}", stress_scene(s, lights=_scaled(BASE_LIGHTS, s)))
+                                       for s in (1e-6, 1e-3, 1.0, 1e3, 1e7)],
+    "shininess": [(f"{n:g}", stress_scene(lights=BASE_LIGHTS, material=Material(specular=(0.8, 0.8, 0.8, 1.0), shininess=n)))
+                  for n in (0.0, 1e-40, 1.0, 100.0, 1e4)],
+    "attenuation c0 = c1 = c2, unclamped": [
+        (f"{c:g}", stress_scene(lights=(replace(LAMP, attenuation=(c, c, c)), BASE_LIGHTS[1]), attenuation="unclamped"))
+        for c in (1e-6, 1e-3, 1.0, 1e3, 1e6)],
+    "view elevation above the floor (degrees)": [(f"{e:g}", stress_scene(elevation_deg=e, lights=BASE_LIGHTS))
+                                                 for e in (45.0, 5.0, 0.5, 0.05, 0.005)],
+    "light placement (unclamped, c = (0, 1, 0))": [
+        (name, stress_scene(lights=tuple(replace(l, attenuation=(0.0, 1.0, 0.0)) if l.type == "positional" else l
+                                         for l in _placed(position)), attenuation="unclamped"))
+        for name, position in (("in the floor", (1.0, 0.0, 0.5)), ("at a sphere vertex", sphere_vertex(1.0, 64)),
+                               ("on the sphere", (0.6, 1.8, 0.0)), ("behind the floor", (0.5, -1.0, 0.5)),
+                               ("at the eye", stress_eye(1.0, 30.0)))],
+    "coincident lights": [(f"{n}", stress_scene(lights=(LAMP,) * n)) for n in (1, 2, 4, 8)],
+    "triangles": [("primitives", stress_scene(lights=BASE_LIGHTS)),
+                  ("near zero area", stress_scene(lights=BASE_LIGHTS, extra=sliver_mesh(7, exact=False))),
+                  ("zero area", stress_scene(lights=BASE_LIGHTS, extra=sliver_mesh(7, exact=True)))],
+    "vertex normals": [("as the primitives have them", stress_scene(lights=BASE_LIGHTS)),
+                       ("opposed", stress_scene(lights=BASE_LIGHTS, extra=opposed_mesh(7)))],
+    "window width (height 64)": [(f"{w}", stress_scene(lights=BASE_LIGHTS, size=(w, 64))) for w in (256, 1024, 4096, 8192)],
+}
+
+
+def stability_rows(renderer) -> list[tuple[str, str, Measured, Measured]]:
+    """Every row of the table: each axis value checked per fragment and per vertex."""
+    return [(axis, value, measure(renderer, stress, "fragment"), measure(renderer, stress, "vertex"))
+            for axis, values in AXES.items() for value, stress in values]
+
+
+def test_every_row_of_the_stability_table_passes_and_agrees_with_exact_arithmetic(renderer):
+    for axis, value, *shadings in stability_rows(renderer):
+        for measured in shadings:
+            assert measured.passed and measured.covered > 0, (axis, value, measured)
+            assert measured.exact_error <= 1e-6, (axis, value, measured)
+
+
+def stability_table(renderer) -> str:
+    """docs/stability.md's table (Markdown), each cell per fragment / per vertex."""
+    lines = ["| axis | value | covered pixels | max abs error | beyond allowance | ambiguous | undetermined "
+             "| oracle vs mpmath | verdict |", "|---|---|---|---|---|---|---|---|---|"]
+    for axis, value, f, v in stability_rows(renderer):
+        def pair(field: str, form: str = "{}") -> str:
+            return " / ".join(form.format(getattr(m, field)) for m in (f, v))
+        lines.append(f"| {axis} | {value} | {f.covered} | {pair('max_error', '{:.2e}')} | {pair('beyond')} "
+                     f"| {pair('ambiguous')} | {pair('undetermined')} | {pair('exact_error', '{:.1e}')} "
+                     f"| {' / '.join('PASS' if m.passed else 'FAIL' for m in (f, v))} |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    from pygl_lighting.gl import Renderer, create_context
+
+    with Renderer(create_context()) as table_renderer:
+        sys.stdout.write(stability_table(table_renderer) + "\n")
