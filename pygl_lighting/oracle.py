@@ -380,6 +380,7 @@ class _SceneLights:
 
 
 def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _SceneLights:
+    """The scene's lights, eye and viewer in the space of ``samples``, with ``obj``'s specular model."""
     view = samples.view
     to_space = view if samples.space == "eye" else np.eye(4)
     eye = transform_points(to_space, np.asarray([scene.camera.eye], np.float64))[0]
@@ -578,7 +579,8 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
     ambiguous = np.zeros(height * width, bool)
     near_switch = np.zeros(height * width, bool)
     undetermined = np.zeros(height * width, bool)
-    assert reference is not None or not actuals, "the sides replace pixels of the reference"
+    if actuals and reference is None:
+        raise ValueError("float32_reach: the sides replace pixels of the reference, which is missing")
     expected = [reference.reshape(-1, 4).copy() for _ in actuals]
     flat_actuals = [actual.reshape(-1, 4) for actual in actuals]
     for samples in interpolate(scene, ids, np.flatnonzero(pixels)):
