@@ -33,7 +33,7 @@ from .model import (
     TextureMap,
     lit_materials,
 )
-from .transforms import light_vector, model_matrix, projection_matrix, view_matrix
+from .transforms import light_vector, model_matrix, projection_matrix, unit_vector, view_matrix
 from .variant import ShaderVariant, active_lights, variant_for
 
 
@@ -82,10 +82,10 @@ def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
     for i, light in enumerate(lights):
         vector = light_vector(view, light)
         if light.type == "directional":
-            vector = vector / np.linalg.norm(vector)  # in float64, so no float32 underflow
+            vector = unit_vector(vector)  # in float64, so no float32 underflow
         block[i]["position"] = (*vector, float(light.type == "positional"))
         spot = view[:3, :3] @ np.asarray(light.spot_direction, np.float64)
-        block[i]["spotDirection"] = spot / np.linalg.norm(spot)
+        block[i]["spotDirection"] = unit_vector(spot)
         block[i]["spotExponent"] = gpu_float(light.spot_exponent)
         block[i]["spotCosCutoff"] = spot_cos_cutoff(light.spot_cutoff_deg)
         block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular

@@ -52,11 +52,11 @@ def view_matrix(camera: Camera) -> np.ndarray:
     the viewing direction, or numbers so large or small that the basis overflows or underflows)."""
     eye, target, up = (np.asarray(v, np.float64) for v in (camera.eye, camera.target, camera.up))
     with np.errstate(all="ignore"):  # overflow and underflow are what the checks below catch
-        forward = _unit(target - eye)
+        forward = unit_vector(target - eye)
         if not np.isfinite(forward).all():
             raise SceneError("camera", f"eye {camera.eye}, target {camera.target} and up {camera.up} give no "
                                        "view direction: target must differ from eye, with finite coordinates")
-        side = np.cross(forward, _unit(up))
+        side = np.cross(forward, unit_vector(up))
         sine = np.sqrt(side @ side)
         if not sine >= _MIN_BASIS_SINE:
             direction = tuple(float(x) for x in target - eye)
@@ -70,7 +70,7 @@ def view_matrix(camera: Camera) -> np.ndarray:
     return m
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
+def unit_vector(v: np.ndarray) -> np.ndarray:
     """v / |v|, scaled first so that tiny or huge components neither underflow nor overflow; NaN for 0."""
     v = v / np.abs(v).max()
     return v / np.sqrt(v @ v)

@@ -85,3 +85,22 @@ def source_case_files(folder: Path) -> dict[str, Path]:
         "sphere": coloured_sphere_ply(folder / "sphere.ply"),
         "plane": wide_uv_plane_obj(folder / "plane.obj"),
     }
+
+
+def sliver_triangles(rng: np.random.Generator, count: int, exact: bool) -> tuple[list, list, list]:
+    """(positions, faces, normals): a square facing +Z, and in front of it ``count`` triangles of
+    three collinear vertices across the view: ``exact``: on lines along which float64 keeps them
+    collinear (zero area), else the middle vertex a rounding off the line (near zero area). Random
+    vertex normals."""
+    positions = [(-1.5, -1.0, 0.0), (1.5, -1.0, 0.0), (1.5, 1.0, 0.0), (-1.5, 1.0, 0.0)]
+    faces, normals = [(0, 1, 2), (0, 2, 3)], [(0.0, 0.0, 1.0)] * 4
+    for _ in range(count):
+        a, b = rng.uniform(-1.2, 1.2, 3), rng.uniform(-1.2, 1.2, 3)
+        if exact:
+            a, b = np.round(a * 8) / 8, np.round(b * 8) / 8
+        a[2] = b[2] = 0.3
+        middle = (a + b) / 2 if exact else a + rng.uniform(0.1, 0.9) * (b - a)
+        faces.append((len(positions), len(positions) + 1, len(positions) + 2))
+        positions += [tuple(a), tuple(b), tuple(middle)]
+        normals += [tuple(rng.normal(size=3)) for _ in range(3)]
+    return positions, faces, normals

@@ -203,21 +203,8 @@ def _write_mesh(path, positions, faces, normals):
 
 
 def _slivers(path, exact: bool):
-    """A square facing +Z, and in front of it 40 triangles of three collinear vertices across the
-    view: ``exact``: on lines along which float64 keeps them collinear (zero area), else at random
-    (the middle vertex a rounding off the line: near zero area). Random vertex normals."""
-    rng = np.random.default_rng(1)
-    positions = [(-1.5, -1.0, 0.0), (1.5, -1.0, 0.0), (1.5, 1.0, 0.0), (-1.5, 1.0, 0.0)]
-    faces, normals = [(0, 1, 2), (0, 2, 3)], [(0.0, 0.0, 1.0)] * 4
-    for _ in range(40):
-        a, b = rng.uniform(-1.2, 1.2, 3), rng.uniform(-1.2, 1.2, 3)
-        if exact:
-            a, b = np.round(a * 8) / 8, np.round(b * 8) / 8
-        a[2] = b[2] = 0.3
-        middle = (a + b) / 2 if exact else a + rng.uniform(0.1, 0.9) * (b - a)
-        faces.append((len(positions), len(positions) + 1, len(positions) + 2))
-        positions += [tuple(a), tuple(b), tuple(middle)]
-        normals += [tuple(rng.normal(size=3)) for _ in range(3)]
+    """``assets.sliver_triangles`` (40 of them) as a mesh file."""
+    positions, faces, normals = assets.sliver_triangles(np.random.default_rng(1), 40, exact)
     return _write_mesh(path, positions, faces, normals)
 
 

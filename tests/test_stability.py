@@ -39,6 +39,8 @@ from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh
 from pygl_lighting.oracle import float32_reach
 from pygl_lighting.verify import check_scene
 
+from . import assets
+
 SETTINGS = settings(deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 POINTS = 512  # points per example that the oracle's equation shades
 EXACT_POINTS = 16  # of which mpmath evaluates these
@@ -335,18 +337,7 @@ def _mesh_file(kind: str, positions: np.ndarray, faces: np.ndarray, normals: np.
 def sliver_mesh(seed: int, exact: bool) -> FileMesh:
     """A square facing +Z with 24 triangles of collinear vertices in front of it: on float64
     lines (zero area) when ``exact``, else a rounding off them (near zero area)."""
-    rng = np.random.default_rng(seed)
-    positions = [(-1.5, -1.0, 0.0), (1.5, -1.0, 0.0), (1.5, 1.0, 0.0), (-1.5, 1.0, 0.0)]
-    faces, normals = [(0, 1, 2), (0, 2, 3)], [(0.0, 0.0, 1.0)] * 4
-    for _ in range(24):
-        a, b = rng.uniform(-1.2, 1.2, 3), rng.uniform(-1.2, 1.2, 3)
-        if exact:
-            a, b = np.round(a * 8) / 8, np.round(b * 8) / 8
-        a[2] = b[2] = 0.3
-        middle = (a + b) / 2 if exact else a + rng.uniform(0.1, 0.9) * (b - a)
-        faces.append((len(positions), len(positions) + 1, len(positions) + 2))
-        positions += [tuple(a), tuple(b), tuple(middle)]
-        normals += [tuple(rng.normal(size=3)) for _ in range(3)]
+    positions, faces, normals = assets.sliver_triangles(np.random.default_rng(seed), 24, exact)
     return _mesh_file("slivers", np.array(positions), np.array(faces), np.array(normals))
 
 
