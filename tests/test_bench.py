@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -100,7 +101,8 @@ def test_a_peer_whose_image_differs_is_flagged_and_not_timed(tmp_path, capsys):
     assert fixed["status"] == "image differs"
     assert fixed["image"]["max_abs_lsb"] > 1 and fixed["image"]["pixels_over_1_lsb"] > 0
     assert fixed["wall_ms"] is None and fixed["frames_ms"] == [] and fixed["ratio"] is None
-    assert "GL fixed function          image differs" in stdout
+    # The name column is as wide as the longest case name, which depends on whether VTK is installed.
+    assert re.search(r"GL fixed function +image differs", stdout)
     assert "image differs" in (tmp_path / "out" / "bench.md").read_text(encoding="utf-8")
 
 
