@@ -115,6 +115,14 @@ def safe_normalize(v: np.ndarray) -> np.ndarray:
     return v * inverse
 
 
+def unit_direction(v: tuple[float, ...] | np.ndarray) -> np.ndarray:
+    """A constant direction (3,) as a unit column (3, 1), scaled first so that a tiny or huge
+    vector neither underflows nor overflows; 0 for the zero vector."""
+    v = np.asarray(v, np.float64)
+    largest = np.abs(v).max()
+    return np.zeros((3, 1)) if largest == 0.0 else safe_normalize((v / largest)[:, None])
+
+
 def power(base: np.ndarray, exponent: np.ndarray | float) -> np.ndarray:
     """base^exponent for base >= 0, with x^0 = 1 for every x (NumPy's 0.0**0.0 is 1, too)."""
     return np.ones_like(base) if np.isscalar(exponent) and exponent == 0.0 else base**exponent
@@ -147,7 +155,7 @@ def _rgb(color: tuple[float, ...]) -> np.ndarray:
 
 def spot_cosine(L: np.ndarray, space_light: SpaceLight) -> np.ndarray:
     """-L.D, the cosine of the angle between the spotlight's axis and the direction to the point; (k,)."""
-    return -dot(L, safe_normalize(np.asarray(space_light.spot_direction, np.float64)[:, None]))
+    return -dot(L, unit_direction(space_light.spot_direction))
 
 
 def spot_factor(cosine: np.ndarray, light: Light, inside: np.ndarray) -> np.ndarray:
@@ -160,7 +168,7 @@ def _toward(space_light: SpaceLight, P: np.ndarray) -> tuple[np.ndarray, np.ndar
     """L (3, k), the unit vector from the points ``P`` to the light, and their distance to it (k,),
     None for a directional light."""
     if space_light.light.type == "directional":
-        return safe_normalize(np.asarray(space_light.vector, np.float64)[:, None]), None
+        return unit_direction(space_light.vector), None
     to_light = np.asarray(space_light.vector, np.float64)[:, None] - P
     return safe_normalize(to_light), np.sqrt(dot(to_light, to_light))
 

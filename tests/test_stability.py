@@ -215,6 +215,9 @@ def _log_uniform(low: float, high: float) -> st.SearchStrategy[float]:
 
 
 unit = st.floats(0.0, 1.0)
+# A coordinate of a direction or of a unit-scale position: 0, or at least 1e-3 in magnitude (the
+# host normalises directions in float64, which a squared norm below 1e-308 underflows).
+coordinate = st.one_of(st.just(0.0), st.floats(1e-3, 3.0), st.floats(-3.0, -1e-3))
 colors = st.tuples(unit, unit, unit, st.just(1.0))
 # Shininess 0, subnormal in float32 (the GPU flushes it to 0), tiny, anything up to 10000, 10000.
 shininess = st.one_of(st.just(0.0), st.just(1e-40), _log_uniform(1e-6, 1.0), st.floats(0.0, 10000.0), st.just(1e4))
@@ -228,7 +231,7 @@ def _spot(draw, light: Light) -> Light:
     if draw(st.booleans()):
         return light
     cutoff = draw(st.one_of(st.just(90.0), st.floats(0.5, 90.0)))
-    return replace(light, spot_direction=draw(st.tuples(*[st.floats(-1.0, 1.0)] * 3).filter(lambda v: any(v))),
+    return replace(light, spot_direction=draw(st.tuples(coordinate, coordinate, coordinate).filter(any)),
                    spot_cutoff_deg=cutoff, spot_exponent=draw(st.one_of(st.just(0.0), st.floats(0.0, 128.0))))
 
 
@@ -415,7 +418,7 @@ def stress_scenes(draw) -> StressScene:
         if placement == "coincident" and lights:
             lights.append(replace(lights[-1], specular=draw(colors)))
             continue
-        x, y, z = draw(st.tuples(*[st.floats(-3.0, 3.0)] * 3))
+        x, y, z = draw(st.tuples(coordinate, coordinate, coordinate))
         if placement.startswith("directional"):
             vector = (x, 0.0 if placement.endswith("floor") else abs(y) + 0.1, z)
             light = Light("directional", vector if any(vector) else (1.0, 0.0, 0.0))
