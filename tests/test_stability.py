@@ -452,14 +452,18 @@ class Measured:
     ambiguous: int
     undetermined: int
     exact_error: float  # the oracle's colour nearest mpmath's against it, on sampled compared pixels
+    exact_rejected: int  # sampled pixels where a GPU giving mpmath's colour would fail the check
     passed: bool
 
 
 def measure(renderer, stress: StressScene, shading: str, seed: int = 0) -> Measured:
     """Check ``stress`` with ``shading``; assert that nothing is NaN or Inf; evaluate sampled
-    compared pixels in mpmath: the exact colour must be one of those the oracle counts legitimate
-    for the pixel (its reference, or near a switch a side of it), and ``exact_error`` says how
-    near it is."""
+    compared pixels in mpmath and measure the exact colour against the colours the oracle counts
+    legitimate for the pixel (its reference, or near a switch a side of it): ``exact_error`` is
+    the distance, ``exact_rejected`` counts the pixels where it exceeds 1e-6 plus the allowance (a
+    GPU that computed exactly would fail there). Where float64 itself decides nothing, as with a
+    light at a vertex, which its rounding puts exactly on it and exact arithmetic a hair off, the
+    distance may be large, and so is the allowance."""
     scene = replace(stress.scene, shading=shading)
     check = check_scene(renderer, scene, stress.size)
     report, frame = check.report, check.frame
@@ -478,9 +482,11 @@ def measure(renderer, stress: StressScene, shading: str, seed: int = 0) -> Measu
     reach = float32_reach(scene, frame.ids, mask, check.reference, (exact,))
     assert np.isfinite(reach.allowance).all()
     compared = mask & ~reach.undetermined
-    error = np.abs(reach.expected[0] - exact).max(axis=-1)[compared]
+    error = np.abs(reach.expected[0] - exact).max(axis=-1)
+    rejected = compared & (error > 1e-6 + reach.allowance)
     return Measured(report.covered_pixels, report.max_abs_error, report.pixels_beyond_allowance,
-                    report.ambiguous_pixels, report.undetermined_pixels, float(error.max(initial=0.0)), report.passed)
+                    report.ambiguous_pixels, report.undetermined_pixels, float(error[compared].max(initial=0.0)),
+                    int(rejected.sum()), report.passed)
 
 
 @SETTINGS
@@ -488,12 +494,12 @@ def measure(renderer, stress: StressScene, shading: str, seed: int = 0) -> Measu
 def test_renders_at_the_extremes_pass_and_agree_with_exact_arithmetic(renderer, stress, seed):
     """Both shadings: no NaN or Inf in the render or the oracle; the check passes (a correct GPU
     is within float32's reach everywhere, or the pixel is reported undetermined); and on sampled
-    pixels the colour mpmath computes is, to 1e-6, the oracle's reference or, near a switch, one
-    of its sides."""
+    pixels a GPU that gave the colour mpmath computes would pass too: it is, to 1e-6 plus the
+    allowance, the oracle's reference or, near a switch, one of its sides."""
     for shading in ("fragment", "vertex"):
         measured = measure(renderer, stress, shading, seed)
         assert measured.passed or measured.covered == 0, (shading, stress, measured)
-        assert measured.exact_error <= 1e-6, (shading, stress, measured)
+        assert measured.exact_rejected == 0, (shading, stress, measured)
 
 
 # ---- The stability table: one stress axis at a time, from a calm base scene -------------------
@@ -547,7 +553,7 @@ def test_every_row_of_the_stability_table_passes_and_agrees_with_exact_arithmeti
     for axis, value, *shadings in stability_rows(renderer):
         for measured in shadings:
             assert measured.passed and measured.covered > 0, (axis, value, measured)
-            assert measured.exact_error <= 1e-6, (axis, value, measured)
+            assert measured.exact_rejected == 0 and measured.exact_error <= 1e-6, (axis, value, measured)
 
 
 def stability_table(renderer) -> str:
