@@ -99,19 +99,34 @@ def perspective_planes(clip_xyw: np.ndarray) -> np.ndarray:
     )
 
 
+def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The perspective-correct barycentrics (3, k) at the NDC samples (x, y) from their triangles'
+    ``perspective_planes`` ``p`` (coefficient, vertex, k); 1/3 each (the centroid, a defined
+    answer) on a triangle of zero area, where they are 0 / 0."""
+    e = p[0] + x * p[1] + y * p[2]
+    with np.errstate(all="ignore"):
+        weights = e / e.sum(axis=0)
+    return np.where(np.isfinite(weights).all(axis=0), weights, 1.0 / 3.0)
+
+
 @dataclass(frozen=True)
 class Barycentrics:
-    """The perspective-correct barycentrics at k samples (see ``barycentric_weights``)."""
+    """The perspective-correct barycentrics at k samples, with what float32 makes of them (see
+    ``float32_barycentrics``)."""
 
     weights: np.ndarray  # (3, k)
     undetermined: np.ndarray  # (k,) bool
     shift: np.ndarray  # (3, k): how far float32 may move each weight
     interpolation_error: np.ndarray  # (k,): the relative float32 error of a value interpolated there
 
+    def take(self, which: np.ndarray) -> Barycentrics:
+        """Those of the samples that ``which`` (a boolean mask (k,)) selects."""
+        return Barycentrics(self.weights[:, which], self.undetermined[which], self.shift[:, which],
+                            self.interpolation_error[which])
 
-def barycentric_weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int]) -> Barycentrics:
-    """The perspective-correct barycentrics (3, k) at the NDC samples (x, y) from their triangles'
-    ``perspective_planes`` ``p`` (coefficient, vertex, k), with what float32 makes of them.
+
+def float32_barycentrics(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int]) -> Barycentrics:
+    """``barycentric_weights`` at the NDC samples (x, y), with what float32 makes of them.
 
     A GPU evaluates plane equations anchored at the window origin, which is as if each sample
     were SAMPLE_POSITION_EPSILON (x_w + y_w) pixels off (x_w, y_w: its window coordinates):
@@ -160,13 +175,13 @@ class SurfacePoints:
     """Points of an object's surface, component-first, in the lighting space: ``position`` and
     ``normal`` (3, n) (the normal not necessarily unit), the material ``attributes`` there, and how
     far the GPU's float32 arithmetic may move each component of the position and of the normal
-    (n,): ATTRIBUTE_EPSILON times the magnitudes it computes them from."""
+    (n,), where ``interpolate`` was asked (see ``_object_samples``)."""
 
     position: np.ndarray
     normal: np.ndarray
     attributes: PointAttributes
-    position_error: np.ndarray
-    normal_error: np.ndarray
+    position_error: np.ndarray | None = None
+    normal_error: np.ndarray | None = None
 
     def take(self, which: np.ndarray) -> SurfacePoints:
         """The points that ``which`` selects: a boolean mask (n,) or indices."""
@@ -176,7 +191,7 @@ class SurfacePoints:
         attributes = PointAttributes(**{f.name: pick(getattr(self.attributes, f.name))
                                         for f in fields(PointAttributes)})
         return SurfacePoints(self.position[:, which], self.normal[:, which], attributes,
-                             self.position_error[which], self.normal_error[which])
+                             pick(self.position_error), pick(self.normal_error))
 
 
 @dataclass(frozen=True)
@@ -188,10 +203,10 @@ class SurfaceSamples:
     ``points`` columns ``corners`` (3, k), to be blended with ``weights`` (3, k), the
     perspective-correct barycentrics at the sample (negative just outside the triangle). ``front``
     (k,) says whether the pixel's triangle faces the viewer; ``texcoords`` (2, k) are the texture
-    coordinates at the samples, for the object's texture (None without one); ``undetermined`` (k,)
-    marks the samples on triangles too thin for float32 (see ``barycentric_weights``), which are
-    given their triangle's centroid; ``interpolation_error`` (k,) is the relative float32 error of
-    what the GPU interpolates there (see ``barycentric_weights``)."""
+    coordinates at the samples, for the object's texture (None without one); ``float32``, where
+    ``interpolate`` was asked, what float32 makes of the barycentrics (``float32_barycentrics``:
+    the samples on triangles too thin for float32, which are given their triangle's centroid, and
+    the relative error of what the GPU interpolates)."""
 
     object: int  # the index in scene.objects
     pixels: np.ndarray  # (k,) flat indices into the image, row-major
@@ -200,8 +215,7 @@ class SurfaceSamples:
     front: np.ndarray
     points: SurfacePoints
     texcoords: np.ndarray | None
-    undetermined: np.ndarray
-    interpolation_error: np.ndarray
+    float32: Barycentrics | None
     corners: np.ndarray | None = None  # per vertex only
     weights: np.ndarray | None = None  # per vertex only
 
@@ -212,7 +226,7 @@ class SurfaceSamples:
 
         points = self.points if self.weights is not None else self.points.take(which)
         return SurfaceSamples(self.object, self.pixels[which], self.space, self.view, self.front[which], points,
-                              pick(self.texcoords), self.undetermined[which], self.interpolation_error[which],
+                              pick(self.texcoords), None if self.float32 is None else self.float32.take(which),
                               pick(self.corners), pick(self.weights))
 
 
@@ -228,12 +242,14 @@ def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None, space: LightingSpace = "world",
-                sample_offset: tuple[float, float] = (0.0, 0.0)) -> Iterator[SurfaceSamples]:
+                sample_offset: tuple[float, float] = (0.0, 0.0), float32: bool = False) -> Iterator[SurfaceSamples]:
     """The surface ``scene`` shows at ``pixels`` (flat indices into the GPU's coverage ``ids``
     (H, W, 2), row-major; default: every covered pixel), sampled at the pixel centres moved by
     ``sample_offset`` (pixels, x right, y up), with positions and normals in ``space``: in batches
     of one object's pixels, at most _CHUNK each (in the order of ``pixels``), so that the
-    temporaries stay in the CPU's cache. Pixels that no object covers are left out.
+    temporaries stay in the CPU's cache. Pixels that no object covers are left out. With
+    ``float32``, also what float32 makes of the samples (SurfaceSamples.float32 and the points'
+    errors), which ``float32_reach`` needs.
 
     World space is the default because the scene's own numbers are exact there: a light placed in
     the plane of a floor is at N.L = 0 exactly, where eye space would round it to +-1e-17."""
@@ -249,7 +265,7 @@ def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None,
         if len(mine):
             model = model_matrix(obj.transform)
             yield from _object_samples(scene, index, mine, flat_ids[mine, 1], (width, height), space, view,
-                                       sample_offset, clip_from_world @ model, to_space @ model, view @ model)
+                                       sample_offset, clip_from_world @ model, to_space @ model, view @ model, float32)
 
 
 def _float32_magnitudes(eye_from_object: np.ndarray, positions: np.ndarray, normals: np.ndarray
@@ -265,9 +281,13 @@ def _float32_magnitudes(eye_from_object: np.ndarray, positions: np.ndarray, norm
 def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.ndarray, size: tuple[int, int],
                     space: LightingSpace, view: np.ndarray, sample_offset: tuple[float, float],
                     clip_from_object: np.ndarray, space_from_object: np.ndarray,
-                    eye_from_object: np.ndarray) -> Iterator[SurfaceSamples]:
+                    eye_from_object: np.ndarray, float32: bool) -> Iterator[SurfaceSamples]:
     """``interpolate``'s work for object ``index``, at its ``pixels`` covered by its ``triangles``:
-    the triangles and their vertices set up once, then the pixels in batches."""
+    the triangles and their vertices set up once, then the pixels in batches.
+
+    With ``float32``, the points' errors: ATTRIBUTE_EPSILON times the magnitudes the GPU computes
+    them from (``_float32_magnitudes``), per fragment plus the interpolation's error, relative to
+    them, and each varying's own plane's (``float32_barycentrics``)."""
     obj = scene.objects[index]
     mesh = build_mesh(obj.mesh)
     used, slot = _distinct(triangles, len(mesh.indices))  # only the triangles that cover a pixel
@@ -283,19 +303,18 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
     batches = _batches(pixels, slot, size, sample_offset)
     if scene.shading == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
+        errors = (ATTRIBUTE_EPSILON * position_size, ATTRIBUTE_EPSILON * normal_size) if float32 else (None, None)
         vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}),
-                                      ATTRIBUTE_EPSILON * position_size, ATTRIBUTE_EPSILON * normal_size)
+                                      *errors)
         for chunk, triangle, x, y in batches:
-            at = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
-            weights = at.weights
+            weights, at = _weights(np.take(planes, triangle, axis=2), x, y, size, float32)
             # The vertices this batch lights, and each pixel's three among them:
             batch_triangles, batch_triangle = _distinct(triangle, len(corner))
             needed, batch_corner = _distinct(corner[batch_triangles], len(vertices))
             corners = np.take(batch_corner.T, batch_triangle, axis=1)
             points = vertex_points.take(needed)
             uv = None if obj.texture is None else _blend(points.attributes.texcoords, corners, weights)
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at.undetermined,
-                                 at.interpolation_error, corners, weights)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at, corners, weights)
     else:  # position, normal and material attributes interpolated, to be lit
         # (m, vertex, t): every value the samples interpolate, of each triangle's three vertices
         values = np.ascontiguousarray(np.concatenate([positions, normals, *attributes.values()], axis=1)[corner].T)
@@ -303,21 +322,31 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
         sizes = position_size[corner].max(axis=1), normal_size[corner].max(axis=1)
         widths = np.cumsum([v.shape[1] for v in attributes.values()])[:-1]
         for chunk, triangle, x, y in batches:
-            at = barycentric_weights(np.take(planes, triangle, axis=2), x, y, size)
+            weights, at = _weights(np.take(planes, triangle, axis=2), x, y, size, float32)
             corner_values = np.take(values, triangle, axis=2)
-            interpolated = _weighted(corner_values, at.weights)  # (m, k): the values at the samples
-            # Each varying's own plane: its weights moved by their shift (see barycentric_weights),
-            # for an error of VARYING_EPSILON, not SAMPLE_POSITION_EPSILON, times the window coordinates.
-            own = _weighted(np.abs(corner_values[:6] - interpolated[:6, None]), at.shift)
-            own *= VARYING_EPSILON / SAMPLE_POSITION_EPSILON
-            relative = ATTRIBUTE_EPSILON + at.interpolation_error
+            interpolated = _weighted(corner_values, weights)  # (m, k): the values at the samples
+            errors = (None, None)
+            if at is not None:
+                # Each varying's own plane: its weights moved by their shift, for an error of
+                # VARYING_EPSILON, not SAMPLE_POSITION_EPSILON, times the window coordinates.
+                own = _weighted(np.abs(corner_values[:6] - interpolated[:6, None]), at.shift)
+                own *= VARYING_EPSILON / SAMPLE_POSITION_EPSILON
+                relative = ATTRIBUTE_EPSILON + at.interpolation_error
+                errors = (relative * sizes[0][triangle] + own[:3].max(axis=0),
+                          relative * sizes[1][triangle] + own[3:].max(axis=0))
             points = SurfacePoints(interpolated[:3], interpolated[3:6],
-                                   _points(dict(zip(attributes, np.split(interpolated[6:], widths)))),
-                                   relative * sizes[0][triangle] + own[:3].max(axis=0),
-                                   relative * sizes[1][triangle] + own[3:].max(axis=0))
+                                   _points(dict(zip(attributes, np.split(interpolated[6:], widths)))), *errors)
             uv = None if obj.texture is None else points.attributes.texcoords
-            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at.undetermined,
-                                 at.interpolation_error)
+            yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at)
+
+
+def _weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int], float32: bool
+             ) -> tuple[np.ndarray, Barycentrics | None]:
+    """The barycentrics (3, k) at the samples, and with ``float32`` what float32 makes of them."""
+    if not float32:
+        return barycentric_weights(p, x, y), None
+    at = float32_barycentrics(p, x, y, size)
+    return at.weights, at
 
 
 def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample_offset: tuple[float, float]
@@ -535,7 +564,7 @@ class Float32Reach:
     a switch and another side of it is nearer that image: that side. ``ambiguous`` (H, W): where
     some image took another side than the reference's; ``near_switch`` (H, W): where a switch is
     within float32 reach, whichever side the images took. ``undetermined`` (H, W): where float32
-    decides nothing (see ``barycentric_weights``, and MAX_SWITCHES), so the pixel is not compared."""
+    decides nothing (see ``float32_barycentrics``, and MAX_SWITCHES), so the pixel is not compared."""
 
     allowance: np.ndarray
     expected: tuple[np.ndarray, ...]
@@ -561,7 +590,7 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
       change |I(a +- e) - I(a)|, e the component's float32 error (SurfacePoints: the vertex
       transform's, and per fragment the interpolation's, each varying's plane rounding on its
       own; the larger change, for kinks such as max(N.L, 0) at N.L = 0), plus |I| times the
-      interpolation error (see ``barycentric_weights``), less AMPLIFIED_ATTRIBUTE_ERROR: it
+      interpolation error (see ``float32_barycentrics``), less AMPLIFIED_ATTRIBUTE_ERROR: it
       matters near a light, where L turns fast, where opposed vertex normals make the
       interpolated normal short, in sharp highlights, on far steep triangles far from the origin;
     - texture samples: |I(texels moved out) - I(moved in)| by TEXEL_EPSILON (nearest texels may
@@ -583,12 +612,12 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
         raise ValueError("float32_reach: the sides replace pixels of the reference, which is missing")
     expected = [reference.reshape(-1, 4).copy() for _ in actuals]
     flat_actuals = [actual.reshape(-1, 4) for actual in actuals]
-    for samples in interpolate(scene, ids, np.flatnonzero(pixels)):
+    for samples in interpolate(scene, ids, np.flatnonzero(pixels), float32=True):
         rows = samples.pixels
         allowance[rows] = _allowance(scene, ids, samples)
         pixel_counts, point_counts = _switch_counts(samples, scene)
         too_many = pixel_counts > MAX_SWITCHES
-        undetermined[rows] = samples.undetermined | too_many
+        undetermined[rows] = samples.float32.undetermined | too_many
         sided = (pixel_counts > 0) & ~undetermined[rows]
         near_switch[rows] = sided
         if not (actuals and sided.any()):
@@ -731,7 +760,8 @@ def _smooth_allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, si
             delta += np.maximum(np.abs(plus - centre), np.abs(centre - minus))
     weights = None if samples.weights is None else np.abs(samples.weights)
     # and the interpolated colour's own (per vertex the lit colour, per fragment vertex colours)
-    attributes = _channel_bound(_pixel_colours(samples, delta, weights)) + samples.interpolation_error * lit.max(axis=-1)
+    interpolation = samples.float32.interpolation_error * lit.max(axis=-1)
+    attributes = _channel_bound(_pixel_colours(samples, delta, weights)) + interpolation
     attributes = np.maximum(attributes - AMPLIFIED_ATTRIBUTE_ERROR, 0.0)
 
     obj = scene.objects[samples.object]

@@ -18,7 +18,8 @@ from pygl_lighting.cli import main
 from pygl_lighting.errors import MeshError, SceneError
 from pygl_lighting.geometry import build_mesh
 from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, Scene, SceneObject
-from pygl_lighting.oracle import barycentric_weights, float32_reach, interpolate, reference_image, shade
+from pygl_lighting.oracle import (barycentric_weights, float32_barycentrics, float32_reach, interpolate,
+                                  reference_image, shade)
 from pygl_lighting.oracle_report import compare_to_oracle
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.transforms import view_matrix
@@ -257,7 +258,8 @@ def test_the_oracle_defines_the_pixels_of_a_zero_area_triangle(tmp_path):
 
 def test_weights_on_a_degenerate_triangle_are_the_centroid():
     planes = np.zeros((3, 3, 2))  # two triangles of zero area: every plane coefficient 0
-    at = barycentric_weights(planes, np.zeros(2), np.zeros(2), (64, 64))
+    np.testing.assert_array_equal(barycentric_weights(planes, np.zeros(2), np.zeros(2)), 1.0 / 3.0)
+    at = float32_barycentrics(planes, np.zeros(2), np.zeros(2), (64, 64))
     np.testing.assert_array_equal(at.weights, 1.0 / 3.0)
     assert at.undetermined.all() and (at.interpolation_error == 0.0).all()
 
