@@ -37,9 +37,10 @@ class Tolerance:
 
     ``max_abs`` (default 2e-5): the largest abs error of a float32 render against the float64
     oracle. Only the oracle check has a float64 truth to hold a float render to, so only it reads
-    ``max_abs``. It adds each pixel's float32 allowance (``oracle.float32_allowance``, zero except
-    where the image is nearly discontinuous) to ``max_abs``, and to ``threshold`` in whole LSBs,
-    rounded up.
+    ``max_abs``. It adds each pixel's float32 allowance (``oracle.float32_reach``, zero except
+    where the image is steep or float32 ill-conditioned) to ``max_abs``, and to ``threshold`` in
+    whole LSBs, rounded up; within float32 reach of one of the equation's switches it compares a
+    pixel with the side nearest the render.
 
     ``allowed_bad_pixels`` (default 0): how many pixels may exceed their bound and still pass (in
     the oracle check, on each of its two renders). NaN and Inf always fail.
