@@ -153,8 +153,8 @@ class SceneObject:
     """One drawn object: a mesh placed by a transform, with a material (and, for two-sided
     lighting, a back material; None: the same as the front). ``sources`` say where each material
     term comes from; ``texture`` is a map that multiplies the lit colour (OpenGL's GL_MODULATE
-    texture environment), applied after lighting. ``specular_model`` overrides the scene's for
-    this object (None: the scene's)."""
+    texture environment), applied after lighting. ``specular_model`` and ``shading`` override the
+    scene's for this object (None: the scene's)."""
 
     name: str
     mesh: MeshSource
@@ -164,6 +164,7 @@ class SceneObject:
     sources: MaterialSources = MaterialSources()
     texture: TextureMap | None = None
     specular_model: SpecularModel | None = None
+    shading: Shading | None = None
 
     @property
     def attributes(self) -> tuple[Attribute, ...]:
@@ -203,3 +204,8 @@ def lit_materials(scene: Scene, obj: SceneObject) -> tuple[Material, ...]:
 def specular_model_of(scene: Scene, obj: SceneObject) -> SpecularModel:
     """The specular model ``obj`` is lit with: its own, or the scene's."""
     return obj.specular_model or scene.specular_model
+
+
+def shading_of(scene: Scene, obj: SceneObject) -> Shading:
+    """Where the equation is evaluated on ``obj``: its own shading frequency, or the scene's."""
+    return obj.shading or scene.shading

@@ -29,7 +29,7 @@ import numpy as np
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
-from .model import Attribute, Material, Scene, SceneObject, lit_materials, specular_model_of
+from .model import Attribute, Material, Scene, SceneObject, lit_materials, shading_of, specular_model_of
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -312,7 +312,7 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     position_size, normal_size = _float32_magnitudes(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
     batches = _batches(pixels, slot, size, sample_offset)
-    if scene.shading == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
+    if shading_of(scene, obj) == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
         errors = (ATTRIBUTE_EPSILON * position_size, ATTRIBUTE_EPSILON * normal_size) if float32 else (None, None)
         vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}),
                                       *errors)

@@ -220,6 +220,7 @@ def _choice(options: tuple[Choice, ...]) -> Callable[[Any, str], Choice]:
 
 
 SPECULAR_MODELS: tuple[SpecularModel, ...] = ("blinn-phong", "phong")
+SHADINGS: tuple[Shading, ...] = ("fragment", "vertex")
 
 
 def _scene(data: Any, base_dir: Path, source: str) -> Scene:
@@ -243,7 +244,7 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
         specular_model=f.take("specular_model", _choice(SPECULAR_MODELS), defaults.specular_model),
         attenuation=attenuation,
-        shading=f.take("shading", _choice(("fragment", "vertex")), profile.shading),
+        shading=f.take("shading", _choice(SHADINGS), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
         two_sided=f.take("two_sided", _boolean, defaults.two_sided),
         separate_specular=f.take("separate_specular", _boolean, defaults.separate_specular),
@@ -375,9 +376,10 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
     back_material = f.take("back_material", lambda v, w: _back_material(v, w, profile, sources), None)
     texture = f.take("texture", lambda v, w: _texture_map(v, w, base_dir), None)
     specular_model = f.take("specular_model", _choice(SPECULAR_MODELS), None)
-    f.finish(["name", "mesh", "transform", "material", "back_material", "texture", "specular_model"])
+    shading = f.take("shading", _choice(SHADINGS), None)
+    f.finish(["name", "mesh", "transform", "material", "back_material", "texture", "specular_model", "shading"])
     _check_mesh_attributes(mesh, sources, texture, where)
-    return SceneObject(name, mesh, transform, material, back_material, sources, texture, specular_model)
+    return SceneObject(name, mesh, transform, material, back_material, sources, texture, specular_model, shading)
 
 
 def _check_mesh_attributes(mesh: MeshSource, sources: MaterialSources, texture: TextureMap | None, where: str) -> None:

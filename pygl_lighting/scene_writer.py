@@ -117,6 +117,8 @@ def _object(obj: SceneObject, base_dir: Path) -> dict[str, Any]:
         data["texture"] = _texture_fields(obj.texture, base_dir)
     if obj.specular_model is not None:
         data["specular_model"] = obj.specular_model
+    if obj.shading is not None:
+        data["shading"] = obj.shading
     return data
 
 

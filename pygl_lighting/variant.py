@@ -33,6 +33,7 @@ from .model import (
     SpecularModel,
     TextureMap,
     lit_materials,
+    shading_of,
     specular_model_of,
 )
 
@@ -189,7 +190,7 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips)."""
     on = _terms(scene, obj)
     return normalized(
-        scene.shading, light_counts(active_lights(scene, obj) if lights is None else lights),
+        shading_of(scene, obj), light_counts(active_lights(scene, obj) if lights is None else lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id)

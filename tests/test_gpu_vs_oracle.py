@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject, Transform
+from pygl_lighting.model import Camera, FileMesh, Light, Material, PrimitiveMesh, SceneObject, Transform, shading_of
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.oracle_report import compare_to_oracle
 from pygl_lighting.scene_file import load_scene
@@ -215,3 +215,21 @@ def test_mesh_file_without_normals_gets_normals_from_its_faces(renderer, tmp_pat
     assert not [r for r in caplog.records if r.levelname in ("WARNING", "ERROR")]
     obj = SceneObject("tetrahedron", FileMesh(path), Transform(rotate_deg=(20.0, 30.0, 0.0)), sphere_scene().objects[0].material)
     assert_matches_oracle(renderer, sphere_scene(objects=(obj,)))
+
+
+def test_objects_may_mix_shading_frequencies(renderer):
+    """Each object takes its own shading (or the scene's): the mixed scene passes the check, and
+    each object's pixels are those of the scene rendered with that object's shading everywhere."""
+    scene = primitives_scene()
+    frequencies = ("vertex", None, "fragment", "vertex")[:len(scene.objects)]
+    mixed = replace(scene, shading="fragment", objects=tuple(
+        replace(obj, shading=shading) for obj, shading in zip(scene.objects, frequencies)))
+    assert {"vertex", "fragment"} <= {shading_of(mixed, obj) for obj in mixed.objects}
+    assert_matches_oracle(renderer, mixed)
+    frame = renderer.render(mixed, SIZE, "f4", ids=True)
+    for shading in ("fragment", "vertex"):
+        alone = renderer.render(replace(scene, shading=shading), SIZE, "f4", ids=True)
+        mine = np.isin(frame.ids[..., 0], [i + 1 for i, obj in enumerate(mixed.objects)
+                                           if shading_of(mixed, obj) == shading])
+        assert mine.any() and (alone.ids[mine] == frame.ids[mine]).all()
+        assert (alone.color[mine] == frame.color[mine]).all(), shading

@@ -22,7 +22,8 @@ EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
 
 def _everything_scene(folder: Path) -> Path:
     """A scene file with what the examples may lack: a mesh and maps in a subfolder, every kind of
-    source, a border wrap, a back material, spot and point lights, an object's own specular model."""
+    source, a border wrap, a back material, spot and point lights, an object's own specular model
+    and shading."""
     for sub in ("meshes", "maps"):
         (folder / sub).mkdir(parents=True)
     assets.coloured_sphere_ply(folder / "meshes" / "ball.ply")
@@ -45,7 +46,7 @@ def _everything_scene(folder: Path) -> Path:
                           "specular": [0.9, 0.9, 0.9], "shininess": {"source": "vertex", "factor": 90}},
              "back_material": {"ambient": [0, 0.3, 0], "diffuse": [0.2, 0.2, 0.9, 0.5], "shininess": 3},
              "texture": {"map": "maps/noise.png", "wrap": "clamp"}},
-            {"name": "floor", "mesh": {"primitive": "plane", "size": 4, "divisions": 3}},
+            {"name": "floor", "mesh": {"primitive": "plane", "size": 4, "divisions": 3}, "shading": "vertex"},
         ],
     }
     path = folder / "everything.json"

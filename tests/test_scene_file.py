@@ -10,14 +10,16 @@ from __future__ import annotations
 import copy
 import json
 import os
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from pygl_lighting import scene_file
 from pygl_lighting.errors import SceneError
-from pygl_lighting.model import FileMesh, Light, Material, PrimitiveMesh
+from pygl_lighting.model import FileMesh, Light, Material, PrimitiveMesh, shading_of
 from pygl_lighting.scene_file import default_scene_path, load_scene, parse_scene
+from pygl_lighting.variant import variant_for
 
 SOURCE = "<test>"
 
@@ -49,7 +51,7 @@ CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "
                      "diffuse, specular")
-OBJECT_FIELDS = "name, mesh, transform, material, back_material, texture, specular_model"
+OBJECT_FIELDS = "name, mesh, transform, material, back_material, texture, specular_model, shading"
 TRANSFORM_FIELDS = "translate, rotate_deg, scale"
 MATERIAL_FIELDS = "emission, ambient, diffuse, specular, shininess"
 
@@ -791,6 +793,15 @@ def test_shading_frequency():
                  "must be one of 'fragment', 'vertex', not 'gouraud'")
 
 
+def test_an_object_may_choose_its_shading_frequency():
+    scene = parse_scene(broken(put("objects", 0, "shading", "vertex")), Path("."), SOURCE)
+    mine, other = scene.objects[0], replace(scene.objects[0], shading=None)
+    assert (shading_of(scene, mine), shading_of(scene, other)) == ("vertex", "fragment")
+    assert (variant_for(scene, mine).shading, variant_for(scene, other).shading) == ("vertex", "fragment")
+    assert_error(scene_error(broken(put("objects", 0, "shading", "gouraud"))), "objects[0].shading",
+                 "must be one of 'fragment', 'vertex', not 'gouraud'")
+
+
 def test_spotlight_fields():
     scene = parse_scene(broken(put("lights", 1, {"type": "positional", "position": [0, 3, 0], "spot_direction": [0, -1, 0],
                                                  "spot_cutoff_deg": 25, "spot_exponent": 12})), Path("."), SOURCE)
@@ -893,8 +904,6 @@ def test_two_sided_lighting_and_back_material():
 def test_an_object_may_choose_its_specular_model(tmp_path):
     """examples/lecture_phong_vs_blinn.json: the left sphere is Phong, the right Blinn-Phong, each
     with its own program; an object without the field takes the scene's model."""
-    from pygl_lighting.variant import variant_for
-
     scene = load_scene(Path(__file__).resolve().parent.parent / "examples" / "lecture_phong_vs_blinn.json")
     left, right = scene.objects
     assert (left.specular_model, right.specular_model) == ("phong", "blinn-phong")

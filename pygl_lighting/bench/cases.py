@@ -26,7 +26,7 @@ class Case:
 
     def scene(self, scene: Scene) -> Scene:
         """``scene`` with this case's shading and specular model on every object."""
-        objects = tuple(dataclasses.replace(o, specular_model=None) for o in scene.objects)
+        objects = tuple(dataclasses.replace(o, specular_model=None, shading=None) for o in scene.objects)
         return dataclasses.replace(scene, shading=self.shading, specular_model=self.specular_model, objects=objects)
 
 
