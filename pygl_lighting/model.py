@@ -16,7 +16,9 @@ Color = tuple[float, float, float, float]
 LightType = Literal["directional", "positional"]
 SpecularModel = Literal["phong", "blinn-phong"]
 AttenuationForm = Literal["clamped", "unclamped"]
-Shading = Literal["fragment", "vertex"]  # where the equation is evaluated: Phong or Gouraud shading
+# Where the equation is evaluated: per fragment (Phong shading), per vertex (Gouraud shading), or
+# "hybrid": emission, ambient and diffuse per vertex, the specular term per fragment.
+Shading = Literal["fragment", "vertex", "hybrid"]
 ProfileName = Literal["lecture", "gl21"]  # whose defaults and ranges a scene file follows
 Filter = Literal["nearest", "bilinear"]  # GL_NEAREST, GL_LINEAR; level 0 only, no mipmaps
 Wrap = Literal["repeat", "clamp", "mirror", "border"]  # GL_REPEAT, _CLAMP_TO_EDGE, _MIRRORED_REPEAT, _CLAMP_TO_BORDER

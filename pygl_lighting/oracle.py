@@ -7,7 +7,8 @@ pixel). For every covered pixel centre the oracle redoes, in float64, in two ste
   of the position, normal and material attributes (per fragment), or the barycentric weights of
   the triangle's vertices (per vertex): ``SurfaceSamples``;
 - ``shade``: the lighting of those samples, after interpolation (per fragment) or at the vertices
-  with the colour clamped, then interpolated (per vertex), and the texture environment.
+  with the colour clamped, then interpolated (per vertex), or both (hybrid: the Gouraud terms per
+  vertex, the specular term per fragment), and the texture environment.
 
 ``reference_image`` composes them. ``float32_reach`` says what the GPU's float32 arithmetic may
 legitimately make of some pixels: an allowance for its smooth effects, and where a pixel sits
@@ -29,7 +30,7 @@ import numpy as np
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
-from .model import Attribute, Material, Scene, SceneObject, lit_materials, shading_of, specular_model_of
+from .model import Attribute, Material, Scene, SceneObject, Shading, lit_materials, shading_of, specular_model_of
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -214,7 +215,8 @@ class SurfaceSamples:
     the samples on triangles too thin for float32, which are given their triangle's centroid, and
     the relative error of what the GPU interpolates); ``facing_in_reach`` (k,) marks the samples on
     triangles so nearly edge-on that a rasteriser's snapped coordinates may make them face the other
-    way."""
+    way. Hybrid samples are per-vertex samples of the Gouraud terms whose ``fragment`` holds the
+    per-fragment samples of the same pixels, for the specular term."""
 
     object: int  # the index in scene.objects
     pixels: np.ndarray  # (k,) flat indices into the image, row-major
@@ -227,6 +229,7 @@ class SurfaceSamples:
     corners: np.ndarray | None = None  # per vertex only
     weights: np.ndarray | None = None  # per vertex only
     facing_in_reach: np.ndarray | None = None
+    fragment: SurfaceSamples | None = None  # hybrid only
 
     def take(self, which: np.ndarray) -> SurfaceSamples:
         """The samples of the pixels that ``which`` (a boolean mask (k,)) selects."""
@@ -236,7 +239,19 @@ class SurfaceSamples:
         points = self.points if self.weights is not None else self.points.take(which)
         return SurfaceSamples(self.object, self.pixels[which], self.space, self.view, self.front[which], points,
                               pick(self.texcoords), None if self.float32 is None else self.float32.take(which),
-                              pick(self.corners), pick(self.weights), pick(self.facing_in_reach))
+                              pick(self.corners), pick(self.weights), pick(self.facing_in_reach),
+                              None if self.fragment is None else self.fragment.take(which))
+
+    def facing_the_other_way(self) -> SurfaceSamples:
+        """The same samples with every triangle facing the other way."""
+        fragment = None if self.fragment is None else self.fragment.facing_the_other_way()
+        return replace(self, front=~self.front, fragment=fragment)
+
+    def parts(self) -> tuple[SurfaceSamples, SurfaceSamples]:
+        """A hybrid's per-vertex samples (of its Gouraud terms) and per-fragment samples (of its
+        specular term), each on its own."""
+        assert self.fragment is not None, "only hybrid samples have parts"
+        return replace(self, fragment=None), self.fragment
 
 
 def _distinct(indices: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -311,12 +326,14 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     normals = mesh.normals[vertices] @ normal_matrix(space_from_object).T
     position_size, normal_size = _float32_magnitudes(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
-    batches = _batches(pixels, slot, size, sample_offset)
-    if shading_of(scene, obj) == "vertex":  # the vertices, to be lit and clamped as fixed-function GL did, then blended
+    def batches() -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+        return _batches(pixels, slot, size, sample_offset)
+
+    def per_vertex() -> Iterator[SurfaceSamples]:  # the vertices, to be lit and clamped as GL did, then blended
         errors = (ATTRIBUTE_EPSILON * position_size, ATTRIBUTE_EPSILON * normal_size) if float32 else (None, None)
         vertex_points = SurfacePoints(positions.T, normals.T, _points({name: v.T for name, v in attributes.items()}),
                                       *errors)
-        for chunk, triangle, x, y in batches:
+        for chunk, triangle, x, y in batches():
             weights, at = _weights(np.take(planes, triangle, axis=2), x, y, size, float32)
             # The vertices this batch lights, and each pixel's three among them:
             batch_triangles, batch_triangle = _distinct(triangle, len(corner))
@@ -327,13 +344,14 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
             uv = None if obj.texture is None or texcoords is None else _blend(texcoords, corners, weights)
             yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at, corners, weights,
                                  facing_in_reach[triangle])
-    else:  # position, normal and material attributes interpolated, to be lit
+
+    def per_fragment() -> Iterator[SurfaceSamples]:  # position, normal and material attributes interpolated
         # (m, vertex, t): every value the samples interpolate, of each triangle's three vertices
         values = np.ascontiguousarray(np.concatenate([positions, normals, *attributes.values()], axis=1)[corner].T)
         # The GPU interpolates from the three vertices: their largest magnitudes bound the sample's error.
         sizes = position_size[corner].max(axis=1), normal_size[corner].max(axis=1)
         widths = np.cumsum([v.shape[1] for v in attributes.values()])[:-1]
-        for chunk, triangle, x, y in batches:
+        for chunk, triangle, x, y in batches():
             weights, at = _weights(np.take(planes, triangle, axis=2), x, y, size, float32)
             corner_values = np.take(values, triangle, axis=2)
             interpolated = _weighted(corner_values, weights)  # (m, k): the values at the samples
@@ -351,6 +369,15 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
             uv = None if obj.texture is None else points.attributes.texcoords
             yield SurfaceSamples(index, chunk, space, view, front_facing[triangle], points, uv, at,
                                  facing_in_reach=facing_in_reach[triangle])
+
+    shading = shading_of(scene, obj)
+    if shading == "vertex":
+        yield from per_vertex()
+    elif shading == "fragment":
+        yield from per_fragment()
+    else:  # the same batches both ways
+        for gouraud, specular in zip(per_vertex(), per_fragment()):
+            yield replace(gouraud, fragment=specular)
 
 
 def _weights(p: np.ndarray, x: np.ndarray, y: np.ndarray, size: tuple[int, int], float32: bool
@@ -568,13 +595,37 @@ def _finish(samples: SurfaceSamples, scene: Scene, colours: np.ndarray, texel_bi
     return texture_environment(colours, scene.objects[samples.object].texture, samples.texcoords, texel_bias).T
 
 
+def _hybrid_sum(gouraud: np.ndarray, specular: np.ndarray, separate_specular: bool) -> np.ndarray:
+    """A hybrid's pixel colours from the pixel colours (7, k) of its parts, each lit with the
+    specular sum kept apart: the Gouraud part's primary colour (interpolated, clamped per vertex)
+    and the specular part's secondary colour (clamped per fragment). With separate specular they
+    stay apart (7, k), for the texture environment; otherwise they are one colour (4, k), clamped."""
+    primary, secondary = gouraud[:4], specular[4:]
+    if separate_specular:
+        return np.concatenate([primary, secondary])
+    return np.concatenate([np.minimum(primary[:3] + secondary, 1.0), primary[3:]])
+
+
+def _split(scene: Scene) -> Scene:
+    """``scene`` with the specular sum kept apart (which a hybrid's parts are lit with)."""
+    return replace(scene, separate_specular=True)
+
+
+def _colours(samples: SurfaceSamples, scene: Scene, variation: Variation) -> np.ndarray:
+    """The pixel colours (c, k) of ``samples`` before the texture environment."""
+    if samples.fragment is None:
+        return _pixel_colours(samples, _point_colours(samples, scene, variation))
+    split = _split(scene)
+    gouraud, specular = (_pixel_colours(part, _point_colours(part, split, variation)) for part in samples.parts())
+    return _hybrid_sum(gouraud, specular, scene.separate_specular)
+
+
 def shade(samples: SurfaceSamples, scene: Scene, variation: Variation = EXACT) -> np.ndarray:
     """The float64 RGBA colours (k, 4) the equation gives at ``samples``, a row per pixel in the
     order of ``samples.pixels``, departing from it as ``variation`` says. ``scene`` is the one they
     were interpolated for, or one that differs from it only in its materials and lights (the
     geometry is in the samples)."""
-    colours = _pixel_colours(samples, _point_colours(samples, scene, variation))
-    return _finish(samples, scene, colours, variation.texel_bias)
+    return _finish(samples, scene, _colours(samples, scene, variation), variation.texel_bias)
 
 
 def reference_image(
@@ -657,7 +708,7 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
     for samples in interpolate(scene, ids, np.flatnonzero(pixels), float32=True):
         rows = samples.pixels
         allowance[rows] = _allowance(scene, ids, samples)
-        pixel_counts, point_counts = _switch_counts(samples, scene)
+        pixel_counts = _pixel_switch_counts(samples, scene)
         too_many = pixel_counts > MAX_SWITCHES
         undetermined[rows] = _float32_view(samples).undetermined | too_many
         sided = (pixel_counts > 0) & ~undetermined[rows]
@@ -670,7 +721,7 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
         some, at = samples.take(sided), rows[sided]
         best = [image[at] for image in expected]
         errors = [_error(actual[at], b) for actual, b in zip(flat_actuals, best)]
-        for candidate in _sides(some, scene, point_counts, pixel_counts[sided]):
+        for candidate in _sides(some, scene):
             for b, error, actual in zip(best, errors, flat_actuals):
                 candidate_error = _error(actual[at], candidate)
                 nearer = candidate_error < error
@@ -690,7 +741,7 @@ def _take_the_nearer_facing(samples: SurfaceSamples, scene: Scene, actuals: Sequ
         return
     at = samples.pixels
     near_switch[at] = True
-    flipped = shade(replace(samples, front=~samples.front), scene)
+    flipped = shade(samples.facing_the_other_way(), scene)
     for image, actual in zip(expected, actuals):
         nearer = _error(actual[at], flipped) < _error(actual[at], image[at])
         ambiguous[at[nearer]] = True
@@ -727,13 +778,37 @@ def _switch_counts(samples: SurfaceSamples, scene: Scene) -> tuple[np.ndarray, n
     return pixel_counts, counts
 
 
-def _sides(samples: SurfaceSamples, scene: Scene, point_counts: np.ndarray, pixel_counts: np.ndarray
-           ) -> Iterator[np.ndarray]:
+def _pixel_switch_counts(samples: SurfaceSamples, scene: Scene) -> np.ndarray:
+    """How many switches lie within float32 reach of each pixel (k,) of ``samples``; a hybrid's
+    pixel has those of both its parts."""
+    if samples.fragment is None:
+        return _switch_counts(samples, scene)[0]
+    gouraud, specular = samples.parts()
+    return _switch_counts(gouraud, scene)[0] + _switch_counts(specular, scene)[0]
+
+
+def _sides(samples: SurfaceSamples, scene: Scene) -> Iterator[np.ndarray]:
     """Every colour (k, 4) float32 may give the pixels of ``samples``, through the sides of the
-    switches within its reach (a pixel with fewer switches than others gets some colours twice)."""
+    switches within its reach (a pixel with fewer switches than others gets some colours twice);
+    a hybrid's, every side of its Gouraud part with every side of its specular part."""
+    if samples.fragment is None:
+        for colours in _side_colours(samples, scene):
+            yield _finish(samples, scene, colours)
+        return
+    split = _split(scene)
+    gouraud, specular = samples.parts()
+    speculars = list(_side_colours(specular, split))
+    for primary in _side_colours(gouraud, split):
+        for secondary in speculars:
+            yield _finish(samples, scene, _hybrid_sum(primary, secondary, scene.separate_specular))
+
+
+def _side_colours(samples: SurfaceSamples, scene: Scene) -> Iterator[np.ndarray]:
+    """``_sides``' colours for per-vertex or per-fragment samples, before the texture environment (c, k)."""
+    pixel_counts, point_counts = _switch_counts(samples, scene)
     if samples.weights is None:
         for state in range(2 ** int(pixel_counts.max())):
-            yield shade(samples, scene, Variation(state=state))
+            yield _colours(samples, scene, Variation(state=state))
         return
     # Per vertex: each vertex's colours for each state of its switches, then each pixel's three
     # vertices in every combination of their states.
@@ -748,8 +823,7 @@ def _sides(samples: SurfaceSamples, scene: Scene, point_counts: np.ndarray, pixe
         at = [by_state[states[j], :, :, corners[j]] for j in range(3)]  # each (k, side, c)
         blended = sum(weights[j][:, None, None] * at[j] for j in range(3))
         sides = np.moveaxis(blended, 0, -1)  # (side, c, k)
-        colours = sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
-        yield _finish(samples, scene, colours)
+        yield sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
 
 
 def _spread(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -781,6 +855,26 @@ def _without(scene: Scene, light: int) -> Scene:
     return replace(scene, lights=scene.lights[:light] + scene.lights[light + 1:])
 
 
+def _specular_alone(scene: Scene) -> Scene:
+    """``scene`` with every material's emission, ambient and diffuse colour black (alpha too)."""
+    black = (0.0, 0.0, 0.0, 0.0)
+
+    def specular(m: Material) -> Material:
+        return replace(m, emission=black, ambient=black, diffuse=black)
+
+    return replace(scene, objects=tuple(
+        replace(o, material=specular(o.material),
+                back_material=None if o.back_material is None else specular(o.back_material))
+        for o in scene.objects))
+
+
+def _with_shading(scene: Scene, index: int, shading: Shading) -> Scene:
+    """``scene`` with object ``index`` shaded at ``shading``."""
+    objects = list(scene.objects)
+    objects[index] = replace(objects[index], shading=shading)
+    return replace(scene, objects=tuple(objects))
+
+
 def _reads_maps(obj: SceneObject) -> bool:
     """Whether ``obj`` samples a texture or a map for a material term."""
     return obj.texture is not None or any(not isinstance(obj.sources.of(term), str) for term in
@@ -790,7 +884,13 @@ def _reads_maps(obj: SceneObject) -> bool:
 def _allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples) -> np.ndarray:
     """``float32_reach``'s allowance at the pixels of ``samples`` (k,): its smooth effects as the
     equation decides the switches, or with every switch within reach on if larger (a side may
-    change faster than the exact one: a highlight the exact side gates off), and the texels'."""
+    change faster than the exact one: a highlight the exact side gates off), and the texels'.
+    A hybrid's is the sum of its parts': the Gouraud terms per vertex, the specular term per
+    fragment, each alone (the texture environment and its clamp add no more than its parts' changes)."""
+    if samples.fragment is not None:
+        gouraud, specular = samples.parts()
+        return (_allowance(_with_shading(_matte(scene), samples.object, "vertex"), ids, gouraud)
+                + _allowance(_with_shading(_specular_alone(scene), samples.object, "fragment"), ids, specular))
     smooth = np.maximum(_smooth_allowance(scene, ids, samples, EXACT),
                         _smooth_allowance(scene, ids, samples, Variation(state=-1)))
     if not _reads_maps(scene.objects[samples.object]):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import typing
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import partial
@@ -61,13 +62,14 @@ class Profile:
     local_viewer: bool
     shading: Shading
     first_light_only: bool  # OpenGL: light 0 is white, lights 1-7 black, unless given
+    hybrid: bool  # whether "hybrid" shading is allowed (OpenGL 2.1's fixed function has none)
 
 
 PROFILES: dict[ProfileName, Profile] = {
     "lecture": Profile(max_exponent=10_000.0, attenuation=None, local_viewer=True, shading="fragment",
-                       first_light_only=False),
+                       first_light_only=False, hybrid=True),
     "gl21": Profile(max_exponent=128.0, attenuation="unclamped", local_viewer=False, shading="vertex",
-                    first_light_only=True),
+                    first_light_only=True, hybrid=False),
 }
 MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles
 # Magnitudes the shader's float32 arithmetic handles without overflow, underflow or flushing:
@@ -220,7 +222,7 @@ def _choice(options: tuple[Choice, ...]) -> Callable[[Any, str], Choice]:
 
 
 SPECULAR_MODELS: tuple[SpecularModel, ...] = ("blinn-phong", "phong")
-SHADINGS: tuple[Shading, ...] = ("fragment", "vertex")
+SHADINGS: tuple[Shading, ...] = typing.get_args(Shading)
 
 
 def _scene(data: Any, base_dir: Path, source: str) -> Scene:
@@ -244,7 +246,7 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         global_ambient=f.take("global_ambient", _color, defaults.global_ambient),
         specular_model=f.take("specular_model", _choice(SPECULAR_MODELS), defaults.specular_model),
         attenuation=attenuation,
-        shading=f.take("shading", _choice(SHADINGS), profile.shading),
+        shading=f.take("shading", _shading(profile), profile.shading),
         local_viewer=f.take("local_viewer", _boolean, profile.local_viewer),
         two_sided=f.take("two_sided", _boolean, defaults.two_sided),
         separate_specular=f.take("separate_specular", _boolean, defaults.separate_specular),
@@ -265,6 +267,19 @@ def _record(data: Any, where: str, cls: type[T], parsers: dict[str, Callable[[An
     values = {name: f.take(name, parse, getattr(defaults, name)) for name, parse in parsers.items()}
     f.finish(list(parsers))
     return cls(**values)
+
+
+def _shading(profile: Profile) -> Callable[[Any, str], Shading]:
+    """The parser of a shading frequency: one of SHADINGS, and not "hybrid" where ``profile`` has none."""
+    choice = _choice(SHADINGS)
+
+    def parse(value: Any, where: str) -> Shading:
+        shading = choice(value, where)
+        if shading == "hybrid" and not profile.hybrid:
+            raise SceneError(where, "the gl21 profile has no 'hybrid' shading (OpenGL 2.1's fixed function lights "
+                                    "per vertex): use 'vertex' or 'fragment', or the lecture profile")
+        return shading
+    return parse
 
 
 def _camera(data: Any, where: str) -> Camera:
@@ -376,7 +391,7 @@ def _object(data: Any, where: str, base_dir: Path, profile: Profile) -> SceneObj
     back_material = f.take("back_material", lambda v, w: _back_material(v, w, profile, sources), None)
     texture = f.take("texture", lambda v, w: _texture_map(v, w, base_dir), None)
     specular_model = f.take("specular_model", _choice(SPECULAR_MODELS), None)
-    shading = f.take("shading", _choice(SHADINGS), None)
+    shading = f.take("shading", _shading(profile), None)
     f.finish(["name", "mesh", "transform", "material", "back_material", "texture", "specular_model", "shading"])
     _check_mesh_attributes(mesh, sources, texture, where)
     return SceneObject(name, mesh, transform, material, back_material, sources, texture, specular_model, shading)

@@ -17,6 +17,7 @@ from .shipped import shipped_dir
 SHADER_PAIRS = {
     "fragment": ("pgl_per_fragment.vert", "pgl_per_fragment.frag"),  # Phong shading
     "vertex": ("pgl_per_vertex.vert", "pgl_per_vertex.frag"),  # Gouraud shading
+    "hybrid": ("pgl_hybrid.vert", "pgl_hybrid.frag"),  # Gouraud terms per vertex, the specular per fragment
 }
 SOURCE_DIR = "src"  # the sources the shipped files are flattened from (they #include parts)
 ES_DIR = "es300"  # the same pairs in GLSL ES 3.00 (WebGL2), made from the desktop files by to_es300

@@ -123,7 +123,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
     lights; separate sums differ from one sum only where something comes between the sum and its
-    clamp (the texture's modulation, or per-vertex clamping followed by interpolation).
+    clamp (the texture's modulation, or per-vertex clamping followed by interpolation); hybrid
+    shading without a specular term is per-vertex shading.
     ``lights`` = (directional, point, spot) counts; ``sources`` a term's source or None (off)."""
     on = dict(sources)
     if not sum(lights):
@@ -133,6 +134,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     specular = on["specular"] is not None
     if not specular:
         on["shininess"] = None
+    if shading == "hybrid" and not specular:
+        shading = "vertex"
     nd, np_, ns = lights
     return ShaderVariant(
         shading=shading, num_directional=nd, num_point=np_, num_spot=ns,
@@ -200,46 +203,71 @@ def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
     return tuple(dict.fromkeys(variants))
 
 
+# The light counts the hybrid family spreads over: none, one of each type, mixes, eight of each type.
+_HYBRID_LIGHT_COUNTS: tuple[tuple[int, int, int], ...] = (
+    (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (2, 3, 3), (8, 0, 0), (0, 8, 0), (0, 0, 8))
+
+
+def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int]]) -> Iterator[ShaderVariant]:
+    """Every light structure with these light ``counts``, with every material term from the object:
+    specular models, viewers, attenuation forms and term subsets, per shading, sidedness and coverage output."""
+    models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
+    return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model, clamp, local,
+                       two_sided, modulate=False, separate_specular=False, output_id=output_id)
+            for shading, two_sided, lights, output_id in itertools.product(shadings, (False, True), counts,
+                                                                            (False, True))
+            for terms in itertools.product((None, "object"), repeat=4)
+            for model, local, clamp in itertools.product(models, (True, False), (True, False)))
+
+
+def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, int], ...]) -> Iterator[ShaderVariant]:
+    """Every combination of material sources and texture environment with these light sets, per
+    shading, sidedness and coverage output."""
+    return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
+                       "blinn-phong", True, True, two_sided, modulate, separate, output_id)
+            for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True),
+                                                                            light_sets)
+            for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
+            for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True)))
+
+
 @cache
 def light_structure_variants() -> tuple[ShaderVariant, ...]:
-    """Every light structure ``variant_for`` can return, with every material term from the object:
-    all light counts, specular models, viewers, attenuation forms and term subsets."""
+    """Every light structure ``variant_for`` can return per fragment and per vertex, with every
+    material term from the object: all light counts, specular models, viewers, attenuation forms
+    and term subsets."""
     counts = [(nd, np_, ns) for nd, np_, ns in itertools.product(range(MAX_LIGHTS + 1), repeat=3)
               if nd + np_ + ns <= MAX_LIGHTS]
-    shadings: tuple[Shading, ...] = ("fragment", "vertex")
-    models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
-    return _distinct(
-        normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model, clamp, local,
-                   two_sided, modulate=False, separate_specular=False, output_id=output_id)
-        for shading, two_sided, lights, output_id in itertools.product(shadings, (False, True), counts, (False, True))
-        for terms in itertools.product((None, "object"), repeat=4)
-        for model, local, clamp in itertools.product(models, (True, False), (True, False)))
+    return _distinct(_structures(("fragment", "vertex"), counts))
 
 
 @cache
 def material_variants() -> tuple[ShaderVariant, ...]:
     """Every combination of material sources and texture environment ``variant_for`` can return
-    that ``light_structure_variants`` lacks, for each shading, sidedness and coverage output, with no
-    lights and with one light of each type.
+    per fragment and per vertex that ``light_structure_variants`` lacks, for each shading,
+    sidedness and coverage output, with no lights and with one light of each type.
 
     The material code and the light loops are separate blocks of the shader, so these two families
     together cover what their full product would (tens of millions of variants)."""
     structures = set(light_structure_variants())
-    shadings: tuple[Shading, ...] = ("fragment", "vertex")
-    light_sets: tuple[tuple[int, int, int], ...] = ((0, 0, 0), (1, 1, 1))
-    return _distinct(
-        variant
-        for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True),
-                                                                        light_sets)
-        for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
-        for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True))
-        if (variant := normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
-                                  "blinn-phong", True, True, two_sided, modulate, separate, output_id))
-        not in structures)
+    return _distinct(v for v in _materials(("fragment", "vertex"), ((0, 0, 0), (1, 1, 1))) if v not in structures)
+
+
+@cache
+def hybrid_variants() -> tuple[ShaderVariant, ...]:
+    """The hybrid pair's variants that the other families lack (hybrid shading without a specular
+    term is per vertex): the light structures over a spread of light counts, and every material
+    configuration with one light of each type. Its light loops and material code are the blocks
+    the other families compile in full, so a spread covers the pair's own code."""
+    others = set(light_structure_variants()) | set(material_variants())
+    return _distinct(v for v in itertools.chain(_structures(("hybrid",), _HYBRID_LIGHT_COUNTS),
+                                                _materials(("hybrid",), ((1, 1, 1),))) if v not in others)
 
 
 def all_variants() -> Iterator[ShaderVariant]:
-    """The variants the shader validation test compiles: every light structure, and every material
-    configuration (see ``light_structure_variants`` and ``material_variants``)."""
+    """The variants the shader validation test compiles: every light structure and every material
+    configuration per fragment and per vertex, and the hybrid family (see ``light_structure_variants``,
+    ``material_variants`` and ``hybrid_variants``)."""
     yield from light_structure_variants()
     yield from material_variants()
+    yield from hybrid_variants()

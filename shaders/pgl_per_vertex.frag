@@ -55,6 +55,11 @@
 #endif
 #define PGL_PHONG 1
 #define PGL_BLINN_PHONG 2
+// The terms a stage's pgl_lighting sums (PGL_STAGE_TERMS, which each stage that includes
+// pgl_lighting.glsl defines, not a knob): all of them, or those of one stage of the hybrid pair.
+#define PGL_ALL_TERMS 0
+#define PGL_GOURAUD_TERMS 1  // emission, ambient and diffuse: the hybrid's vertex stage
+#define PGL_SPECULAR_TERMS 2  // the specular term alone, kept apart: the hybrid's fragment stage
 #ifndef PGL_SPECULAR_MODEL
 #define PGL_SPECULAR_MODEL PGL_BLINN_PHONG
 #endif
@@ -134,6 +139,10 @@
 #define PGL_VARYING_ALPHA (PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE))
 // Separate specular only matters with the specular term on.
 #define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
+// What the hybrid's fragment stage reads for the specular term (the vertex stage reads the rest).
+#define PGL_SPECULAR_NEEDS_POSITION (PGL_USE_SPECULAR && PGL_NEEDS_POSITION)
+#define PGL_SPECULAR_NEEDS_COLOR PGL_SPECULAR_FROM(PGL_FROM_VERTEX)
+#define PGL_SPECULAR_NEEDS_TEXCOORD (PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE) || PGL_MODULATE_TEXTURE)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
 // ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
 //

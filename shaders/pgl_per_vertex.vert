@@ -65,6 +65,11 @@
 #endif
 #define PGL_PHONG 1
 #define PGL_BLINN_PHONG 2
+// The terms a stage's pgl_lighting sums (PGL_STAGE_TERMS, which each stage that includes
+// pgl_lighting.glsl defines, not a knob): all of them, or those of one stage of the hybrid pair.
+#define PGL_ALL_TERMS 0
+#define PGL_GOURAUD_TERMS 1  // emission, ambient and diffuse: the hybrid's vertex stage
+#define PGL_SPECULAR_TERMS 2  // the specular term alone, kept apart: the hybrid's fragment stage
 #ifndef PGL_SPECULAR_MODEL
 #define PGL_SPECULAR_MODEL PGL_BLINN_PHONG
 #endif
@@ -144,7 +149,12 @@
 #define PGL_VARYING_ALPHA (PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE))
 // Separate specular only matters with the specular term on.
 #define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
+// What the hybrid's fragment stage reads for the specular term (the vertex stage reads the rest).
+#define PGL_SPECULAR_NEEDS_POSITION (PGL_USE_SPECULAR && PGL_NEEDS_POSITION)
+#define PGL_SPECULAR_NEEDS_COLOR PGL_SPECULAR_FROM(PGL_FROM_VERTEX)
+#define PGL_SPECULAR_NEEDS_TEXCOORD (PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE) || PGL_MODULATE_TEXTURE)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
+#define PGL_STAGE_TERMS PGL_ALL_TERMS
 // ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
 //
 // Uniforms
@@ -221,6 +231,17 @@ layout(std140) uniform pgl_LightBlock {
 //     0 unclamped (instead of 1/0).
 //
 // The structs and uniforms it reads are declared in pgl_parameters.glsl.
+//
+// Which terms it sums is the including stage's choice, PGL_STAGE_TERMS (see pgl_config.glsl): all
+// of them, or those of one stage of the hybrid pair: the Gouraud terms (emission, ambient,
+// diffuse) at the vertices, or the specular term alone, always kept apart, at the fragments.
+
+#if PGL_STAGE_TERMS != PGL_ALL_TERMS && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS && PGL_STAGE_TERMS != PGL_SPECULAR_TERMS
+#error "pygl_lighting: PGL_STAGE_TERMS must be PGL_ALL_TERMS, PGL_GOURAUD_TERMS or PGL_SPECULAR_TERMS"
+#endif
+#define PGL_SUM_GOURAUD (PGL_STAGE_TERMS != PGL_SPECULAR_TERMS)
+#define PGL_SUM_SPECULAR (PGL_USE_SPECULAR && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS)
+#define PGL_SPECULAR_APART (PGL_SPLIT_SPECULAR || PGL_STAGE_TERMS == PGL_SPECULAR_TERMS)
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -283,23 +304,23 @@ void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pg
                    vec3 N, vec3 L, vec3 V, float att)
 {
     vec3 term = vec3(0.0);
-#if PGL_USE_AMBIENT
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
     term += light.ambient.rgb * material.ambient.rgb;
 #endif
 #if PGL_NEEDS_NORMAL
     float NdotL = dot(N, L);
 #endif
-#if PGL_USE_DIFFUSE
+#if PGL_USE_DIFFUSE && PGL_SUM_GOURAUD
     term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
 #endif
     sums.primary += att * term;
-#if PGL_USE_SPECULAR
+#if PGL_SUM_SPECULAR
     // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
     // at a time, and evaluates both sides anyway.
     float gated_att = NdotL > 0.0 ? att : 0.0;
     vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
                   * pgl_specular_factor(N, L, V, material.shininess);
-#if PGL_SPLIT_SPECULAR
+#if PGL_SPECULAR_APART
     sums.secondary += specular;
 #else
     sums.primary += specular;
@@ -326,10 +347,10 @@ void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameter
 pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
 {
     pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
-#if PGL_USE_EMISSION
+#if PGL_USE_EMISSION && PGL_SUM_GOURAUD
     sums.primary += material.emission.rgb;
 #endif
-#if PGL_USE_AMBIENT
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
     sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;
 #endif
 #if PGL_NUM_LIGHTS > 0
@@ -350,7 +371,7 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
 /// The lit colour at a surface point with eye-space position P and (not necessarily unit)
 /// eye-space normal, each sum clamped to [0, 1]: the primary colour
 /// vec4(clamp(primary, 0, 1), k_d.a), and in ``secondary`` clamp(specular, 0, 1) with
-/// PGL_SEPARATE_SPECULAR (0 otherwise). Only what the enabled terms need is computed (P and the
+/// PGL_SEPARATE_SPECULAR or in the hybrid's fragment stage (0 otherwise). Only what the enabled terms need is computed (P and the
 /// normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
 vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 secondary)
 {
@@ -359,9 +380,9 @@ vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 se
 #else
     vec3 N = vec3(0.0);
 #endif
-#if PGL_USE_SPECULAR && PGL_LOCAL_VIEWER
+#if PGL_SUM_SPECULAR && PGL_LOCAL_VIEWER
     vec3 V = pgl_safe_normalize(-P);
-#elif PGL_USE_SPECULAR
+#elif PGL_SUM_SPECULAR
     vec3 V = vec3(0.0, 0.0, 1.0);
 #else
     vec3 V = vec3(0.0);

@@ -98,7 +98,7 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("shading", ["fragment", "vertex", "hybrid"])
 @pytest.mark.parametrize("name", CASES)
 def test_render_matches_oracle(renderer, name, shading):
     assert_matches_oracle(renderer, replace(CASES[name](), shading=shading))

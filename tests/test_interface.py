@@ -29,7 +29,7 @@ def test_every_interface_the_host_can_produce_matches_the_tables(ctx):
     """Compiled on the driver, each variant's active names are the tables' declared names (llvmpipe
     keeps every declared member) and include every needed one; check_interface agrees."""
     variants = host_interface_variants()
-    assert len(variants) > len(stage_interface_variants()) == 264
+    assert len(variants) > len(stage_interface_variants()) == 332
     cache = ProgramCache(ctx)
     for variant in variants:
         program = cache.get(variant)

@@ -101,7 +101,7 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("shading", ["fragment", "vertex", "hybrid"])
 @pytest.mark.parametrize("name", CASES)
 def test_sources_match_the_oracle(renderer, files, name, shading):
     scene = replace(CASES[name](files), shading=shading)
@@ -138,7 +138,7 @@ def test_the_validated_variants_include_every_case(files):
 
     compiled = set(all_variants())
     for name, make in CASES.items():
-        for shading in ("fragment", "vertex"):
+        for shading in ("fragment", "vertex", "hybrid"):
             scene = replace(make(files), shading=shading, lights=(SUN, LAMP, replace(LAMP, spot_cutoff_deg=30.0)))
             for output_id in (False, True):
                 assert variant_for(scene, scene.objects[0], output_id) in compiled, (name, shading)

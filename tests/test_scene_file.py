@@ -790,7 +790,7 @@ def test_shading_frequency():
     assert parse_scene(base(), Path("."), SOURCE).shading == "fragment"
     assert parse_scene(broken(put("shading", "vertex")), Path("."), SOURCE).shading == "vertex"
     assert_error(scene_error(broken(put("shading", "gouraud"))), "shading",
-                 "must be one of 'fragment', 'vertex', not 'gouraud'")
+                 "must be one of 'fragment', 'vertex', 'hybrid', not 'gouraud'")
 
 
 def test_an_object_may_choose_its_shading_frequency():
@@ -799,7 +799,22 @@ def test_an_object_may_choose_its_shading_frequency():
     assert (shading_of(scene, mine), shading_of(scene, other)) == ("vertex", "fragment")
     assert (variant_for(scene, mine).shading, variant_for(scene, other).shading) == ("vertex", "fragment")
     assert_error(scene_error(broken(put("objects", 0, "shading", "gouraud"))), "objects[0].shading",
-                 "must be one of 'fragment', 'vertex', not 'gouraud'")
+                 "must be one of 'fragment', 'vertex', 'hybrid', not 'gouraud'")
+
+
+@pytest.mark.parametrize(("path", "where"), [(("shading",), "shading"), (("objects", 0, "shading"), "objects[0].shading")],
+                         ids=["scene", "object"])
+def test_the_gl21_profile_has_no_hybrid_shading(path, where):
+    assert shading_of(*_scene_and_object(broken(put(*path, "hybrid")))) == "hybrid"
+    data = broken(put(*path, "hybrid"))
+    data["profile"] = "gl21"
+    assert_error(scene_error(data), where, "the gl21 profile has no 'hybrid' shading (OpenGL 2.1's fixed function "
+                                           "lights per vertex): use 'vertex' or 'fragment', or the lecture profile")
+
+
+def _scene_and_object(data: dict):
+    scene = parse_scene(data, Path("."), SOURCE)
+    return scene, scene.objects[0]
 
 
 def test_spotlight_fields():

@@ -20,7 +20,13 @@ from pygl_lighting.shaders import (
     shipped_texts,
     with_defines,
 )
-from pygl_lighting.variant import ShaderVariant, all_variants, light_structure_variants, material_variants
+from pygl_lighting.variant import (
+    ShaderVariant,
+    all_variants,
+    hybrid_variants,
+    light_structure_variants,
+    material_variants,
+)
 
 from .variants import stage_interface_variants
 
@@ -106,14 +112,15 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant, pack: str = 
 @pytest.mark.slow
 @pytest.mark.parametrize(("pack", "stride"), [("", 1), (f"{ES_DIR}/", 8)], ids=("glsl330", "glsl300es"))
 def test_every_host_variant_compiles(tmp_path, pack, stride):
-    """Each stage of every variant of both families (every light structure; every material and
-    texture configuration), compiled by glslangValidator in batches (one process compiles many
-    files, each on its own), so that all 114,512 take under two minutes (107 s measured). The ES
-    files are the same text with a fixed head, so every 8th variant of each family stands for them."""
+    """Each stage of every variant of the three families (every light structure; every material and
+    texture configuration; the hybrid's spread), compiled by glslangValidator in batches (one
+    process compiles many files, each on its own), so that all 123,184 take about two minutes. The
+    ES files are the same text with a fixed head, so every 8th variant of each family stands for them."""
     variants = list(all_variants())
     # shaders/README.md quotes these counts.
-    assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)
-    assert len(set(variants)) == len(variants) == 97312 + 17200
+    counts = (len(light_structure_variants()), len(material_variants()), len(hybrid_variants()))
+    assert counts == (97312, 17200, 8672)
+    assert len(set(variants)) == len(variants) == sum(counts)
     variants = variants[::stride]
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 
@@ -136,14 +143,14 @@ def test_every_stage_interface_links(tmp_path, pack):
     """The stages of a pair agree when compiled with the same defines: link one variant for each
     distinct interface between them (which varyings and outputs exist)."""
     representatives = stage_interface_variants()
-    assert len(representatives) == 264
+    assert len(representatives) == 332
     for i, variant in enumerate(representatives):
         assert _validate(*_write_pair(tmp_path, str(i), variant, pack)) == "", variant
 
 
 def test_a_spread_of_variants_links_on_the_real_driver(ctx):
     cache = ProgramCache(ctx)
-    variants = list(light_structure_variants())[::97] + list(material_variants())[::17]
+    variants = list(light_structure_variants())[::97] + list(material_variants())[::17] + list(hybrid_variants())[::17]
     for variant in variants:
         cache.get(variant)
     assert cache.compilations == len(variants)

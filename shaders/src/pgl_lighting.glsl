@@ -29,6 +29,17 @@
 //     0 unclamped (instead of 1/0).
 //
 // The structs and uniforms it reads are declared in pgl_parameters.glsl.
+//
+// Which terms it sums is the including stage's choice, PGL_STAGE_TERMS (see pgl_config.glsl): all
+// of them, or those of one stage of the hybrid pair: the Gouraud terms (emission, ambient,
+// diffuse) at the vertices, or the specular term alone, always kept apart, at the fragments.
+
+#if PGL_STAGE_TERMS != PGL_ALL_TERMS && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS && PGL_STAGE_TERMS != PGL_SPECULAR_TERMS
+#error "pygl_lighting: PGL_STAGE_TERMS must be PGL_ALL_TERMS, PGL_GOURAUD_TERMS or PGL_SPECULAR_TERMS"
+#endif
+#define PGL_SUM_GOURAUD (PGL_STAGE_TERMS != PGL_SPECULAR_TERMS)
+#define PGL_SUM_SPECULAR (PGL_USE_SPECULAR && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS)
+#define PGL_SPECULAR_APART (PGL_SPLIT_SPECULAR || PGL_STAGE_TERMS == PGL_SPECULAR_TERMS)
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -91,23 +102,23 @@ void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pg
                    vec3 N, vec3 L, vec3 V, float att)
 {
     vec3 term = vec3(0.0);
-#if PGL_USE_AMBIENT
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
     term += light.ambient.rgb * material.ambient.rgb;
 #endif
 #if PGL_NEEDS_NORMAL
     float NdotL = dot(N, L);
 #endif
-#if PGL_USE_DIFFUSE
+#if PGL_USE_DIFFUSE && PGL_SUM_GOURAUD
     term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
 #endif
     sums.primary += att * term;
-#if PGL_USE_SPECULAR
+#if PGL_SUM_SPECULAR
     // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
     // at a time, and evaluates both sides anyway.
     float gated_att = NdotL > 0.0 ? att : 0.0;
     vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
                   * pgl_specular_factor(N, L, V, material.shininess);
-#if PGL_SPLIT_SPECULAR
+#if PGL_SPECULAR_APART
     sums.secondary += specular;
 #else
     sums.primary += specular;
@@ -134,10 +145,10 @@ void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameter
 pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
 {
     pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
-#if PGL_USE_EMISSION
+#if PGL_USE_EMISSION && PGL_SUM_GOURAUD
     sums.primary += material.emission.rgb;
 #endif
-#if PGL_USE_AMBIENT
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
     sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;
 #endif
 #if PGL_NUM_LIGHTS > 0
@@ -158,7 +169,7 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
 /// The lit colour at a surface point with eye-space position P and (not necessarily unit)
 /// eye-space normal, each sum clamped to [0, 1]: the primary colour
 /// vec4(clamp(primary, 0, 1), k_d.a), and in ``secondary`` clamp(specular, 0, 1) with
-/// PGL_SEPARATE_SPECULAR (0 otherwise). Only what the enabled terms need is computed (P and the
+/// PGL_SEPARATE_SPECULAR or in the hybrid's fragment stage (0 otherwise). Only what the enabled terms need is computed (P and the
 /// normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
 vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 secondary)
 {
@@ -167,9 +178,9 @@ vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 se
 #else
     vec3 N = vec3(0.0);
 #endif
-#if PGL_USE_SPECULAR && PGL_LOCAL_VIEWER
+#if PGL_SUM_SPECULAR && PGL_LOCAL_VIEWER
     vec3 V = pgl_safe_normalize(-P);
-#elif PGL_USE_SPECULAR
+#elif PGL_SUM_SPECULAR
     vec3 V = vec3(0.0, 0.0, 1.0);
 #else
     vec3 V = vec3(0.0);

@@ -16,6 +16,7 @@
 //   layout(location = 1) out ivec2 o_id   (u_object_id, gl_PrimitiveID), only if PGL_OUTPUT_ID
 
 #include "pgl_config.glsl"
+#define PGL_STAGE_TERMS PGL_ALL_TERMS
 #include "pgl_parameters.glsl"
 #include "pgl_lighting.glsl"
 #include "pgl_material.glsl"

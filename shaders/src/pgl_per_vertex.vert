@@ -26,6 +26,7 @@
 //   vec2 v_texcoord        for the texture environment (only if PGL_MODULATE_TEXTURE)
 
 #include "pgl_config.glsl"
+#define PGL_STAGE_TERMS PGL_ALL_TERMS
 #include "pgl_parameters.glsl"
 #include "pgl_lighting.glsl"
 #include "pgl_material.glsl"

@@ -1,0 +1,577 @@
+#version 300 es
+// GLSL ES 3.00 (WebGL2) made from shaders/pgl_hybrid.frag by `python -m pygl_lighting.shaders`; PGL_OUTPUT_ID needs `in int a_primitive_id` (location 5), the triangle's index at each vertex of a de-indexed mesh.
+precision highp float;
+precision highp int;
+precision highp sampler2D;
+#ifdef PGL_OUTPUT_ID
+#if PGL_OUTPUT_ID
+flat in int v_primitive_id;
+#endif
+#endif
+// Generated from shaders/src/pgl_hybrid.frag by `python -m pygl_lighting.shaders`: edit that source.
+// pgl_hybrid.frag - fragment stage of hybrid lighting, pygl_lighting: the Gouraud colour
+// pgl_hybrid.vert computed at the vertices, interpolated, plus the specular term of the
+// historical OpenGL lighting equation evaluated here, per fragment, from the interpolated
+// position and normal and clamped to [0, 1] on its own; then the texture environment:
+//   PGL_SEPARATE_SPECULAR:  vec4(min(primary.rgb * T.rgb + specular, 1), primary.a * T.a)
+//   otherwise:              vec4(min(primary.rgb + specular, 1), primary.a) * T
+// (T = 1 without PGL_MODULATE_TEXTURE). Standalone: compiles as-is in any WebGL2 or OpenGL ES 3.0 app;
+// compile it with the same defines as the vertex stage.
+//
+// Inputs
+//   vec4 v_primary       the interpolated Gouraud colour; its alpha is read only if
+//                        PGL_VARYING_ALPHA, otherwise it is u_material.diffuse.a
+//   vec4 v_back_primary  the same for back faces (only if PGL_TWO_SIDED; u_back_material.diffuse.a)
+//   vec3 v_position      eye-space position (only if PGL_SPECULAR_NEEDS_POSITION)
+//   vec3 v_normal        eye-space normal (only if PGL_USE_SPECULAR)
+//   vec4 v_color         vertex colour (only if PGL_SPECULAR_NEEDS_COLOR)
+//   vec2 v_texcoord      texture coordinates (only if PGL_SPECULAR_NEEDS_TEXCOORD)
+//   float v_gloss        vertex gloss (only if PGL_NEEDS_GLOSS)
+// Outputs
+//   layout(location = 0) out vec4 o_color
+//   layout(location = 1) out ivec2 o_id   (u_object_id, v_primitive_id), only if PGL_OUTPUT_ID
+
+// ---- pgl_config.glsl: the knobs (pygl_lighting) -------------------------------------------
+// Every knob is optional; compile both stages of a pair with the same defines.
+//   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8 directional lights (position.w = 0)
+//   PGL_NUM_POINT_LIGHTS       [1]   0..8 point lights (positional, position.w = 1, no cone)
+//   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
+//                              space, OpenGL's default viewer at infinity
+//   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
+//   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
+//   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
+//                              0 removes the term (for scenes where it is zero)
+//   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
+//                              and the normal reversed (GL_LIGHT_MODEL_TWO_SIDE); 0: like front faces
+//   PGL_OUTPUT_ID [0]          1 adds the coverage output o_id used by the pygl_lighting oracle
+//   PGL_EMISSION_SOURCE, PGL_AMBIENT_SOURCE, PGL_DIFFUSE_SOURCE, PGL_SPECULAR_SOURCE,
+//   PGL_SHININESS_SOURCE [PGL_FROM_OBJECT]   where each material term comes from:
+//                              PGL_FROM_OBJECT (0): u_material's constant alone;
+//                              PGL_FROM_VERTEX (1): the constant times the vertex colour a_color
+//                                (shininess: times the vertex gloss a_gloss in [0, 1]);
+//                              PGL_FROM_TEXTURE (2): the constant times the texel of
+//                                u_<term>_map at a_texcoord (shininess: times its red channel)
+//   PGL_MODULATE_TEXTURE [0]   1: u_modulate_map multiplies the lit colour (GL_MODULATE)
+//   PGL_SEPARATE_SPECULAR [0]  1: the specular sum is kept apart and added after the texture's
+//                              modulation (GL_SEPARATE_SPECULAR_COLOR); 0: one sum (GL_SINGLE_COLOR)
+
+#ifndef PGL_NUM_DIRECTIONAL_LIGHTS
+#define PGL_NUM_DIRECTIONAL_LIGHTS 1
+#endif
+#ifndef PGL_NUM_POINT_LIGHTS
+#define PGL_NUM_POINT_LIGHTS 1
+#endif
+#ifndef PGL_NUM_SPOT_LIGHTS
+#define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LOCAL_VIEWER
+#define PGL_LOCAL_VIEWER 1
+#endif
+#define PGL_PHONG 1
+#define PGL_BLINN_PHONG 2
+// The terms a stage's pgl_lighting sums (PGL_STAGE_TERMS, which each stage that includes
+// pgl_lighting.glsl defines, not a knob): all of them, or those of one stage of the hybrid pair.
+#define PGL_ALL_TERMS 0
+#define PGL_GOURAUD_TERMS 1  // emission, ambient and diffuse: the hybrid's vertex stage
+#define PGL_SPECULAR_TERMS 2  // the specular term alone, kept apart: the hybrid's fragment stage
+#ifndef PGL_SPECULAR_MODEL
+#define PGL_SPECULAR_MODEL PGL_BLINN_PHONG
+#endif
+#ifndef PGL_ATTENUATION_CLAMP
+#define PGL_ATTENUATION_CLAMP 1
+#endif
+#ifndef PGL_USE_EMISSION
+#define PGL_USE_EMISSION 1
+#endif
+#ifndef PGL_USE_AMBIENT
+#define PGL_USE_AMBIENT 1
+#endif
+#ifndef PGL_USE_DIFFUSE
+#define PGL_USE_DIFFUSE 1
+#endif
+#ifndef PGL_USE_SPECULAR
+#define PGL_USE_SPECULAR 1
+#endif
+#ifndef PGL_TWO_SIDED
+#define PGL_TWO_SIDED 0
+#endif
+#ifndef PGL_OUTPUT_ID
+#define PGL_OUTPUT_ID 0
+#endif
+#define PGL_FROM_OBJECT 0
+#define PGL_FROM_VERTEX 1
+#define PGL_FROM_TEXTURE 2
+#ifndef PGL_EMISSION_SOURCE
+#define PGL_EMISSION_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_AMBIENT_SOURCE
+#define PGL_AMBIENT_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_DIFFUSE_SOURCE
+#define PGL_DIFFUSE_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_SPECULAR_SOURCE
+#define PGL_SPECULAR_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_SHININESS_SOURCE
+#define PGL_SHININESS_SOURCE PGL_FROM_OBJECT
+#endif
+#ifndef PGL_MODULATE_TEXTURE
+#define PGL_MODULATE_TEXTURE 0
+#endif
+#ifndef PGL_SEPARATE_SPECULAR
+#define PGL_SEPARATE_SPECULAR 0
+#endif
+
+#define PGL_FIRST_SPOT_LIGHT (PGL_NUM_DIRECTIONAL_LIGHTS + PGL_NUM_POINT_LIGHTS)
+#define PGL_NUM_LIGHTS (PGL_FIRST_SPOT_LIGHT + PGL_NUM_SPOT_LIGHTS)
+#if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
+#error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
+#endif
+#if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
+#error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
+#endif
+#if PGL_EMISSION_SOURCE < 0 || PGL_EMISSION_SOURCE > 2 || PGL_AMBIENT_SOURCE < 0 || PGL_AMBIENT_SOURCE > 2 || PGL_DIFFUSE_SOURCE < 0 || PGL_DIFFUSE_SOURCE > 2 || PGL_SPECULAR_SOURCE < 0 || PGL_SPECULAR_SOURCE > 2 || PGL_SHININESS_SOURCE < 0 || PGL_SHININESS_SOURCE > 2
+#error "pygl_lighting: a PGL_*_SOURCE must be PGL_FROM_OBJECT, PGL_FROM_VERTEX or PGL_FROM_TEXTURE"
+#endif
+
+// What the enabled terms need: the surface normal, and the surface position.
+#define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+// Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
+#define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
+#define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)
+#define PGL_DIFFUSE_FROM(source) (PGL_USE_DIFFUSE && PGL_DIFFUSE_SOURCE == source)
+#define PGL_SPECULAR_FROM(source) (PGL_USE_SPECULAR && PGL_SPECULAR_SOURCE == source)
+#define PGL_SHININESS_FROM(source) (PGL_USE_SPECULAR && PGL_SHININESS_SOURCE == source)
+#define PGL_NEEDS_COLOR (PGL_EMISSION_FROM(PGL_FROM_VERTEX) || PGL_AMBIENT_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_SPECULAR_FROM(PGL_FROM_VERTEX))
+#define PGL_NEEDS_GLOSS PGL_SHININESS_FROM(PGL_FROM_VERTEX)
+#define PGL_MATERIAL_MAPS (PGL_EMISSION_FROM(PGL_FROM_TEXTURE) || PGL_AMBIENT_FROM(PGL_FROM_TEXTURE) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE) || PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE))
+#define PGL_NEEDS_TEXCOORD (PGL_MATERIAL_MAPS || PGL_MODULATE_TEXTURE)
+// Whether the result's alpha k_d.a varies over a surface: only with the diffuse term from the
+// vertex colour or a map; otherwise it is u_material's (u_back_material's) constant.
+#define PGL_VARYING_ALPHA (PGL_DIFFUSE_FROM(PGL_FROM_VERTEX) || PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE))
+// Separate specular only matters with the specular term on.
+#define PGL_SPLIT_SPECULAR (PGL_SEPARATE_SPECULAR && PGL_USE_SPECULAR)
+// What the hybrid's fragment stage reads for the specular term (the vertex stage reads the rest).
+#define PGL_SPECULAR_NEEDS_POSITION (PGL_USE_SPECULAR && PGL_NEEDS_POSITION)
+#define PGL_SPECULAR_NEEDS_COLOR PGL_SPECULAR_FROM(PGL_FROM_VERTEX)
+#define PGL_SPECULAR_NEEDS_TEXCOORD (PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE) || PGL_MODULATE_TEXTURE)
+// ---- end of pgl_config.glsl ----------------------------------------------------------------
+#define PGL_STAGE_TERMS PGL_SPECULAR_TERMS
+// ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
+//
+// Uniforms
+//   pgl_MaterialParameters u_material   field names as GL's gl_MaterialParameters
+//   pgl_MaterialParameters u_back_material   for back faces (only if PGL_TWO_SIDED)
+//   vec4 u_light_model_ambient          global ambient (GL_LIGHT_MODEL_AMBIENT)
+//   uniform block pgl_LightBlock (std140) { pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS]; }
+//       field names as GL's gl_LightSourceParameters; the directional lights come first
+//       (position.w = 0, position.xyz points towards the light), then the point lights
+//       (position.w = 1, eye-space position), then the spotlights (also spotDirection, eye
+//       space; spotExponent; spotCosCutoff = cos(cutoff)). 96 bytes per light, no hidden padding.
+
+struct pgl_LightSourceParameters {
+    vec4 ambient;                // I_ambient  (RGB; A unused)
+    vec4 diffuse;                // I_diffuse
+    vec4 specular;               // I_specular
+    vec4 position;               // w = 0: direction towards the light; w = 1: position
+    vec3 spotDirection;          // D: the cone's axis, from the light (spotlights)
+    float spotExponent;          // e (spotlights)
+    float spotCosCutoff;         // cos(cutoff angle) (spotlights)
+    float constantAttenuation;   // c0
+    float linearAttenuation;     // c1
+    float quadraticAttenuation;  // c2
+};
+
+struct pgl_MaterialParameters {
+    vec4 emission;   // k_emission
+    vec4 ambient;    // k_ambient
+    vec4 diffuse;    // k_diffuse; its alpha is the result's alpha
+    vec4 specular;   // k_specular
+    float shininess; // n
+};
+
+uniform pgl_MaterialParameters u_material;
+#if PGL_TWO_SIDED
+uniform pgl_MaterialParameters u_back_material;
+#endif
+uniform vec4 u_light_model_ambient;
+
+#if PGL_NUM_LIGHTS > 0
+layout(std140) uniform pgl_LightBlock {
+    pgl_LightSourceParameters u_light[PGL_NUM_LIGHTS];
+};
+#endif
+// ---- end of pgl_parameters.glsl ------------------------------------------------------------
+// ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
+//
+//   colour = k_emission
+//          + a_global * k_ambient
+//          + sum over lights i of  f_att,i * ( I_ambient,i  * k_ambient
+//                                            + I_diffuse,i  * k_diffuse  * max(N.L, 0)
+//                                            + [N.L > 0] * I_specular,i * k_specular * S )
+//   S     = (R.V)^n with R = 2(N.L)N - L      (Phong)
+//         | (N.H)^n with H = (L+V)/|L+V|      (Blinn-Phong)
+//   f_att = min(1, 1/(c0 + c1 d + c2 d^2))    positional lights (clamped: the lecture's form),
+//           1/(c0 + c1 d + c2 d^2)            (unclamped: OpenGL 2.1's form);
+//           1                                 directional lights
+//         * spot                              spotlights: spot = max(-L.D, 0)^e inside the cone
+//                                             (-L.D >= cos(cutoff), the edge included), else 0
+//   result = vec4(clamp(colour, 0, 1), k_diffuse.a)
+//
+// With PGL_SEPARATE_SPECULAR the specular terms form a second sum, clamped on its own and added
+// after the texture environment (pgl_texture_env.glsl); otherwise they are part of the one sum.
+//
+// All vectors are in eye space; the viewer sits at the eye-space origin (V = normalize(-P)), or
+// at infinity (V = (0, 0, 1)) without PGL_LOCAL_VIEWER.
+// Products of colours are per channel (R, G, B).
+//
+// Defined answers where the maths is undefined (the NumPy oracle gives the same ones):
+//   - x^0 = 1, so with shininess 0 the specular term is I_s * k_s wherever N.L > 0;
+//   - normalize(0) = 0: a zero-length normal, a light exactly at the surface point (d = 0)
+//     or L = -V (half vector of zero length) make the dot products that use it 0;
+//   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
+//     0 unclamped (instead of 1/0).
+//
+// The structs and uniforms it reads are declared in pgl_parameters.glsl.
+//
+// Which terms it sums is the including stage's choice, PGL_STAGE_TERMS (see pgl_config.glsl): all
+// of them, or those of one stage of the hybrid pair: the Gouraud terms (emission, ambient,
+// diffuse) at the vertices, or the specular term alone, always kept apart, at the fragments.
+
+#if PGL_STAGE_TERMS != PGL_ALL_TERMS && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS && PGL_STAGE_TERMS != PGL_SPECULAR_TERMS
+#error "pygl_lighting: PGL_STAGE_TERMS must be PGL_ALL_TERMS, PGL_GOURAUD_TERMS or PGL_SPECULAR_TERMS"
+#endif
+#define PGL_SUM_GOURAUD (PGL_STAGE_TERMS != PGL_SPECULAR_TERMS)
+#define PGL_SUM_SPECULAR (PGL_USE_SPECULAR && PGL_STAGE_TERMS != PGL_GOURAUD_TERMS)
+#define PGL_SPECULAR_APART (PGL_SPLIT_SPECULAR || PGL_STAGE_TERMS == PGL_SPECULAR_TERMS)
+
+/// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
+vec3 pgl_safe_normalize(vec3 v)
+{
+    float len = length(v);
+    return len > 0.0 ? v / len : vec3(0.0);
+}
+
+/// base^exponent for base >= 0, with x^0 = 1 for every x (pow(0, 0) is undefined in GLSL).
+float pgl_power(float base, float exponent)
+{
+    return exponent == 0.0 ? 1.0 : pow(base, exponent);
+}
+
+/// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
+/// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
+/// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
+float pgl_attenuation(pgl_LightSourceParameters light, float d)
+{
+    float denominator = light.constantAttenuation
+                      + light.linearAttenuation * d
+                      + light.quadraticAttenuation * d * d;
+#if PGL_ATTENUATION_CLAMP
+    return denominator > 1.0 ? 1.0 / denominator : 1.0;
+#else
+    return denominator > 0.0 ? 1.0 / denominator : 0.0;
+#endif
+}
+
+/// Spotlight factor: max(-L.D, 0)^e where -L.D >= cos(cutoff) (a point on the cone's edge is
+/// lit), 0 outside the cone; L points from the surface to the light.
+float pgl_spot_factor(pgl_LightSourceParameters light, vec3 L)
+{
+    float cosine = dot(-L, pgl_safe_normalize(light.spotDirection));
+    return cosine >= light.spotCosCutoff ? pgl_power(max(cosine, 0.0), light.spotExponent) : 0.0;
+}
+
+/// Specular factor S: (R.V)^n (Phong) or (N.H)^n (Blinn-Phong); N, L, V unit vectors.
+float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
+{
+#if PGL_SPECULAR_MODEL == PGL_PHONG
+    vec3 R = 2.0 * dot(L, N) * N - L;
+    float cosine = max(dot(R, V), 0.0);
+#else
+    vec3 H = pgl_safe_normalize(L + V);
+    float cosine = max(dot(N, H), 0.0);
+#endif
+    return pgl_power(cosine, shininess);
+}
+
+/// The sums of the equation at one point: ``primary`` holds every term but, with
+/// PGL_SEPARATE_SPECULAR, the specular ones, which go to ``secondary`` (0 otherwise).
+struct pgl_LightSums {
+    vec3 primary;
+    vec3 secondary;
+};
+
+/// Adds one light's term f_att * (I_a k_a + I_d k_d max(N.L, 0) + [N.L > 0] I_s k_s S) to ``sums``.
+void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pgl_MaterialParameters material,
+                   vec3 N, vec3 L, vec3 V, float att)
+{
+    vec3 term = vec3(0.0);
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
+    term += light.ambient.rgb * material.ambient.rgb;
+#endif
+#if PGL_NEEDS_NORMAL
+    float NdotL = dot(N, L);
+#endif
+#if PGL_USE_DIFFUSE && PGL_SUM_GOURAUD
+    term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
+#endif
+    sums.primary += att * term;
+#if PGL_SUM_SPECULAR
+    // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
+    // at a time, and evaluates both sides anyway.
+    float gated_att = NdotL > 0.0 ? att : 0.0;
+    vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
+                  * pgl_specular_factor(N, L, V, material.shininess);
+#if PGL_SPECULAR_APART
+    sums.secondary += specular;
+#else
+    sums.primary += specular;
+#endif
+#endif
+}
+
+/// Adds a positional light's term at P: L and d from its position, times f_att (and the spot
+/// factor for a spotlight).
+void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameters light,
+                              pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V, bool spot)
+{
+    vec3 to_light = light.position.xyz - P;
+    float d = length(to_light);
+    vec3 L = d > 0.0 ? to_light / d : vec3(0.0);
+    float factor = pgl_attenuation(light, d);
+    if (spot) {
+        factor *= pgl_spot_factor(light, L);
+    }
+    pgl_add_light(sums, light, material, N, L, V, factor);
+}
+
+/// The whole equation at one surface point: eye-space position P, unit normal N, unit view V.
+pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
+{
+    pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
+#if PGL_USE_EMISSION && PGL_SUM_GOURAUD
+    sums.primary += material.emission.rgb;
+#endif
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
+    sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;
+#endif
+#if PGL_NUM_LIGHTS > 0
+    for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i) {
+        vec3 L = pgl_safe_normalize(u_light[i].position.xyz);
+        pgl_add_light(sums, u_light[i], material, N, L, V, 1.0);
+    }
+    for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i) {
+        pgl_add_positional_light(sums, u_light[i], material, P, N, V, false);
+    }
+    for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
+        pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
+    }
+#endif
+    return sums;
+}
+
+/// The lit colour at a surface point with eye-space position P and (not necessarily unit)
+/// eye-space normal, each sum clamped to [0, 1]: the primary colour
+/// vec4(clamp(primary, 0, 1), k_d.a), and in ``secondary`` clamp(specular, 0, 1) with
+/// PGL_SEPARATE_SPECULAR or in the hybrid's fragment stage (0 otherwise). Only what the enabled terms need is computed (P and the
+/// normal may be left 0 when PGL_NEEDS_POSITION / _NORMAL are 0).
+vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 secondary)
+{
+#if PGL_NEEDS_NORMAL
+    vec3 N = pgl_safe_normalize(normal);
+#else
+    vec3 N = vec3(0.0);
+#endif
+#if PGL_SUM_SPECULAR && PGL_LOCAL_VIEWER
+    vec3 V = pgl_safe_normalize(-P);
+#elif PGL_SUM_SPECULAR
+    vec3 V = vec3(0.0, 0.0, 1.0);
+#else
+    vec3 V = vec3(0.0);
+#endif
+    pgl_LightSums sums = pgl_lighting(material, P, N, V);
+    secondary = clamp(sums.secondary, 0.0, 1.0);
+    return vec4(clamp(sums.primary, 0.0, 1.0), material.diffuse.a);
+}
+// ---- end of pgl_lighting.glsl --------------------------------------------------------------
+// ---- pgl_material.glsl: where each material term comes from (pygl_lighting) ----------------
+//
+// Each material term is its constant in u_material (or u_back_material) times its source:
+//   PGL_FROM_OBJECT    1                       k = constant
+//   PGL_FROM_VERTEX    the vertex colour        k = constant * a_color   (GL_COLOR_MATERIAL, any
+//                      (shininess: a_gloss)     subset of terms; n = constant * gloss)
+//   PGL_FROM_TEXTURE   the texel at a_texcoord  k = constant * texel     (n = constant * texel.r)
+// So a gloss value g in [0, 1] gives shininess n = g * u_material.shininess: the constant is the
+// shininess of a gloss of 1. Alpha multiplies too, and k_diffuse.a is the result's alpha.
+// Maps are sampled at level 0 with textureLod, in the stage that evaluates the equation (the
+// vertex stage for per-vertex lighting): the reference samples no mipmaps.
+//
+// Uniforms (each only if its term is enabled and comes from a map)
+//   sampler2D u_emission_map, u_ambient_map, u_diffuse_map, u_specular_map
+//   sampler2D u_shininess_map   the gloss map (red channel)
+
+#if PGL_EMISSION_FROM(PGL_FROM_TEXTURE)
+uniform sampler2D u_emission_map;
+#endif
+#if PGL_AMBIENT_FROM(PGL_FROM_TEXTURE)
+uniform sampler2D u_ambient_map;
+#endif
+#if PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE)
+uniform sampler2D u_diffuse_map;
+#endif
+#if PGL_SPECULAR_FROM(PGL_FROM_TEXTURE)
+uniform sampler2D u_specular_map;
+#endif
+#if PGL_SHININESS_FROM(PGL_FROM_TEXTURE)
+uniform sampler2D u_shininess_map;
+#endif
+
+/// The material at a surface point: each enabled term's constant times its source, given the
+/// point's vertex colour, gloss and texture coordinates (unused ones may be anything).
+pgl_MaterialParameters pgl_surface_material(pgl_MaterialParameters material, vec4 color, float gloss, vec2 uv)
+{
+#if PGL_EMISSION_FROM(PGL_FROM_VERTEX)
+    material.emission *= color;
+#elif PGL_EMISSION_FROM(PGL_FROM_TEXTURE)
+    material.emission *= textureLod(u_emission_map, uv, 0.0);
+#endif
+#if PGL_AMBIENT_FROM(PGL_FROM_VERTEX)
+    material.ambient *= color;
+#elif PGL_AMBIENT_FROM(PGL_FROM_TEXTURE)
+    material.ambient *= textureLod(u_ambient_map, uv, 0.0);
+#endif
+#if PGL_DIFFUSE_FROM(PGL_FROM_VERTEX)
+    material.diffuse *= color;
+#elif PGL_DIFFUSE_FROM(PGL_FROM_TEXTURE)
+    material.diffuse *= textureLod(u_diffuse_map, uv, 0.0);
+#endif
+#if PGL_SPECULAR_FROM(PGL_FROM_VERTEX)
+    material.specular *= color;
+#elif PGL_SPECULAR_FROM(PGL_FROM_TEXTURE)
+    material.specular *= textureLod(u_specular_map, uv, 0.0);
+#endif
+#if PGL_SHININESS_FROM(PGL_FROM_VERTEX)
+    material.shininess *= gloss;
+#elif PGL_SHININESS_FROM(PGL_FROM_TEXTURE)
+    material.shininess *= textureLod(u_shininess_map, uv, 0.0).r;
+#endif
+    return material;
+}
+// ---- end of pgl_material.glsl --------------------------------------------------------------
+// ---- pgl_texture_env.glsl: the texture environment and colour sum (pygl_lighting) -----------
+//
+//   result = vec4(min(primary.rgb * T.rgb + secondary, 1), primary.a * T.a)
+// OpenGL 2.1's GL_MODULATE with its colour sum: T is the texel of u_modulate_map at the
+// fragment's texture coordinates (1 without PGL_MODULATE_TEXTURE), secondary the separate
+// specular colour (0 without PGL_SEPARATE_SPECULAR). Sampled at level 0 (no mipmaps).
+//
+// Uniforms
+//   sampler2D u_modulate_map   (only if PGL_MODULATE_TEXTURE)
+
+#if PGL_MODULATE_TEXTURE
+uniform sampler2D u_modulate_map;
+#endif
+
+/// The fragment's colour from the lit primary and secondary colours (see above).
+vec4 pgl_texture_environment(vec4 primary, vec3 secondary, vec2 uv)
+{
+#if PGL_MODULATE_TEXTURE
+    primary *= textureLod(u_modulate_map, uv, 0.0);
+#endif
+    return vec4(min(primary.rgb + secondary, 1.0), primary.a);
+}
+// ---- end of pgl_texture_env.glsl -----------------------------------------------------------
+// ---- pgl_coverage.glsl: the coverage output the pygl_lighting oracle reads ------------------
+#if PGL_OUTPUT_ID
+uniform int u_object_id;
+layout(location = 1) out ivec2 o_id;
+#endif
+
+/// Writes (u_object_id, v_primitive_id) to o_id when PGL_OUTPUT_ID; nothing otherwise.
+void pgl_write_coverage()
+{
+#if PGL_OUTPUT_ID
+    o_id = ivec2(u_object_id, v_primitive_id);
+#endif
+}
+// ---- end of pgl_coverage.glsl --------------------------------------------------------------
+
+in vec4 v_primary;
+#if PGL_TWO_SIDED
+in vec4 v_back_primary;
+#endif
+#if PGL_SPECULAR_NEEDS_POSITION
+in vec3 v_position;
+#endif
+#if PGL_USE_SPECULAR
+in vec3 v_normal;
+#endif
+#if PGL_SPECULAR_NEEDS_COLOR
+in vec4 v_color;
+#endif
+#if PGL_SPECULAR_NEEDS_TEXCOORD
+in vec2 v_texcoord;
+#endif
+#if PGL_NEEDS_GLOSS
+in float v_gloss;
+#endif
+
+layout(location = 0) out vec4 o_color;
+
+void main()
+{
+#if PGL_TWO_SIDED
+    vec4 primary = gl_FrontFacing ? v_primary : v_back_primary;
+#else
+    vec4 primary = v_primary;
+#endif
+#if !PGL_VARYING_ALPHA && PGL_TWO_SIDED
+    primary.a = gl_FrontFacing ? u_material.diffuse.a : u_back_material.diffuse.a;
+#elif !PGL_VARYING_ALPHA
+    primary.a = u_material.diffuse.a;
+#endif
+#if PGL_SPECULAR_NEEDS_POSITION
+    vec3 P = v_position;
+#else
+    vec3 P = vec3(0.0);
+#endif
+#if PGL_USE_SPECULAR
+    vec3 normal = v_normal;
+#else
+    vec3 normal = vec3(0.0);
+#endif
+#if PGL_SPECULAR_NEEDS_COLOR
+    vec4 color = v_color;
+#else
+    vec4 color = vec4(1.0);
+#endif
+#if PGL_SPECULAR_NEEDS_TEXCOORD
+    vec2 uv = v_texcoord;
+#else
+    vec2 uv = vec2(0.0);
+#endif
+#if PGL_NEEDS_GLOSS
+    float gloss = v_gloss;
+#else
+    float gloss = 1.0;
+#endif
+    vec3 specular;  // the stage's only sum (its primary is 0)
+#if PGL_TWO_SIDED
+    if (gl_FrontFacing) {
+        pgl_shade(pgl_surface_material(u_material, color, gloss, uv), P, normal, specular);
+    } else {
+        pgl_shade(pgl_surface_material(u_back_material, color, gloss, uv), P, -normal, specular);
+    }
+#else
+    pgl_shade(pgl_surface_material(u_material, color, gloss, uv), P, normal, specular);
+#endif
+#if PGL_SPLIT_SPECULAR
+    o_color = pgl_texture_environment(primary, specular, uv);
+#else
+    o_color = pgl_texture_environment(vec4(min(primary.rgb + specular, 1.0), primary.a), vec3(0.0), uv);
+#endif
+    pgl_write_coverage();
+}
