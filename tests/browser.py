@@ -18,9 +18,10 @@ CHROMIUM_ARGS = ["--no-sandbox", "--no-first-run", "--disable-background-network
 # on triangles about a pixel across (the default scene's torus: 15 / 10056, up to 6 LSB) and its
 # texel selection (the material-sources scene's nearest-filtered checker floor flips texels at
 # checker edges, 82 / 9766; its bilinear torus is up to 11 LSB off); Phong-vs-Blinn: 2 / 4240; the
-# specular-gate scene's broad highlights: 2 / 4240, up to 3 LSB.
+# specular-gate scene's broad highlights: 2 / 4240, up to 3 LSB; the shading-frequencies scene's
+# coarse spheres: 4, the per-vertex sphere's silhouette (up to 36 LSB) and tight highlights.
 SWIFTSHADER_BAD_PIXELS = {"default_scene": 20, "lecture_material_sources": 100, "lecture_phong_vs_blinn": 4,
-                          "specular_gate": 4}
+                          "lecture_shading_frequencies": 4, "specular_gate": 4}
 
 
 @contextmanager
