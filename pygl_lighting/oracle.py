@@ -326,6 +326,7 @@ def _object_samples(scene: Scene, index: int, pixels: np.ndarray, triangles: np.
     normals = mesh.normals[vertices] @ normal_matrix(space_from_object).T
     position_size, normal_size = _float32_magnitudes(eye_from_object, mesh.positions[vertices], mesh.normals[vertices])
     attributes = {name: values[vertices] for name, values in _material_attributes(obj).items()}
+
     def batches() -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
         return _batches(pixels, slot, size, sample_offset)
 
