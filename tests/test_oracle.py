@@ -51,7 +51,7 @@ def files(tmp_path_factory):
     return assets.source_case_files(tmp_path_factory.mktemp("sources"))
 
 
-@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("shading", ["fragment", "vertex", "hybrid"])
 @pytest.mark.parametrize("name", SCENES)
 def test_any_batch_of_pixels_shades_as_in_the_whole_image(renderer, files, monkeypatch, name, shading):
     """Small batches of scattered pixels, covered or not, give each pixel its colour in the whole
@@ -160,7 +160,7 @@ IN_THE_PLANE = {
 }
 
 
-@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("shading", ["fragment", "vertex", "hybrid"])
 @pytest.mark.parametrize("name", IN_THE_PLANE)
 def test_a_light_in_the_plane_of_a_surface_is_exactly_at_its_gate(renderer, name, shading):
     """The oracle's N.L is exactly 0 (world space keeps the scene's zeros), so its reference is the
