@@ -30,7 +30,7 @@ def main() -> None:
     print(f"{ctx.info['GL_RENDERER']} via {ctx.extra['backend']}")
     rows = []
     files = assets.source_case_files(Path(tempfile.mkdtemp()))
-    for shading in ("fragment", "vertex"):
+    for shading in ("fragment", "vertex", "hybrid"):
         default = replace(load_scene(), shading=shading)
         rows += [(f"default scene, per {shading}", default, size) for size in ((960, 540), (1920, 1080))]
         rows += [(f"{name}, per {shading}", replace(make(), shading=shading), (256, 192))
