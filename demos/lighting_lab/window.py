@@ -258,7 +258,7 @@ class Lab:
 
     def _panel_info(self, shown: Scene, size: tuple[int, int]) -> PanelInfo:
         checked = self._current_check(shown, size)
-        return PanelInfo(scene_file=str(self.scene_path), load_error=self.load_error, status=self.status,
+        return PanelInfo(scene_file=_shown_path(self.scene_path), load_error=self.load_error, status=self.status,
                          frame_ms=tuple(self.frame_ms), plan=self.renderer.last_plan, job=self.job, checked=checked,
                          stale_check=self.checked is not None and checked is None, benchmark=self.benchmark)
 
@@ -479,3 +479,11 @@ def _x11_window(window: Window) -> str:
 
 def _say(message: str) -> None:
     print(message, flush=True)
+
+
+def _shown_path(path: Path) -> str:
+    """``path`` relative to the working directory where it lies under it (shorter in the panel)."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
