@@ -1,10 +1,9 @@
 """The oracle for the frame on screen, in a background thread, so that the window stays responsive.
 
 The window renders the frame's float32 image with its coverage and its RGBA8 image (GL calls stay
-on the window's thread); the job then does what ``pygl_lighting.verify.check_scene`` does after
-rendering: the oracle's reference image, batch by batch through ``interpolate`` and ``shade`` (so
-that it can say how far it is), the float32 allowance where the error exceeds the tolerance, and
-the report. No GL here.
+on the window's thread); the job then computes the oracle's reference image batch by batch through
+``interpolate`` and ``shade`` (so that it can say how far it is) and judges the frame against it as
+``pygl-lighting check`` does (``pygl_lighting.verify.judge``). No GL here.
 """
 
 from __future__ import annotations
@@ -18,9 +17,10 @@ import numpy as np
 
 from pygl_lighting.image_diff import diff_heatmap
 from pygl_lighting.model import Scene
-from pygl_lighting.oracle import float32_allowance, interpolate, shade
-from pygl_lighting.oracle_report import OracleReport, abs_error, compare_to_oracle
+from pygl_lighting.oracle import interpolate, shade
+from pygl_lighting.oracle_report import OracleReport, abs_error
 from pygl_lighting.verdict import Tolerance
+from pygl_lighting.verify import judge
 
 _REFERENCE_SHARE = 0.9  # of the progress bar: the reference image; the rest is the allowance
 _SMALLEST_SCALE = 1e-9  # the automatic full scale of an image equal to the oracle everywhere
@@ -81,9 +81,7 @@ class OracleJob:
              wake: Callable[[], None]) -> None:
         try:
             reference = self._reference(ids)
-            suspects = (ids[..., 0] > 0) & (abs_error(color, reference) > tolerance.max_abs)
-            allowance = float32_allowance(self.scene, ids, suspects) if suspects.any() else None
-            report = compare_to_oracle(color, reference, ids, self.scene.background, color8, allowance, tolerance)
+            report = judge(self.scene, color, color8, ids, reference, tolerance)
             self.result = Checked(report, color, color8, reference, ids[..., 0] > 0)
             self.progress = 1.0
         except Exception as exc:  # shown in the panel: the window must survive a failed check
