@@ -73,6 +73,37 @@ FACING_SNAP_PIXELS = 2.0**-8
 _GRADIENT_STEP = 1e-3  # pixels, for the sample position's central differences
 
 
+@dataclass(frozen=True)
+class Rasterizer:
+    """What a rasteriser does to the samples it interpolates at, beyond float32 arithmetic: the
+    profile ``float32_reach`` adds to its allowance (docs/oracle.md, "Rasterizer profiles").
+
+    ``subpixel_bits``: the rasteriser rounds window coordinates to 2^-subpixel_bits pixel (GL's
+    SUBPIXEL_BITS). ``snapped_planes``: whether it also sets the varyings' plane equations up from
+    those rounded vertices; then every varying is as if sampled at the pixel centre moved by the
+    vertices' roundings blended with the barycentrics: anywhere in a square of half-width
+    ``plane_snap_pixels``, half a grid step."""
+
+    name: str
+    subpixel_bits: int
+    snapped_planes: bool
+
+    @property
+    def plane_snap_pixels(self) -> float:
+        """How far, in x and in y, a varying's effective sample may lie from the pixel centre."""
+        return 2.0 ** -(self.subpixel_bits + 1) if self.snapped_planes else 0.0
+
+
+# Mesa llvmpipe, for which the float32 allowance is made: its 1/256 pixel grid decides coverage
+# only (and facing: FACING_SNAP_PIXELS); lp_jit_setup_triangle sets the planes up from the float
+# vertices, so nothing is added.
+LLVMPIPE = Rasterizer("llvmpipe", subpixel_bits=8, snapped_planes=False)
+# Chromium's SwiftShader: built with SWIFTSHADER_LEGACY_PRECISION=true (src/Vulkan/BUILD.gn), so
+# SUBPIXEL_PRECISION_BITS is 4 (src/Vulkan/VkConfig.hpp); VertexRoutine rounds the window
+# coordinates to 1/16 pixel and SetupRoutine sets every plane equation up from those integers.
+SWIFTSHADER = Rasterizer("SwiftShader (Chromium)", subpixel_bits=4, snapped_planes=True)
+
+
 def pixel_centres_ndc(
     rows: np.ndarray, cols: np.ndarray, width: int, height: int, offset: tuple[float, float] = (0.0, 0.0)
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -569,10 +600,11 @@ class Float32Reach:
 
 
 def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: np.ndarray | None = None,
-                  actuals: Sequence[np.ndarray] = ()) -> Float32Reach:
+                  actuals: Sequence[np.ndarray] = (), rasterizer: Rasterizer = LLVMPIPE) -> Float32Reach:
     """What float32 may make of ``pixels`` (an (H, W) mask): the ``allowance`` and, for each of
     the ``actuals`` (GPU images (H, W, 4) on the [0, 1] scale), the ``reference`` image with each
-    pixel within reach of a switch replaced by the side nearest that image, if nearer.
+    pixel within reach of a switch replaced by the side nearest that image, if nearer; the
+    ``rasterizer`` that rendered them adds its own term (see Rasterizer).
 
     The allowance adds up effects that are smooth, each a first-order bound from differences taken
     with the switches held as the pixel has them, so that no switch counts; the larger of the
@@ -591,7 +623,10 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
     - texture samples: |I(texels moved out) - I(moved in)| by TEXEL_EPSILON (nearest texels may
       flip, bilinear weights move);
     - pow: the specular part of I times n ln2 POW_LOG2_EPSILON, the precision GLSL specifies for
-      pow, and likewise the part from each spotlight times its exponent.
+      pow, and likewise the part from each spotlight times its exponent;
+    - snapped planes: the largest |I(p + o) - I(p)| over the corners o of the square of half-width
+      ``rasterizer.plane_snap_pixels`` (none for llvmpipe); per fragment the switches that move
+      brings within reach count as within reach.
 
     Per vertex, the attribute effects are bounded at each vertex and blended with |weights|.
     The switches (gates and cones) are not smoothed over: every combination of the sides of the
@@ -607,9 +642,10 @@ def float32_reach(scene: Scene, ids: np.ndarray, pixels: np.ndarray, reference: 
         raise ValueError("float32_reach: the sides replace pixels of the reference, which is missing")
     expected = [] if reference is None else [reference.reshape(-1, 4).copy() for _ in actuals]
     flat_actuals = [actual.reshape(-1, 4) for actual in actuals]
-    for samples in interpolate(scene, ids, np.flatnonzero(pixels)):
-        rows = samples.pixels
-        allowance[rows] = _allowance(scene, ids, samples)
+    for interpolated in interpolate(scene, ids, np.flatnonzero(pixels)):
+        rows = interpolated.pixels
+        snap_term, samples = _snapped_planes(scene, ids, interpolated, rasterizer)
+        allowance[rows] = _allowance(scene, ids, interpolated) + snap_term
         pixel_counts, point_counts = _switch_counts(samples, scene)
         too_many = pixel_counts > MAX_SWITCHES
         undetermined[rows] = samples.undetermined | too_many
@@ -750,6 +786,34 @@ def _allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples) -> np.nda
         return smooth
     return smooth + _spread(shade(samples, scene, Variation(texel_bias=-TEXEL_EPSILON)),
                             shade(samples, scene, Variation(texel_bias=TEXEL_EPSILON)))
+
+
+def _snapped_planes(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, rasterizer: Rasterizer
+                    ) -> tuple[np.ndarray, SurfaceSamples]:
+    """The snapped planes' term of the allowance (k,), and ``samples`` with the switches that the
+    snap may move brought within reach. The term is how far the colour moves when the samples move
+    to a corner of the square of half-width ``rasterizer.plane_snap_pixels``, with the switches held
+    (a finite step, not a slope, so that a nearest texel crossed counts); per fragment, each
+    point's position and normal errors grow by how far the move takes them, so that a specular gate
+    or a cone edge the move crosses has both sides enumerated (per vertex the points are vertices,
+    which no snap moves)."""
+    snap = rasterizer.plane_snap_pixels
+    if snap == 0.0:
+        return np.zeros(len(samples.pixels)), samples
+    centre = shade(samples, scene)
+    held = replace(EXACT, decide_at=samples.points)
+    points = samples.points
+    colour, position, normal = [], [], []
+    for offset in ((-snap, -snap), (-snap, snap), (snap, -snap), (snap, snap)):
+        [at] = interpolate(scene, ids, samples.pixels, samples.space, offset)  # the same pixels: one batch
+        colour.append(_spread(shade(at, scene, held), centre))
+        position.append(np.abs(at.points.position - points.position).max(axis=0))
+        normal.append(np.abs(at.points.normal - points.normal).max(axis=0))
+    if samples.weights is not None:
+        return np.max(colour, axis=0), samples
+    widened = replace(points, position_error=points.position_error + np.max(position, axis=0),
+                      normal_error=points.normal_error + np.max(normal, axis=0))
+    return np.max(colour, axis=0), replace(samples, points=widened)
 
 
 def _smooth_allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, side: Variation) -> np.ndarray:
