@@ -13,14 +13,6 @@ CHROMIUM = shutil.which("chromium")
 # WebGL2 on SwiftShader with nothing reaching the network.
 CHROMIUM_ARGS = ["--no-sandbox", "--no-first-run", "--disable-background-networking", "--disable-component-update",
                  "--disable-sync", "--disable-quic"]
-# SwiftShader is coarser than llvmpipe (for which the oracle's float32 allowance is made) in two
-# places, measured at 160x100 (pixels beyond 1 LSB plus the allowance / covered): its subpixel grid
-# on triangles about a pixel across (the default scene's torus: 15 / 10056, up to 6 LSB) and its
-# texel selection (the material-sources scene's nearest-filtered checker floor flips texels at
-# checker edges, 82 / 9766; its bilinear torus is up to 11 LSB off); Phong-vs-Blinn: 2 / 4240; the
-# specular-gate scene's broad highlights: 2 / 4240, up to 3 LSB.
-SWIFTSHADER_BAD_PIXELS = {"default_scene": 20, "lecture_material_sources": 100, "lecture_phong_vs_blinn": 4,
-                          "specular_gate": 4}
 
 
 @contextmanager

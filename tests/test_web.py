@@ -1,5 +1,6 @@
 """The WebGL2 page in a real browser: headless Chromium (SwiftShader) renders each shipped scene
-with the ES pairs, and every pixel is checked against the oracle with the browser's own coverage."""
+with the ES pairs, and every pixel is checked against the oracle with the browser's own coverage,
+the float32 allowance made for SwiftShader's rasteriser (oracle.SWIFTSHADER)."""
 
 from __future__ import annotations
 
@@ -8,26 +9,22 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from pygl_lighting.oracle import float32_allowance, reference_image
+from pygl_lighting.oracle import LLVMPIPE, SWIFTSHADER, Rasterizer, float32_reach, reference_image
 from pygl_lighting.oracle_report import OracleReport, compare_to_oracle
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.verdict import Tolerance, to_rgba8
 from pygl_lighting.web_server import scene_files, serve_in_thread, url_of
 
-from .browser import SWIFTSHADER_BAD_PIXELS, chromium_page
+from .browser import chromium_page
 
 SIZE = (160, 100)
 SCENES = list(scene_files())
 READY = "window.pgl && window.pgl.ready"
 
 
-def tolerance(name: str) -> Tolerance:
-    """The page renders to RGBA8 only, so the check that applies is the RGBA8 one: 1 LSB plus the
-    float32 allowance, background exact; and SwiftShader's measured exceptions."""
-    allowed = SWIFTSHADER_BAD_PIXELS.get(name, 0)
-    reason = "RGBA8 only (the float view is not checked)" + (
-        f"; {allowed} pixels for SwiftShader's coarser subpixel and subtexel precision" if allowed else "")
-    return Tolerance(max_abs=1.0, allowed_bad_pixels=allowed, reason=reason)
+# The page renders to RGBA8 only, so the check that applies is the RGBA8 one: 1 LSB plus the
+# allowance, background exact, no pixel excepted.
+TOLERANCE = Tolerance(max_abs=1.0, reason="RGBA8 only (the float view is not checked)")
 
 
 @pytest.fixture(scope="module")
@@ -51,13 +48,16 @@ def browser_render(page, name: str) -> tuple[np.ndarray, np.ndarray]:
     return color, ids
 
 
-def oracle_report(name: str, color: np.ndarray, ids: np.ndarray) -> OracleReport:
+def oracle_report(name: str, color: np.ndarray, ids: np.ndarray, rasterizer: Rasterizer = SWIFTSHADER) -> OracleReport:
+    """The browser's RGBA8 render against the oracle, as ``verify.check_scene`` compares a desktop
+    one: the sides of the switches within reach, the allowance with ``rasterizer``'s term."""
     scene = load_scene(scene_files()[name])
     reference = reference_image(scene, ids)
-    allowance = float32_allowance(scene, ids, ids[..., 0] > 0)
+    actual = (color / 255.0).astype(np.float32)
+    reach = float32_reach(scene, ids, ids[..., 0] > 0, reference, (actual,), rasterizer)
     background8 = to_rgba8(np.asarray(scene.background)) / 255.0  # what an RGBA8 target holds
-    return compare_to_oracle((color / 255.0).astype(np.float32), reference, ids, tuple(background8), color,
-                             allowance, tolerance(name))
+    return compare_to_oracle(actual, reach.expected[0], ids, tuple(background8), color, reach.allowance, TOLERANCE,
+                             ambiguous=reach.ambiguous, undetermined=reach.undetermined)
 
 
 @pytest.mark.parametrize("name", SCENES)
@@ -66,6 +66,34 @@ def test_the_page_renders_each_scene_as_the_oracle_does(page, name):
     report = oracle_report(name, color, ids)
     assert report.covered_pixels > 0, name
     assert report.passed, report.format()
+
+
+def test_the_browser_has_the_subpixel_grid_of_the_swiftshader_profile(page):
+    """The allowance is made for SwiftShader's grid (oracle.SWIFTSHADER); another rasteriser
+    in this place needs its own profile, measured."""
+    renderer, bits = page.evaluate("""() => {
+        const gl = document.createElement("canvas").getContext("webgl2");
+        const info = gl.getExtension("WEBGL_debug_renderer_info");
+        return [gl.getParameter(info.UNMASKED_RENDERER_WEBGL), gl.getParameter(gl.SUBPIXEL_BITS)];
+    }""")
+    assert "SwiftShader" in renderer and bits == SWIFTSHADER.subpixel_bits, (renderer, bits)
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_the_swiftshader_term_allows_half_a_grid_step_and_no_more(renderer, name):
+    """Without a browser: the oracle's own image sampled at a corner of the square that
+    SwiftShader's snapped planes may move a sample in passes with its profile (gates crossed
+    included) and fails without it; the same image twice as far off fails with it."""
+    scene = load_scene(scene_files()[name])
+    ids = renderer.render(scene, SIZE, "f1", ids=True).ids
+    snap = SWIFTSHADER.plane_snap_pixels
+
+    def moved(steps: float) -> np.ndarray:
+        return to_rgba8(reference_image(scene, ids, sample_offset=(steps * snap, -steps * snap)))
+
+    assert oracle_report(name, moved(1.0), ids).passed
+    assert not oracle_report(name, moved(1.0), ids, LLVMPIPE).passed
+    assert not oracle_report(name, moved(2.0), ids).passed
 
 
 def _routed(page, pattern: str, edit) -> None:
@@ -83,7 +111,17 @@ def _routed(page, pattern: str, edit) -> None:
     # a wrong uniform upload: every mat3 sent transposed
     ("**/web/pgl.js", lambda text: text.replace("gl.uniformMatrix3fv(location, false, value)",
                                                 "gl.uniformMatrix3fv(location, true, value)", 1)),
-], ids=("broken-es-shader", "wrong-uniform-upload"))
+    # two small ones, so that SwiftShader's allowance is seen not to hide a real error:
+    # every shininess sent 5 % high,
+    ("**/web/pgl.js", lambda text: text.replace(
+        "case gl.FLOAT: gl.uniform1f(location, value);",
+        'case gl.FLOAT: gl.uniform1f(location, name.endsWith("shininess") ? 1.05 * value : value);', 1)),
+    # every light 1 % dimmer (its ambient, diffuse and specular intensities)
+    ("**/web/pgl.js", lambda text: text.replace(
+        "const values = { ...light.fields };",
+        "const values = Object.fromEntries(Object.entries(light.fields).map(([key, value]) => [key, "
+        "['ambient', 'diffuse', 'specular'].includes(key) ? value.map((c) => 0.99 * c) : value]));", 1)),
+], ids=("broken-es-shader", "wrong-uniform-upload", "shininess-5%-high", "lights-1%-dimmer"))
 def test_a_broken_shader_or_upload_fails_the_check(page, pattern, edit):
     """The check above can fail: one deliberate mistake in the shader or in the JavaScript."""
     name = SCENES[0]
