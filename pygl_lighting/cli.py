@@ -19,6 +19,7 @@ from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
 from .errors import PglError
 from .shipped import shipped_dir
+from .tradeoff import command as tradeoff_command
 from .verdict import threshold_problem
 from .writing import Save, WriteError, write_all_atomically
 
@@ -104,6 +105,7 @@ def _parser() -> argparse.ArgumentParser:
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
     bench_command.add_parser(commands)
+    tradeoff_command.add_parser(commands)
 
     export = commands.add_parser("export", help="write a scene's shader pairs with their defines, interface.json "
                                                 "and a README for another host program")
@@ -325,8 +327,8 @@ def _serve(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
-            "bench": bench_command.run, "export": _export, "defines": _defines, "shaders-dir": _shaders_dir,
-            "serve": _serve}
+            "bench": bench_command.run, "tradeoff": tradeoff_command.run, "export": _export, "defines": _defines,
+            "shaders-dir": _shaders_dir, "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -25,6 +25,42 @@ MATERIAL_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "s
 Attribute = Literal["colors", "gloss", "texcoords"]  # the optional per-vertex attributes of a mesh
 
 MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
+BudgetKind = Literal["exact", "lsb", "abs"]
+
+
+@dataclass(frozen=True)
+class ErrorBudget:
+    """How far a render may be from the ideal (the float64 per-fragment equation) when the host
+    picks the cheapest shading for it (``pygl_lighting.tradeoff.budget``). "exact": per fragment,
+    the ideal's own equation; "lsb": every channel of the RGBA8 render within ``bound`` 8-bit codes
+    of the ideal's; "abs": every channel of the float32 render within ``bound`` of the ideal."""
+
+    kind: BudgetKind
+    bound: float = 0.0
+
+    @classmethod
+    def parse(cls, text: str) -> ErrorBudget:
+        """``"exact"``, ``"NLSB"`` (N a whole number >= 1, e.g. ``"1lsb"``) or a number in (0, 1)
+        such as ``"1e-3"``; ValueError saying what is expected otherwise."""
+        expected = f"expected exact, 1lsb (N lsb for N 8-bit steps) or a number in (0, 1) such as 1e-3, not {text!r}"
+        word = text.strip().lower()
+        if word == "exact":
+            return cls("exact")
+        if word.endswith("lsb"):
+            steps = word[:-3]
+            if not steps.isdigit() or int(steps) < 1:
+                raise ValueError(expected)
+            return cls("lsb", float(int(steps)))
+        try:
+            value = float(word)
+        except ValueError:
+            raise ValueError(expected) from None
+        if not 0.0 < value < 1.0:
+            raise ValueError(expected)
+        return cls("abs", value)
+
+    def __str__(self) -> str:
+        return {"exact": "exact", "lsb": f"{self.bound:g}lsb", "abs": f"{self.bound:g}"}[self.kind]
 
 
 @dataclass(frozen=True)
@@ -192,6 +228,7 @@ class Scene:
     # the rest (GL_SINGLE_COLOR, False: the texture modulates the specular term too)
     separate_specular: bool = False
     background: Color = (0.0, 0.0, 0.0, 1.0)
+    budget: ErrorBudget | None = None  # render and check pick the cheapest shading within it
     source: str = field(default="<memory>", compare=False)
 
 

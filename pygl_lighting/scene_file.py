@@ -25,6 +25,7 @@ from .model import (
     AttenuationForm,
     Camera,
     Color,
+    ErrorBudget,
     FileMesh,
     Filter,
     Light,
@@ -248,13 +249,23 @@ def _scene(data: Any, base_dir: Path, source: str) -> Scene:
         two_sided=f.take("two_sided", _boolean, defaults.two_sided),
         separate_specular=f.take("separate_specular", _boolean, defaults.separate_specular),
         background=f.take("background", _unit_color, defaults.background),
+        budget=f.take("budget", _budget, None),
         lights=f.take("lights", lambda v, w: _lights(v, w, profile), ()),
         objects=f.take("objects", lambda v, w: _objects(v, w, base_dir, profile)),
         source=source,
     )
     f.finish(["format", "version", "profile", "camera", "global_ambient", "specular_model", "attenuation",
-              "shading", "local_viewer", "two_sided", "separate_specular", "background", "lights", "objects"])
+              "shading", "local_viewer", "two_sided", "separate_specular", "background", "budget", "lights", "objects"])
     return scene
+
+
+def _budget(value: Any, where: str) -> ErrorBudget:
+    if not isinstance(value, str):
+        raise SceneError(where, f"expected a string such as \"1lsb\", \"1e-3\" or \"exact\", not {_brief(value)}")
+    try:
+        return ErrorBudget.parse(value)
+    except ValueError as exc:
+        raise SceneError(where, str(exc)) from None
 
 
 def _record(data: Any, where: str, cls: type[T], parsers: dict[str, Callable[[Any, str], Any]]) -> T:

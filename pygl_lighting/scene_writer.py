@@ -52,6 +52,7 @@ def scene_data(scene: Scene, base_dir: Path) -> dict[str, Any]:
         "two_sided": scene.two_sided,
         "separate_specular": scene.separate_specular,
         "background": list(scene.background),
+        **({"budget": str(scene.budget)} if scene.budget is not None else {}),
         "lights": [_light(light) for light in scene.lights],
         "objects": [_object(obj, base_dir) for obj in scene.objects],
     }

@@ -44,7 +44,7 @@ BASE: dict = {
 }
 
 ROOT_FIELDS = ("format, version, profile, camera, global_ambient, specular_model, attenuation, shading, "
-               "local_viewer, two_sided, separate_specular, background, lights, objects")
+               "local_viewer, two_sided, separate_specular, background, budget, lights, objects")
 CAMERA_FIELDS = "eye, target, up, fov_y_deg, near, far"
 DIRECTIONAL_FIELDS = "type, to_light, ambient, diffuse, specular"
 POSITIONAL_FIELDS = ("type, position, attenuation, spot_direction, spot_cutoff_deg, spot_exponent, ambient, "

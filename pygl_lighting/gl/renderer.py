@@ -38,12 +38,14 @@ MAX_TEXTURES = 64
 # moderngl sets repeat and clamp-to-edge itself; these wraps are set through glTexParameter.
 _GL_TEXTURE_2D, _GL_TEXTURE_WRAP_S, _GL_TEXTURE_WRAP_T, _GL_TEXTURE_BORDER_COLOR = 0x0DE1, 0x2802, 0x2803, 0x1004
 _GL_WRAPS = {"mirror": 0x8370, "border": 0x812D}  # GL_MIRRORED_REPEAT, GL_CLAMP_TO_BORDER
+# The colour targets a render may use (moderngl's dtype: RGBA8 unorm, RGBA16F, RGBA32F) and what they read back as.
+COLOR_DTYPES = {"f1": np.uint8, "f2": np.float16, "f4": np.float32}
 
 
 @dataclass(frozen=True)
 class Frame:
-    """A rendered image, top row first. ``color`` (H, W, 4) is float32 or uint8; ``ids`` (H, W, 2)
-    int32 holds (object index + 1, triangle index) per pixel, 0 for background, when requested.
+    """A rendered image, top row first. ``color`` (H, W, 4) is float32, float16 or uint8; ``ids``
+    (H, W, 2) int32 holds (object index + 1, triangle index) per pixel, 0 for background, when requested.
     Both are flipped views of what GL read back (negative row stride), not copies."""
 
     color: np.ndarray
@@ -97,7 +99,8 @@ class Renderer:
 
     def render(self, scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False) -> Frame:
         """Render ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target ("f4":
-        float32, "f1": 8-bit unorm) and read it back; with ``ids``, also the coverage the oracle needs."""
+        float32, "f2": float16, "f1": 8-bit unorm) and read it back; with ``ids``, also the coverage the
+        oracle needs."""
         self.draw(scene, size, dtype, ids)
         return self._read(size, dtype, ids)
 
@@ -110,7 +113,7 @@ class Renderer:
         target = self._target(size, dtype, ids)
         width, height = size
         # GL's rows run bottom up; the returned arrays are flipped views, which costs no copy.
-        color = np.empty((height, width, 4), np.float32 if dtype == "f4" else np.uint8)
+        color = np.empty((height, width, 4), COLOR_DTYPES[dtype])
         target.color.read_into(color)
         id_image = None
         if target.ids is not None:
