@@ -9,7 +9,7 @@ import sys
 import time
 from functools import partial
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
@@ -18,10 +18,15 @@ from .arguments import parse_size, whole_number
 from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
 from .errors import PglError
+from .model import ErrorBudget, Scene
 from .shipped import shipped_dir
 from .tradeoff import command as tradeoff_command
 from .verdict import threshold_problem
 from .writing import Save, WriteError, write_all_atomically
+
+if TYPE_CHECKING:
+    from .gl import Renderer
+    from .tradeoff.error import Ideal
 
 DEFAULT_SIZE = (960, 540)
 DESCRIPTION = ("The historical OpenGL lighting equation: render a scene, check a render against the float64 "
@@ -69,6 +74,10 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--light-epsilon", type=_epsilon, default=LIGHT_EPSILON, metavar="E",
                        help="skip, per object, lights whose largest contributions sum to at most E per channel "
                             f"(default {LIGHT_EPSILON:g}; 0 keeps every light)")
+        p.add_argument("--budget", type=_budget, default=None, metavar="B",
+                       help="render with the cheapest shading whose error against the ideal (float64, per fragment) "
+                            "is within B at this size: 1lsb (the RGBA8 image), a number such as 1e-3 (the float32 "
+                            "image) or exact (per fragment); default: the scene's \"budget\", else none")
 
     render = commands.add_parser("render", help="render a scene to an RGBA8 PNG (and float32 .npy)")
     common(render)
@@ -160,6 +169,26 @@ def _epsilon(text: str) -> float:
     return value
 
 
+def _budget(text: str) -> ErrorBudget:
+    try:
+        return ErrorBudget.parse(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _budgeted(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget | None,
+              ideal: Ideal | None = None) -> Scene:
+    """``scene`` as ``budget`` (else the scene's own) renders it, having said what it chose and why."""
+    from .tradeoff.budget import budget_scene, choice_lines, choose_for
+
+    budget = budget or scene.budget
+    if budget is None:
+        return scene
+    choice, source = choose_for(renderer, scene, size, budget, ideal)
+    print("\n".join(choice_lines(choice, size, source, tuple(obj.name for obj in scene.objects))))
+    return budget_scene(scene, choice)
+
+
 def _output(path: Path, suffix: str, option: str) -> Path:
     if path.suffix.lower() != suffix:
         raise UsageError(f"{option}: {path}: the file name must end in {suffix}")
@@ -203,6 +232,7 @@ def _render(args: argparse.Namespace) -> int:
     _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
+    scene = _budgeted(renderer, scene, args.size, args.budget)
     color8 = renderer.render(scene, args.size, "f1").color
     files: list[tuple[Path, str, Save]] = [(png, "-o", partial(_save_png, color8))]
     if npy is not None:
@@ -220,18 +250,35 @@ def _check(args: argparse.Namespace) -> int:
     _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     ctx = create_context(args.backend)
-    start = time.perf_counter()
-    renderer = Renderer(ctx, light_epsilon=args.light_epsilon)
-    result = check_scene(renderer, scene, args.size)
-    seconds = time.perf_counter() - start
     width, height = args.size
-    assert renderer.last_plan is not None
     print(f"scene      {scene.source}")
     print(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
+    start = time.perf_counter()
+    renderer = Renderer(ctx, light_epsilon=args.light_epsilon)
+    budget = args.budget or scene.budget
+    if budget is not None and budget.kind != "exact":
+        return _check_budget(renderer, scene, args.size, budget, start)
+    result = check_scene(renderer, _budgeted(renderer, scene, args.size, budget), args.size)
+    seconds = time.perf_counter() - start
+    assert renderer.last_plan is not None
     print(f"culling    {renderer.last_plan.culling_summary()} (the oracle keeps every light)")
     print(f"time       {seconds:.2f} s (render, oracle, comparison)")
     print(result.report.format())
     return 0 if result.report.passed else 1
+
+
+def _check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget, start: float) -> int:
+    """``check --budget`` for a budget other than exact: the chosen render against the ideal, within the budget."""
+    from .tradeoff.budget import check_budget
+    from .tradeoff.sweep import render_ideal
+
+    ideal = render_ideal(renderer, scene, size)
+    result = check_budget(renderer, _budgeted(renderer, scene, size, budget, ideal), size, ideal, budget)
+    assert renderer.last_plan is not None
+    print(f"culling    {renderer.last_plan.culling_summary()} (the ideal keeps every light)")
+    print(f"time       {time.perf_counter() - start:.2f} s (ideal, choice, render, comparison)")
+    print(result.format())
+    return 0 if result.passed else 1
 
 
 def _diff(args: argparse.Namespace) -> int:

@@ -93,10 +93,12 @@ def error_stats(image: np.ndarray, ideal: Ideal, ids: np.ndarray) -> ErrorStats:
         raise PglError("no object covers any pixel at this size: there is no error to measure")
     error = np.abs(signed_error(image, ideal))[covered]
     lsb = lsb_error(image, ideal)[covered]
+    with np.errstate(invalid="ignore"):  # a NaN pixel's infinite error: the percentile interpolates inf - inf
+        p999 = float(np.percentile(error, PERCENTILE))
     return ErrorStats(
         covered=int(covered.sum()),
         max_abs=float(error.max()),
-        p999=float(np.percentile(error, PERCENTILE)),
+        p999=p999,
         mean=float(error.mean()),
         max_lsb=int(lsb.max()),
         over_1_lsb=int(np.count_nonzero(lsb > 1)),

@@ -55,16 +55,18 @@ class SweepResult:
 def measure_variant(renderer: Renderer, scene: Scene, size: tuple[int, int], variant: Variant,
                     ideal: Ideal) -> VariantResult:
     """Render ``variant`` of ``scene`` once (with its coverage) and measure it against ``ideal``."""
-    renderer.light_epsilon = variant.light_epsilon
-    frame = renderer.render(variant.scene(scene), size, variant.target, ids=True)
+    epsilon, renderer.light_epsilon = renderer.light_epsilon, variant.light_epsilon
+    try:
+        frame = renderer.render(variant.scene(scene), size, variant.target, ids=True)
+    finally:
+        renderer.light_epsilon = epsilon
     assert frame.ids is not None  # rendered with ids=True
     return VariantResult(variant, error_stats(frame.color, ideal, frame.ids),
                          signed_error(frame.color, ideal).astype(np.float32))
 
 
 def render_ideal(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> Ideal:
-    """The ideal of ``scene`` at ``size``, on the coverage of its render (every light kept)."""
-    renderer.light_epsilon = 0.0
+    """The ideal of ``scene`` at ``size``, on the coverage of its render (the oracle keeps every light)."""
     frame = renderer.render(scene, size, "f4", ids=True)
     assert frame.ids is not None  # rendered with ids=True
     return ideal_of(scene, frame.ids)
