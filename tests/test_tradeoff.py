@@ -129,6 +129,8 @@ def test_tradeoff_quick_writes_valid_files(tmp_path, capsys):
         assert len(variant["frames_ms"]) == 1
         assert 0 < variant["error"]["covered"] <= 48 * 32
     assert data["front"] and set(data["front"]) <= set(labels)
+    table = (out / "tradeoff.md").read_text()
+    assert all(f"| {label} |" in table for label in labels)
     with Image.open(out / "tradeoff.png") as plot:
         assert plot.size[0] > 400
     heatmaps = sorted(out.glob("heatmap_*.png"))

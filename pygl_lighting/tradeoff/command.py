@@ -25,13 +25,13 @@ def add_parser(commands: Any) -> None:
                     "primitives, light culling epsilon and colour target; measure each render against the ideal "
                     "(the float64 per-fragment oracle on the scene as given) and time it (draw + glFinish, "
                     "readback excluded, interleaved rounds, medians). Prints the table and writes tradeoff.json, "
-                    "tradeoff.png (ms per frame against the largest error, the Pareto front labelled) and a "
-                    "signed error heatmap per point of the front.")
+                    "tradeoff.md, tradeoff.png (ms per frame against the largest error, the Pareto front "
+                    "labelled) and a signed error heatmap per point of the front.")
     tradeoff.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
     tradeoff.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                           help="image size (default 960x540)")
     tradeoff.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT, metavar="DIR",
-                          help=f"folder for tradeoff.json, tradeoff.png and the heatmaps (default {DEFAULT_OUTPUT})")
+                          help=f"folder for tradeoff.json, .md, .png and the heatmaps (default {DEFAULT_OUTPUT})")
     tradeoff.add_argument("--quick", action="store_true",
                           help="a small sweep: tessellations x0.5 and x1, one other epsilon, one other target")
     tradeoff.add_argument("--frames", type=whole_number(1), default=10, metavar="N",
@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ..gl import Renderer, create_context
     from ..scene_file import load_scene
-    from .report import table_text, write_heatmaps, write_json, write_plot
+    from .report import table_text, write_heatmaps, write_json, write_markdown, write_plot
     from .sweep import run_sweep
     from .variants import sweep_variants
 
@@ -63,10 +63,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         out.mkdir(parents=True, exist_ok=True)
         write_json(result, out / "tradeoff.json")
+        write_markdown(result, out / "tradeoff.md")
         write_plot(result, out / "tradeoff.png")
         heatmaps = write_heatmaps(result, out)
     except OSError as exc:
         raise TradeoffError(f"-o: {out}: cannot write ({exc.strerror or exc})") from None
     print(table_text(result))
-    print(f"wrote {out / 'tradeoff.json'}, tradeoff.png and {len(heatmaps)} heatmaps of the front")
+    print(f"wrote {out / 'tradeoff.json'}, tradeoff.md, tradeoff.png and {len(heatmaps)} heatmaps of the front")
     return 0

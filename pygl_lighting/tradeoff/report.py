@@ -1,4 +1,4 @@
-"""What ``pygl-lighting tradeoff`` writes: the table (terminal and markdown), ``tradeoff.json``
+"""What ``pygl-lighting tradeoff`` writes: the table (terminal, and ``tradeoff.md``), ``tradeoff.json``
 (everything, every frame), ``tradeoff.png`` (ms per frame against the largest error, the Pareto
 front drawn and labelled) and a signed error heatmap per point of the front."""
 
@@ -59,11 +59,12 @@ def table_text(result: SweepResult) -> str:
     return "\n".join([*heading(result), "", *lines])
 
 
-def table_markdown(result: SweepResult) -> str:
-    """The table as markdown (docs/tradeoff.md shows these)."""
+def write_markdown(result: SweepResult, path: Path) -> None:
+    """The heading as a list and the table, as markdown (docs/tradeoff.md shows these)."""
     header, rows = table(result)
-    return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header),
-                      *("| " + " | ".join(row) + " |" for row in rows)])
+    lines = [*(f"- {line}" for line in heading(result)), "", "| " + " | ".join(header) + " |",
+             "|" + "---|" * len(header), *("| " + " | ".join(row) + " |" for row in rows), ""]
+    write_atomically(path, lambda temporary: temporary.write_text("\n".join(lines), encoding="utf-8"))
 
 
 def _variant_json(result: SweepResult, n: int) -> dict:
