@@ -231,6 +231,8 @@ def _render(args: argparse.Namespace) -> int:
     npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
     _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
+    if args.budget or scene.budget:  # measuring a budget computes the ideal, as check does
+        _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
     scene = _budgeted(renderer, scene, args.size, args.budget)
     color8 = renderer.render(scene, args.size, "f1").color

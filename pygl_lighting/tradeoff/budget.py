@@ -85,11 +85,15 @@ def _describe(c: CandidateError, budget: ErrorBudget) -> str:
             f"{c.max_abs[worst]:.3g} (float32)")
 
 
-def choose(measurement: Measurement | None, budget: ErrorBudget) -> Choice:
-    """The choice ``budget`` makes from ``measurement`` (None, and not needed, for "exact")."""
-    if budget.kind == "exact" or measurement is None:
-        objects = len(measurement.objects) if measurement else 0
-        return Choice(budget, EXACT, (EXACT,) * objects, ("exact: per fragment, the ideal's own equation",))
+def exact_choice(budget: ErrorBudget, objects: int) -> Choice:
+    """Per fragment for each of ``objects`` objects: what "exact" chooses, with nothing to measure."""
+    return Choice(budget, EXACT, (EXACT,) * objects, ("exact: per fragment, the ideal's own equation",))
+
+
+def choose(measurement: Measurement, budget: ErrorBudget) -> Choice:
+    """The choice ``budget`` makes from ``measurement``."""
+    if budget.kind == "exact":
+        return exact_choice(budget, len(measurement.objects))
     per_object = []
     for n in range(len(measurement.objects)):
         fits = [c.shading for c in measurement.candidates if within(budget, c.max_abs[n], c.max_lsb[n])]
@@ -113,7 +117,7 @@ def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: 
     """The choice for ``scene`` at ``size``, and where its measurement came from: the cache, or
     measured now (against ``ideal`` when given, else the ideal computed here) and kept in the cache."""
     if budget.kind == "exact":
-        return choose(None, budget), "nothing to measure"
+        return exact_choice(budget, len(scene.objects)), "nothing to measure"
     key = measurement_key(scene, size, renderer.ctx.info["GL_RENDERER"], renderer.light_epsilon)
     measurement = load_measurement(key)
     if measurement is not None:

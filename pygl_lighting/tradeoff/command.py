@@ -11,6 +11,7 @@ from ..errors import PglError
 
 DEFAULT_OUTPUT = Path("tradeoff_results")
 DEFAULT_SIZE = (960, 540)
+BYTES_PER_VARIANT_PIXEL = 4  # each variant's signed error map (float32), kept for the heatmaps of the front
 
 
 class TradeoffError(PglError):
@@ -46,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
     """Sweep the scene as ``args`` say; write the files; print the table."""
     from tqdm import tqdm
 
+    from ..cli import CHECK_BYTES_PER_PIXEL, _check_memory
     from ..gl import Renderer, create_context
     from ..scene_file import load_scene
     from .report import table_text, write_heatmaps, write_json, write_markdown, write_plot
@@ -56,8 +58,10 @@ def run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise TradeoffError(f"-o: {out}: is not a folder")
     scene = load_scene(args.scene)
+    variants = sweep_variants(scene, args.quick)
+    _check_memory(args.size, CHECK_BYTES_PER_PIXEL + BYTES_PER_VARIANT_PIXEL * len(variants))
     with Renderer(create_context(args.backend)) as renderer:
-        result = run_sweep(renderer, scene, args.size, sweep_variants(scene, args.quick), args.frames, args.rounds,
+        result = run_sweep(renderer, scene, args.size, variants, args.frames, args.rounds,
                            lambda description, total: tqdm(desc=description, total=total, unit="variant",
                                                            leave=False))
     try:

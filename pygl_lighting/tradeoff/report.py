@@ -43,10 +43,10 @@ def heading(result: SweepResult) -> list[str]:
     width, height = result.size
     m = result.machine
     load = ", ".join(f"{v:.2f}" for v in m["load_average_before"])
-    covered = result.results[0].error.covered
-    return [f"scene {result.scene.source}, {width}x{height}, {covered} covered pixels; the ideal (float64, per "
-            f"fragment) took {result.ideal_seconds:.2f} s",
-            f"renderer {m['renderers']['ours']}; {m['cpu_count']} cores, load average {load} before",
+    return [f"scene {result.scene.source}, {width}x{height}, {result.ideal_covered} covered pixels; the ideal "
+            f"(float64, per fragment) took {result.ideal_seconds:.2f} s",
+            f"renderer {m['renderers']['ours']}; {m['cpu_count']} cores, load average {load} before; CPU ms: the "
+            "process's CPU time, the rasteriser's threads included",
             f"{result.rounds} rounds x {result.frames} frames per variant, interleaved; draw + glFinish, readback "
             "excluded; medians; errors against the ideal over the covered pixels (* = on the Pareto front)"]
 
@@ -93,6 +93,7 @@ def to_json(result: SweepResult) -> dict:
         "scene": {"source": result.scene.source, "objects": len(result.scene.objects),
                   "lights": len(result.scene.lights)},
         "ideal_seconds": result.ideal_seconds,
+        "ideal_covered": result.ideal_covered,
         "front": [result.results[n].variant.label for n in result.front],
         "variants": [_variant_json(result, n) for n in range(len(result.results))],
     }

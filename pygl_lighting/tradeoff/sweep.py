@@ -47,6 +47,7 @@ class SweepResult:
     frames: int
     rounds: int
     ideal_seconds: float  # the oracle's time for the ideal
+    ideal_covered: int  # pixels an object covers in the ideal's coverage
     machine: dict[str, Any]
     results: list[VariantResult]
     front: list[int]
@@ -110,4 +111,5 @@ def run_sweep(renderer: Renderer, scene: Scene, size: tuple[int, int], variants:
     machine = _machine({"ours": f"{info['GL_RENDERER']}, OpenGL {info['GL_VERSION']}"}, load_before,
                        os.getloadavg())
     front = pareto_front([(r.timing.wall.median, r.error.max_abs) for r in results])
-    return SweepResult(scene, size, frames, rounds, ideal_seconds, machine, results, front)
+    covered = int(np.count_nonzero(ideal.ids[..., 0]))
+    return SweepResult(scene, size, frames, rounds, ideal_seconds, covered, machine, results, front)
