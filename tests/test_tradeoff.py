@@ -163,3 +163,14 @@ def test_tradeoff_bad_scene(tmp_path, capsys):
     scene = write_scene(tmp_path / "bad.json", data)
     assert main(["tradeoff", str(scene), "--quick", "-o", str(tmp_path / "out")]) == 2
     assert_one_error_line(capsys.readouterr().err, "bad.json", "lights[0].type")
+
+
+def test_coarse_light_culling_skips_a_faint_light_within_its_epsilon(renderer):
+    data = sphere(16)
+    data["lights"].append({"type": "positional", "position": [0, 2, 2], "attenuation": [1000, 0, 0]})
+    scene = parse_scene(data)  # the second light adds at most 1/1000 per channel
+    ideal = render_ideal(renderer, scene, (32, 32))
+    kept, culled = (measure_variant(renderer, scene, (32, 32), Variant("fragment", light_epsilon=e, target="f4"),
+                                    ideal) for e in (0.0, 1 / 512))
+    assert (kept.skipped_lights, culled.skipped_lights, culled.lit_pairs) == (0, 1, 2)
+    assert kept.error.max_abs < 1e-4 < culled.error.max_abs <= 1 / 512

@@ -17,8 +17,8 @@ from .sweep import SweepResult, VariantResult
 from .variants import LEVERS, SHADINGS, TARGET_NAMES
 
 FORMAT, VERSION = "pygl_lighting/tradeoff", 1
-HEADER = ["variant", "lever", "median ms", "min ms", "CPU ms", "max abs", f"p{PERCENTILE:g}", "mean",
-          "max LSB", "px > 1 LSB", "coverage px", "front"]
+HEADER = ["variant", "lever", "lights skipped", "median ms", "min ms", "CPU ms", "max abs", f"p{PERCENTILE:g}",
+          "mean", "max LSB", "px > 1 LSB", "coverage px", "front"]
 MARKERS = dict(zip(LEVERS, "os^D"))
 MIN_PLOTTED_ERROR = 1e-9  # log axes: an error of 0 is drawn here
 
@@ -27,9 +27,10 @@ def _row(result: SweepResult, n: int) -> list[str]:
     r = result.results[n]
     e, t = r.error, r.timing
     share = 100.0 * e.over_1_lsb / e.covered
-    return [r.variant.label, r.variant.lever, f"{t.wall.median:.2f}", f"{t.wall.min:.2f}", f"{t.cpu.median:.2f}",
-            f"{e.max_abs:.3g}", f"{e.p999:.3g}", f"{e.mean:.3g}", f"{e.max_lsb}", f"{e.over_1_lsb} ({share:.3g} %)",
-            f"{e.coverage_differs}", "*" if n in result.front else ""]
+    return [r.variant.label, r.variant.lever, f"{r.skipped_lights} of {r.lit_pairs}", f"{t.wall.median:.2f}",
+            f"{t.wall.min:.2f}", f"{t.cpu.median:.2f}", f"{e.max_abs:.3g}", f"{e.p999:.3g}", f"{e.mean:.3g}",
+            f"{e.max_lsb}", f"{e.over_1_lsb} ({share:.3g} %)", f"{e.coverage_differs}",
+            "*" if n in result.front else ""]
 
 
 def table(result: SweepResult) -> tuple[list[str], list[list[str]]]:
@@ -73,6 +74,7 @@ def _variant_json(result: SweepResult, n: int) -> dict:
     return {
         "label": v.label, "lever": v.lever, "shading": v.shading, "tessellation": v.tessellation,
         "light_epsilon": v.light_epsilon, "target": TARGET_NAMES[v.target], "on_front": n in result.front,
+        "lights_skipped": r.skipped_lights, "light_object_pairs": r.lit_pairs,
         "error": {"covered": e.covered, "max_abs": e.max_abs, "p99_9": e.p999, "mean": e.mean,
                   "max_lsb": e.max_lsb, "pixels_over_1_lsb": e.over_1_lsb, "coverage_differs": e.coverage_differs},
         "wall_ms": {"median": t.wall.median, "min": t.wall.min},

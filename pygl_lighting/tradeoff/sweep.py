@@ -24,12 +24,14 @@ from .variants import Variant
 
 @dataclass
 class VariantResult:
-    """One variant: its error against the ideal, its signed error per pixel (H, W) float32, and
-    its timed frames."""
+    """One variant: its error against the ideal, its signed error per pixel (H, W) float32, what
+    light culling skipped (light x object pairs, of ``lit_pairs``), and its timed frames."""
 
     variant: Variant
     error: ErrorStats
     signed: np.ndarray
+    skipped_lights: int
+    lit_pairs: int
     samples: list[Sample] = field(default_factory=list)
 
     @property
@@ -61,9 +63,10 @@ def measure_variant(renderer: Renderer, scene: Scene, size: tuple[int, int], var
         frame = renderer.render(variant.scene(scene), size, variant.target, ids=True)
     finally:
         renderer.light_epsilon = epsilon
-    assert frame.ids is not None  # rendered with ids=True
+    assert frame.ids is not None and renderer.last_plan is not None  # rendered with ids=True, just now
+    plan = renderer.last_plan
     return VariantResult(variant, error_stats(frame.color, ideal, frame.ids),
-                         signed_error(frame.color, ideal).astype(np.float32))
+                         signed_error(frame.color, ideal).astype(np.float32), plan.skipped_lights, plan.lit_pairs)
 
 
 def render_ideal(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> Ideal:
