@@ -15,6 +15,7 @@ from pygl_lighting.cli import main
 from pygl_lighting.errors import SceneError
 from pygl_lighting.model import ErrorBudget, Shading
 from pygl_lighting.scene_file import load_scene, parse_scene
+from pygl_lighting.scene_writer import scene_json
 from pygl_lighting.tradeoff.budget import COST_ORDER, budget_scene, check_budget, choose, choose_for, measure
 from pygl_lighting.tradeoff.cache import CandidateError, Measurement, measurement_key
 from pygl_lighting.tradeoff.sweep import render_ideal
@@ -199,3 +200,8 @@ def test_measure_covers_every_frequency(renderer):
     measurement = measure(renderer, scene, (16, 16), render_ideal(renderer, scene, (16, 16)))
     assert [c.shading for c in measurement.candidates] == sorted(typing.get_args(Shading), key=COST_ORDER.index)
     assert measurement.objects == ("ball",)
+
+
+def test_a_scene_with_a_budget_is_written_back_exactly(tmp_path):
+    scene = parse_scene(sphere(16) | {"budget": "2lsb"}, base_dir=tmp_path)
+    assert parse_scene(json.loads(scene_json(scene, tmp_path)), base_dir=tmp_path).budget == ErrorBudget("lsb", 2.0)
