@@ -123,11 +123,11 @@ def write_plot(result: SweepResult, path: Path) -> None:
     front: list[VariantResult] = [result.results[n] for n in result.front]
     ax.plot([r.timing.wall.median for r in front], [max(r.error.max_abs, MIN_PLOTTED_ERROR) for r in front],
             "k-", lw=0.8, zorder=0)
-    for r in front:
+    for rank, r in enumerate(front):  # labels alternately above and below, so that neighbours stay apart
         ax.annotate(r.variant.label, (r.timing.wall.median, max(r.error.max_abs, MIN_PLOTTED_ERROR)), fontsize=7,
-                    xytext=(4, 4), textcoords="offset points")
+                    xytext=(4, 5 if rank % 2 == 0 else -11), textcoords="offset points")
     ax.axhline(LSB8, color="grey", ls=":", lw=0.8)
-    ax.text(ax.get_xlim()[0], LSB8, " 1 LSB", fontsize=7, va="bottom", color="grey")
+    ax.text(0.01, LSB8, "1 LSB", fontsize=7, va="bottom", color="grey", transform=ax.get_yaxis_transform())
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("ms per frame (median)")
