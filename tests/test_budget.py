@@ -127,7 +127,7 @@ def test_a_changed_scene_is_measured_again(tmp_path, cache, capsys):
     write_scene(scene, data)
     assert main(argv) == 0
     out = capsys.readouterr().out
-    assert "per fragment (measured now)" in out, out
+    assert "per hybrid (measured now)" in out, out  # the highlight needs the per-fragment specular
     assert len(list(cache.iterdir())) == 2
 
 
