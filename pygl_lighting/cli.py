@@ -185,7 +185,7 @@ def _budgeted(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: E
     if budget is None:
         return scene
     choice, source = choose_for(renderer, scene, size, budget, ideal)
-    print("\n".join(choice_lines(choice, size, source, tuple(obj.name for obj in scene.objects))))
+    print("\n".join(choice_lines(choice, size, source)))
     return budget_scene(scene, choice)
 
 

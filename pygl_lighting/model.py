@@ -6,7 +6,7 @@ the result's alpha). Positions and directions are in world space.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
@@ -248,3 +248,8 @@ def specular_model_of(scene: Scene, obj: SceneObject) -> SpecularModel:
 def shading_of(scene: Scene, obj: SceneObject) -> Shading:
     """Where the equation is evaluated on ``obj``: its own shading frequency, or the scene's."""
     return obj.shading or scene.shading
+
+
+def with_shading(scene: Scene, shading: Shading) -> Scene:
+    """``scene`` with every object shaded with ``shading`` (the objects' own frequencies cleared)."""
+    return replace(scene, shading=shading, objects=tuple(replace(o, shading=None) for o in scene.objects))

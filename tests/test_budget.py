@@ -62,9 +62,9 @@ def test_the_budget_render_is_within_the_budget(renderer, cache, budget, segment
     result = check_budget(renderer, budget_scene(scene, choice), size, ideal, budget)
     assert result.passed, result.format()
     if budget == ONE_LSB:
-        assert choice.shading == expected, choice.reasons
-    if choice.shading == "fragment":  # the cheaper frequencies were measured over the budget
-        assert "over" in choice.reasons[0], choice.reasons
+        assert choice.per_object == (expected,), choice.reasons
+    if choice.per_object == ("fragment",):  # the cheaper frequencies were measured over the budget
+        assert "over: vertex" in choice.reasons[0], choice.reasons
 
 
 def test_a_render_over_the_budget_fails_the_check(renderer):
@@ -78,44 +78,72 @@ def test_a_render_over_the_budget_fails_the_check(renderer):
 @pytest.mark.parametrize("budget", [ONE_LSB, ABS_2E3])
 def test_the_choice_follows_the_error_as_the_size_grows(renderer, cache, budget):
     scene = parse_scene(sphere(128))
-    small, large = (choose_for(renderer, scene, (side, side), budget)[0].shading for side in (16, 64))
-    assert (small, large) == ("vertex", "fragment")
+    small, large = (choose_for(renderer, scene, (side, side), budget)[0].per_object for side in (16, 64))
+    assert (small, large) == (("vertex",), ("fragment",))
 
 
 def test_exact_is_per_fragment_without_measuring(renderer, cache):
     choice, source = choose_for(renderer, parse_scene(sphere(16)), (32, 32), ErrorBudget("exact"))
-    assert (choice.shading, source) == ("fragment", "nothing to measure")
+    assert (choice.per_object, source) == (("fragment",), "nothing to measure")
     assert not cache.exists()
 
 
-def test_per_object_choice_and_the_scene_wide_one():
+def test_each_object_gets_its_own_cheapest_frequency():
     measurement = Measurement((8, 8), ("matte", "shiny"), (
         CandidateError("vertex", (1e-3, 0.2), (0, 40)),
         CandidateError("fragment", (1e-5, 1e-5), (0, 1)),
     ))
     choice = choose(measurement, ONE_LSB)
     assert choice.per_object == ("vertex", "fragment")
-    assert choice.shading == "fragment"
-    assert choice.reasons[0].startswith("vertex: over 1lsb; largest error 40 LSB")
-    assert choose(measurement, ErrorBudget("abs", 0.5)).shading == "vertex"
+    assert choice.reasons[0].startswith("matte: vertex 0 LSB (RGBA8)")
+    assert choice.reasons[1].endswith("within 1lsb; over: vertex 40 LSB (RGBA8), 0.2 (float32)")
+    assert choose(measurement, ErrorBudget("abs", 0.5)).per_object == ("vertex", "vertex")
+
+
+def test_a_mixed_choice_renders_each_object_as_chosen_within_the_budget(renderer, cache):
+    # A matte ball fine per vertex, and a shiny one whose highlight per vertex is many LSB off.
+    data = sphere(128)
+    shiny = json.loads(json.dumps(data["objects"][0])) | {"name": "shiny", "transform": {"translate": [1.2, 0, 0]}}
+    shiny["material"]["specular"], shiny["material"]["shininess"] = [1, 1, 1], 60
+    data["objects"][0]["transform"] = {"translate": [-1.2, 0, 0]}
+    data["objects"][0]["mesh"] |= {"segments": 256, "rings": 128}
+    data["objects"][0]["material"]["specular"] = [0, 0, 0]
+    data["objects"].append(shiny)
+    data["lights"][0]["specular"] = [1, 1, 1]
+    data["camera"]["eye"] = [0, 0, 5]
+    scene, size = parse_scene(data), (64, 32)
+    ideal = render_ideal(renderer, scene, size)
+    choice, _ = choose_for(renderer, scene, size, ONE_LSB, ideal)
+    assert choice.per_object[0] == "vertex" and choice.per_object[1] != "vertex", choice.reasons
+    rendered = budget_scene(scene, choice)
+    assert tuple(obj.shading for obj in rendered.objects) == choice.per_object
+    result = check_budget(renderer, rendered, size, ideal, ONE_LSB)
+    assert result.passed, result.format()
+
+
+def test_gl21_never_chooses_hybrid(renderer):
+    scene = parse_scene(sphere(16) | {"profile": "gl21"})
+    measurement = measure(renderer, scene, (16, 16), render_ideal(renderer, scene, (16, 16)))
+    assert [c.shading for c in measurement.candidates] == ["vertex", "fragment"]
 
 
 def test_nothing_within_the_budget_falls_back_to_per_fragment():
     measurement = Measurement((8, 8), ("a",), (CandidateError("vertex", (0.1,), (30,)),
                                                CandidateError("fragment", (0.01,), (3,))))
     choice = choose(measurement, ONE_LSB)
-    assert choice.shading == "fragment"
-    assert choice.reasons[-1] == "none is within 1lsb: per fragment, the ideal's own equation"
+    assert choice.per_object == ("fragment",)
+    assert choice.reasons[-1].startswith("a: none within 1lsb (vertex 30 LSB")
+    assert choice.reasons[-1].endswith("): per fragment, the ideal's own equation")
 
 
 def test_the_second_run_uses_the_cache(tmp_path, cache, capsys):
     scene = write_scene(tmp_path / "ball.json", sphere(128))
     argv = ["render", str(scene), "--size", "16x16", "--budget", "1lsb", "-o", str(tmp_path / "out.png")]
     assert main(argv) == 0
-    assert "budget     1lsb at 16x16: per vertex (measured now)" in capsys.readouterr().out
+    assert "budget     1lsb at 16x16: vertex for every object (measured now)" in capsys.readouterr().out
     assert len(list(cache.iterdir())) == 1
     assert main(argv) == 0
-    assert "per vertex (from the cache)" in capsys.readouterr().out
+    assert "vertex for every object (from the cache)" in capsys.readouterr().out
 
 
 def test_a_changed_scene_is_measured_again(tmp_path, cache, capsys):
@@ -127,7 +155,7 @@ def test_a_changed_scene_is_measured_again(tmp_path, cache, capsys):
     write_scene(scene, data)
     assert main(argv) == 0
     out = capsys.readouterr().out
-    assert "per hybrid (measured now)" in out, out  # the highlight needs the per-fragment specular
+    assert "hybrid for every object (measured now)" in out, out  # the highlight needs the per-fragment specular
     assert len(list(cache.iterdir())) == 2
 
 
@@ -159,16 +187,16 @@ def test_check_budget_exit_status(tmp_path, cache, capsys):
     assert main(["check", str(scene), "--size", "16x16", "--budget", "1lsb"]) == 0
     assert capsys.readouterr().out.endswith("PASS\n")
     assert main(["check", str(scene), "--size", "16x16", "--budget", "exact"]) == 0
-    assert "per fragment (nothing to measure)" in capsys.readouterr().out
+    assert "fragment for every object (nothing to measure)" in capsys.readouterr().out
 
 
 def test_the_scene_files_budget_is_used(tmp_path, cache, capsys):
     data = sphere(128) | {"budget": "1lsb"}
     scene = write_scene(tmp_path / "ball.json", data)
     assert main(["render", str(scene), "--size", "16x16", "-o", str(tmp_path / "out.png")]) == 0
-    assert "budget     1lsb at 16x16: per vertex" in capsys.readouterr().out
+    assert "budget     1lsb at 16x16: vertex for every object" in capsys.readouterr().out
     assert main(["render", str(scene), "--size", "16x16", "--budget", "exact", "-o", str(tmp_path / "out.png")]) == 0
-    assert "budget     exact at 16x16: per fragment" in capsys.readouterr().out
+    assert "budget     exact at 16x16: fragment for every object" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("text", ["2", "0", "1", "lsb", "0lsb", "1.5lsb", "nan", "-1e-3", "fast"])

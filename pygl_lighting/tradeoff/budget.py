@@ -6,10 +6,9 @@ cheaper (per vertex, then hybrid, then per fragment; the sweeps in docs/tradeoff
 every bench scene). Measured times would make the choice flip between frequencies that cost the
 same on a small scene, from one run to the next.
 
-Each frequency is measured per object: an object's lighting does not depend on how another is lit,
-so an object's own cheapest frequency within the budget is what it needs. Until objects carry a
-shading of their own, ``budget_scene`` renders the whole scene with the cheapest frequency within
-the budget on every object.
+Each frequency is measured per object: an object's pixels and their lighting do not depend on how
+another object is lit, so each object gets its own cheapest frequency within the budget
+(``SceneObject.shading``) and the whole image is within the budget when each object's pixels are.
 """
 
 from __future__ import annotations
@@ -21,29 +20,27 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..gl import Renderer
-from ..model import ErrorBudget, Scene, Shading
+from ..model import ErrorBudget, Scene, Shading, with_shading
 from .cache import CandidateError, Measurement, load_measurement, measurement_key, store_measurement
 from .error import ErrorStats, Ideal, error_stats, object_maxima
 from .sweep import render_ideal
-from .variants import SHADINGS
+from .variants import shadings_for
 
 COST_ORDER = ("vertex", "hybrid", "fragment")  # cheapest first; every frequency must be here
 EXACT: Shading = "fragment"  # the ideal's own equation
 
 
-def candidates() -> tuple[Shading, ...]:
-    """The frequencies the host has, cheapest first."""
-    return tuple(sorted(SHADINGS, key=COST_ORDER.index))
+def candidates(scene: Scene) -> tuple[Shading, ...]:
+    """The frequencies ``scene``'s profile allows (gl21: no hybrid), cheapest first."""
+    return tuple(sorted(shadings_for(scene), key=COST_ORDER.index))
 
 
 @dataclass(frozen=True)
 class Choice:
-    """What the budget chose: ``shading`` for the whole scene (the cheapest within the budget on
-    every object, per fragment when none is), ``per_object`` each object's own cheapest, and the
-    lines saying why (a measured candidate each, cheapest first, up to the one chosen)."""
+    """What the budget chose: ``per_object``, each object's cheapest frequency within the budget
+    (per fragment where none is), and the lines saying why (one an object)."""
 
     budget: ErrorBudget
-    shading: Shading
     per_object: tuple[Shading, ...]
     reasons: tuple[str, ...]
 
@@ -69,47 +66,47 @@ def measure(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Idea
     """Render ``scene`` with each candidate frequency into float32 and RGBA8 targets and measure
     each object against ``ideal``."""
     measured = []
-    for shading in candidates():
+    for shading in candidates(scene):
         f4, f1 = (object_maxima(color, ideal, ids, len(scene.objects))
-                  for color, ids in _renders(renderer, dataclasses.replace(scene, shading=shading), size))
+                  for color, ids in _renders(renderer, with_shading(scene, shading), size))
         measured.append(CandidateError(shading, tuple(m[0] for m in f4), tuple(m[1] for m in f1)))
     return Measurement(size, tuple(obj.name for obj in scene.objects), tuple(measured))
 
 
-def _describe(c: CandidateError, budget: ErrorBudget) -> str:
-    worst = max(range(len(c.max_abs)), key=lambda n: (c.max_lsb[n], c.max_abs[n]), default=None)
-    if worst is None:
-        return f"{c.shading}: no object"
-    passed = all(within(budget, a, b) for a, b in zip(c.max_abs, c.max_lsb))
-    return (f"{c.shading}: {'within' if passed else 'over'} {budget}; largest error {c.max_lsb[worst]} LSB (RGBA8), "
-            f"{c.max_abs[worst]:.3g} (float32)")
+def _errors(c: CandidateError, n: int) -> str:
+    return f"{c.shading} {c.max_lsb[n]} LSB (RGBA8), {c.max_abs[n]:.3g} (float32)"
 
 
 def exact_choice(budget: ErrorBudget, objects: int) -> Choice:
     """Per fragment for each of ``objects`` objects: what "exact" chooses, with nothing to measure."""
-    return Choice(budget, EXACT, (EXACT,) * objects, ("exact: per fragment, the ideal's own equation",))
+    return Choice(budget, (EXACT,) * objects, ("exact: per fragment, the ideal's own equation",))
 
 
 def choose(measurement: Measurement, budget: ErrorBudget) -> Choice:
-    """The choice ``budget`` makes from ``measurement``."""
+    """The choice ``budget`` makes from ``measurement``: for each object, the first candidate
+    (cheapest first) whose errors on that object are within the budget."""
     if budget.kind == "exact":
         return exact_choice(budget, len(measurement.objects))
-    per_object = []
-    for n in range(len(measurement.objects)):
-        fits = [c.shading for c in measurement.candidates if within(budget, c.max_abs[n], c.max_lsb[n])]
-        per_object.append(fits[0] if fits else EXACT)
+    per_object: list[Shading] = []
     reasons = []
-    for c in measurement.candidates:
-        reasons.append(_describe(c, budget))
-        if all(within(budget, a, b) for a, b in zip(c.max_abs, c.max_lsb)):
-            return Choice(budget, c.shading, tuple(per_object), tuple(reasons))
-    reasons.append(f"none is within {budget}: per fragment, the ideal's own equation")
-    return Choice(budget, EXACT, tuple(per_object), tuple(reasons))
+    for n, name in enumerate(measurement.objects):
+        over: list[str] = []
+        for c in measurement.candidates:
+            if within(budget, c.max_abs[n], c.max_lsb[n]):
+                per_object.append(c.shading)
+                reasons.append(f"{name}: {_errors(c, n)}, within {budget}" + "".join(f"; over: {e}" for e in over))
+                break
+            over.append(_errors(c, n))
+        else:
+            per_object.append(EXACT)
+            reasons.append(f"{name}: none within {budget} ({'; '.join(over)}): per fragment, the ideal's own equation")
+    return Choice(budget, tuple(per_object), tuple(reasons))
 
 
 def budget_scene(scene: Scene, choice: Choice) -> Scene:
-    """``scene`` as the budget renders it: per scene, until objects carry a shading of their own."""
-    return dataclasses.replace(scene, shading=choice.shading)
+    """``scene`` as the budget renders it: each object with its chosen frequency."""
+    return dataclasses.replace(scene, objects=tuple(dataclasses.replace(o, shading=shading)
+                                                    for o, shading in zip(scene.objects, choice.per_object)))
 
 
 def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget,
@@ -131,15 +128,13 @@ def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: 
     return choose(measurement, budget), "measured now"
 
 
-def choice_lines(choice: Choice, size: tuple[int, int], source: str, objects: tuple[str, ...]) -> list[str]:
+def choice_lines(choice: Choice, size: tuple[int, int], source: str) -> list[str]:
     """What the budget chose and why, as the CLI prints it."""
     width, height = size
-    lines = [f"budget     {choice.budget} at {width}x{height}: per {choice.shading} ({source})"]
-    lines += [f"           {reason}" for reason in choice.reasons]
-    if len(set(choice.per_object)) > 1:
-        each = ", ".join(f"{name} {shading}" for name, shading in zip(objects, choice.per_object))
-        lines.append(f"           per object: {each} (one frequency per scene for now)")
-    return lines
+    chosen = sorted(set(choice.per_object), key=COST_ORDER.index)
+    summary = f"{chosen[0]} for every object" if len(chosen) == 1 else "per object"
+    lines = [f"budget     {choice.budget} at {width}x{height}: {summary} ({source})"]
+    return lines + [f"           {reason}" for reason in choice.reasons]
 
 
 @dataclass(frozen=True)

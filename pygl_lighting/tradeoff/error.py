@@ -9,13 +9,12 @@ farthest from the ideal (RGBA).
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import PglError
-from ..model import Scene
+from ..model import Scene, with_shading
 from ..oracle import reference_image
 from ..verdict import to_rgba8
 
@@ -31,8 +30,8 @@ class Ideal:
 
 
 def ideal_scene(scene: Scene) -> Scene:
-    """``scene`` lit per fragment: the equation the ideal evaluates."""
-    return dataclasses.replace(scene, shading="fragment")
+    """``scene`` lit per fragment, every object: the equation the ideal evaluates."""
+    return with_shading(scene, "fragment")
 
 
 def ideal_of(scene: Scene, ids: np.ndarray) -> Ideal:

@@ -15,8 +15,8 @@ from typing import Literal, get_args
 
 from ..culling import LIGHT_EPSILON
 from ..geometry import PRIMITIVE_PARAMS
-from ..model import MeshSource, PrimitiveMesh, Scene, Shading
-from ..scene_file import MAX_DIVISIONS
+from ..model import MeshSource, PrimitiveMesh, Scene, Shading, with_shading
+from ..scene_file import MAX_DIVISIONS, PROFILES
 
 SHADINGS: tuple[Shading, ...] = get_args(Shading)  # every frequency the host has, read once here
 TESSELLATIONS = (0.25, 0.5, 1.0, 2.0)
@@ -65,7 +65,7 @@ class Variant:
         """``scene`` as this variant renders it (the epsilon and target are the renderer's)."""
         objects = tuple(dataclasses.replace(obj, mesh=tessellated(obj.mesh, self.tessellation))
                         for obj in scene.objects)
-        return dataclasses.replace(scene, shading=self.shading, objects=objects)
+        return with_shading(dataclasses.replace(scene, objects=objects), self.shading)
 
 
 def tessellated(mesh: MeshSource, factor: float) -> MeshSource:
@@ -86,6 +86,11 @@ def can_tessellate(scene: Scene) -> bool:
     return any(isinstance(obj.mesh, PrimitiveMesh) and tessellated(obj.mesh, 2.0) != obj.mesh for obj in scene.objects)
 
 
+def shadings_for(scene: Scene) -> tuple[Shading, ...]:
+    """The frequencies ``scene``'s profile allows (gl21: no hybrid)."""
+    return tuple(s for s in SHADINGS if s != "hybrid" or PROFILES[scene.profile].hybrid)
+
+
 def sweep_variants(scene: Scene, quick: bool = False) -> list[Variant]:
     """The variants the tradeoff sweep measures on ``scene``: every frequency with each
     tessellation (none but x1 when the scene has nothing to tessellate), then with each other
@@ -93,7 +98,8 @@ def sweep_variants(scene: Scene, quick: bool = False) -> list[Variant]:
     tessellations = (QUICK_TESSELLATIONS if quick else TESSELLATIONS) if can_tessellate(scene) else (1.0,)
     epsilons = QUICK_LIGHT_EPSILONS if quick else LIGHT_EPSILONS
     targets = QUICK_TARGETS if quick else TARGETS
-    variants = [Variant(s, tessellation=t) for s in SHADINGS for t in tessellations]
-    variants += [Variant(s, light_epsilon=e) for s in SHADINGS for e in epsilons]
-    variants += [Variant(s, target=t) for s in SHADINGS for t in targets]
+    shadings = shadings_for(scene)
+    variants = [Variant(s, tessellation=t) for s in shadings for t in tessellations]
+    variants += [Variant(s, light_epsilon=e) for s in shadings for e in epsilons]
+    variants += [Variant(s, target=t) for s in shadings for t in targets]
     return variants

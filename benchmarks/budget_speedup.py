@@ -1,0 +1,61 @@
+"""What an error budget buys on the bench scenes: the render ``--budget`` chooses against per fragment.
+
+For each scene of the bench set (or the files given) at its size, the budget's choice (measured, or
+from the cache), then the chosen render and the per-fragment render timed interleaved round by round
+(draw + glFinish, readback excluded, as the bench does), and the chosen render held to the budget
+against the ideal (``check --budget``). Prints a markdown table; docs/tradeoff.md holds the measured one.
+
+    .venv/bin/python benchmarks/budget_speedup.py [--budget 1lsb] [--frames 5] [--rounds 5] [SCENE ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+from functools import partial
+
+from pygl_lighting.bench.scenes import from_files, load_set
+from pygl_lighting.bench.timing import FrameStats, interleave, time_frames
+from pygl_lighting.gl import Renderer, create_context
+from pygl_lighting.model import ErrorBudget, Scene, with_shading
+from pygl_lighting.tradeoff.budget import budget_scene, check_budget, choose_for
+from pygl_lighting.tradeoff.sweep import render_ideal
+
+
+def _frame(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> None:
+    renderer.draw(scene, size, "f1")
+    renderer.ctx.finish()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenes", nargs="*", help="scene files (default: the bench set)")
+    parser.add_argument("--budget", type=ErrorBudget.parse, default=ErrorBudget("lsb", 1.0))
+    parser.add_argument("--frames", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=5)
+    args = parser.parse_args()
+    renderer = Renderer(create_context())
+    print(f"renderer: {renderer.ctx.info['GL_RENDERER']}; budget {args.budget}; "
+          f"medians of {args.rounds} interleaved rounds x {args.frames} frames")
+    print("| scene | size | chosen, per object | per fragment ms (wall / CPU) | budget ms (wall / CPU) "
+          "| speedup (wall / CPU) | check --budget |")
+    print("|---|---|---|---|---|---|---|")
+    for bench in from_files(args.scenes, None) if args.scenes else load_set():
+        ideal = render_ideal(renderer, bench.scene, bench.size)
+        choice, _ = choose_for(renderer, bench.scene, bench.size, args.budget, ideal)
+        chosen = budget_scene(bench.scene, choice)
+        cases = {"fragment": with_shading(bench.scene, "fragment"), "budget": chosen}
+        samples = interleave({name: partial(time_frames, partial(_frame, renderer, scene, bench.size))
+                              for name, scene in cases.items()}, args.rounds, args.frames)
+        fragment, budget = (FrameStats.of(samples[name]) for name in cases)
+        verdict = check_budget(renderer, chosen, bench.size, ideal, args.budget)
+        names = ", ".join(f"{obj.name} {shading}" for obj, shading in zip(bench.scene.objects, choice.per_object))
+        width, height = bench.size
+        print(f"| {bench.name} | {width}×{height} | {names} "
+              f"| {fragment.wall.median:.1f} / {fragment.cpu.median:.1f} "
+              f"| {budget.wall.median:.1f} / {budget.cpu.median:.1f} "
+              f"| {fragment.wall.median / budget.wall.median:.2f}× / {fragment.cpu.median / budget.cpu.median:.2f}× "
+              f"| {'PASS' if verdict.passed else 'FAIL'} ({verdict.rgba8.max_lsb} LSB max) |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
