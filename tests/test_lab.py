@@ -106,6 +106,16 @@ def test_the_gl21_profile_caps_exponents_and_takes_only_unclamped_attenuation():
     assert edits.set_profile(gl21, "lecture").attenuation == "unclamped"  # nothing else changes
 
 
+def test_hybrid_shading_is_lectures_only():
+    scene = edits.set_shading(sphere_scene(), "hybrid")
+    scene = replace(scene, objects=(replace(scene.objects[0], shading="hybrid"),))
+    assert scene.shading == "hybrid"
+    gl21 = edits.set_profile(scene, "gl21")  # OpenGL 2.1 has no hybrid: per vertex, its default
+    assert gl21.shading == "vertex" and gl21.objects[0].shading == "vertex"
+    with pytest.raises(EditRefused, match="gl21 profile has no hybrid shading"):
+        edits.set_shading(gl21, "hybrid")
+
+
 def test_lights_are_added_up_to_the_limit():
     scene = sphere_scene(lights=())
     for kind in ["directional", "point", "spot"] * 3:

@@ -26,6 +26,7 @@ from pygl_lighting.model import (
     ProfileName,
     Scene,
     SceneObject,
+    Shading,
     SpecularModel,
     Vec3,
 )
@@ -48,14 +49,21 @@ class EditRefused(Exception):
 
 def set_profile(scene: Scene, profile: ProfileName) -> Scene:
     """Switch whose ranges the scene follows; under gl21 the attenuation becomes OpenGL's
-    unclamped form and every exponent is clamped to 128. Nothing else changes."""
+    unclamped form, every exponent is clamped to 128 and hybrid shading becomes per vertex.
+    Nothing else changes."""
     rules = PROFILES[profile]
+
+    def allowed(shading: Shading) -> Shading:
+        return "vertex" if shading == "hybrid" and not rules.hybrid else shading
+
     scene = replace(scene, profile=profile, attenuation=rules.attenuation or scene.attenuation)
     cap = rules.max_exponent
     return replace(
         scene,
+        shading=allowed(scene.shading),
         lights=tuple(replace(l, spot_exponent=min(l.spot_exponent, cap)) for l in scene.lights),
-        objects=tuple(map_materials(o, lambda m: replace(m, shininess=min(m.shininess, cap))) for o in scene.objects),
+        objects=tuple(replace(map_materials(o, lambda m: replace(m, shininess=min(m.shininess, cap))),
+                              shading=None if o.shading is None else allowed(o.shading)) for o in scene.objects),
     )
 
 
@@ -66,6 +74,14 @@ def set_attenuation(scene: Scene, form: AttenuationForm) -> Scene:
         raise EditRefused(f"the {scene.profile} profile uses OpenGL's {forced} attenuation; "
                           "switch the profile to lecture first")
     return replace(scene, attenuation=form)
+
+
+def set_shading(scene: Scene, shading: Shading) -> Scene:
+    """The scene-wide shading frequency (objects with their own keep it); gl21 has no hybrid."""
+    if shading == "hybrid" and not PROFILES[scene.profile].hybrid:
+        raise EditRefused(f"the {scene.profile} profile has no hybrid shading (OpenGL 2.1 lights per vertex or, "
+                          "with a shader, per fragment); switch the profile to lecture first")
+    return replace(scene, shading=shading)
 
 
 def toggled(scene: Scene, switch: Literal["specular_model", "shading", "attenuation", "local_viewer",

@@ -223,9 +223,9 @@ class Panel:
                 self._edit(edits.set_attenuation, form)
             imgui.same_line()
         imgui.text("attenuation")
-        for label, where in (("per fragment", "fragment"), ("per vertex (G)", "vertex")):
+        for label, where in (("per fragment", "fragment"), ("per vertex (G)", "vertex"), ("hybrid", "hybrid")):
             if imgui.radio_button(label, scene.shading == where):
-                self._edit(replace, shading=where)
+                self._edit(edits.set_shading, where)
             imgui.same_line()
         imgui.new_line()
         for label, name in _SWITCHES:
