@@ -70,12 +70,15 @@ def bounding_sphere(obj: SceneObject) -> tuple[np.ndarray, float]:
     return m[:3, :3] @ centre + m[:3, 3], radius * float(np.linalg.norm(m[:3, :3], 2))
 
 
-def _attenuation_max(light: Light, d_min: float, clamped: bool) -> float:
-    c0, c1, c2 = light.attenuation
-    denominator = c0 + c1 * d_min + c2 * d_min * d_min  # the smallest over the sphere: c >= 0
-    if clamped:
-        return 1.0 if denominator <= 1.0 else 1.0 / denominator
-    return math.inf if denominator <= 0.0 else 1.0 / denominator
+def attenuation_maxima(scene: Scene, lights: tuple[Light, ...], distance: np.ndarray) -> np.ndarray:
+    """f_att's largest value (..., lights) over points at least ``distance`` from each light (c >= 0,
+    so the denominator is smallest there); unclamped, a zero denominator is unbounded."""
+    c = np.array([l.attenuation for l in lights], np.float64).reshape(-1, 3)
+    denominator = c[:, 0] + c[:, 1] * distance + c[:, 2] * distance * distance
+    if scene.attenuation == "clamped":
+        return 1.0 / np.maximum(denominator, 1.0)
+    with np.errstate(divide="ignore"):
+        return np.where(denominator <= 0.0, np.inf, 1.0 / np.where(denominator <= 0.0, 1.0, denominator))
 
 
 def _spot_max(light: Light, to_centre: np.ndarray, distance: float, radius: float) -> float:
@@ -89,38 +92,64 @@ def _spot_max(light: Light, to_centre: np.ndarray, distance: float, radius: floa
     return max(math.cos(theta_min), 0.0) ** light.spot_exponent if light.spot_exponent else 1.0
 
 
-def light_bound(scene: Scene, obj: SceneObject, light: Light) -> float:
-    """The largest contribution ``light`` can make to one channel of any pixel of ``obj``."""
+def light_strengths(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
+    """Per light, the largest channel of I_a k_a + I_d k_d + I_s k_s, each k the largest over
+    ``obj``'s materials: what the light gives at most where f_att = spot = 1."""
     materials = lit_materials(scene, obj)
-    colours = np.zeros(3)
+    colours = np.zeros((len(lights), 3))
     for term in ("ambient", "diffuse", "specular"):
         k = np.max([getattr(m, term)[:3] for m in materials], axis=0)
-        colours += np.asarray(getattr(light, term)[:3]) * k
-    strength = float(colours.max())
-    if light.type == "directional" or strength == 0.0:
-        return strength
+        colours += np.array([getattr(l, term)[:3] for l in lights], np.float64).reshape(-1, 3) * k
+    return colours.max(axis=1, initial=0.0)
+
+
+def spot_maxima(obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
+    """Per light, its spot factor's largest value over ``obj``'s bounding sphere (1 without a cone)."""
     centre, radius = bounding_sphere(obj)
-    to_centre = centre - np.asarray(light.vector, np.float64)
-    distance = float(np.linalg.norm(to_centre))
-    d_min = max(0.0, distance - radius)
-    attenuation = _attenuation_max(light, d_min, scene.attenuation == "clamped")
-    factor = attenuation * _spot_max(light, to_centre, distance, radius)
-    return factor * strength if factor else 0.0
+    maxima = np.ones(len(lights))
+    for i, light in enumerate(lights):
+        if light.is_spot:
+            to_centre = centre - np.asarray(light.vector, np.float64)
+            maxima[i] = _spot_max(light, to_centre, float(np.linalg.norm(to_centre)), radius)
+    return maxima
+
+
+def light_bounds(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
+    """Per light, the largest contribution it can make to one channel of any pixel of ``obj``."""
+    centre, radius = bounding_sphere(obj)
+    positional = np.array([l.type == "positional" for l in lights], bool)
+    positions = np.array([l.vector for l in lights], np.float64).reshape(-1, 3)
+    d_min = np.maximum(np.linalg.norm(positions - centre, axis=1) - radius, 0.0)
+    factor = np.where(positional, attenuation_maxima(scene, lights, d_min) * spot_maxima(obj, lights), 1.0)
+    strength = light_strengths(scene, obj, lights)
+    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
+        return np.where(strength > 0.0, factor * strength, 0.0)
+
+
+def light_bound(scene: Scene, obj: SceneObject, light: Light) -> float:
+    """The largest contribution ``light`` can make to one channel of any pixel of ``obj``."""
+    return float(light_bounds(scene, obj, (light,))[0])
+
+
+def kept_lights(bounds: np.ndarray, epsilon: float) -> np.ndarray:
+    """Which lights stay, per row of ``bounds`` (..., lights): all but the weakest whose bounds sum
+    to at most ``epsilon`` (0 keeps them all)."""
+    if epsilon <= 0.0:
+        return np.ones(bounds.shape, bool)
+    order = np.argsort(bounds, axis=-1, kind="stable")
+    skipped = np.cumsum(np.take_along_axis(bounds, order, axis=-1), axis=-1) <= epsilon
+    kept = np.ones(bounds.shape, bool)
+    np.put_along_axis(kept, order, ~skipped, axis=-1)
+    return kept
 
 
 def reaching_lights(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], epsilon: float) -> tuple[Light, ...]:
     """``lights`` (in their order) less the weakest ones whose bounds sum to at most ``epsilon``;
     ``epsilon`` = 0 keeps them all."""
-    if epsilon <= 0.0:
+    if epsilon <= 0.0 or not lights:
         return lights
-    bounds = [light_bound(scene, obj, light) for light in lights]
-    skipped, total = set(), 0.0
-    for i in sorted(range(len(lights)), key=bounds.__getitem__):
-        if total + bounds[i] > epsilon:
-            break
-        total += bounds[i]
-        skipped.add(i)
-    return tuple(light for i, light in enumerate(lights) if i not in skipped)
+    kept = kept_lights(light_bounds(scene, obj, lights), epsilon)
+    return tuple(light for light, keep in zip(lights, kept) if keep)
 
 
 def in_view(camera: Camera, aspect: float, obj: SceneObject, view: np.ndarray) -> bool:

@@ -69,6 +69,9 @@ KNOBS: tuple[Knob, ...] = (
     Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
     Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot,
          "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
+    Knob("PGL_LIGHT_TEXTURE", 0, lambda v: int(v.light_texture),
+         "1: any number of lights of any type from `u_light_texture`, through the light lists of "
+         "`u_light_list` (per vertex the object's, per fragment its view cluster's); the `PGL_NUM_*_LIGHTS` must be 0"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
          "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
     Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
@@ -133,6 +136,17 @@ UniformValue = bytes | float | int | tuple[float, ...]
 
 
 @dataclass(frozen=True)
+class ClusterGrid:
+    """The view clusters of a per-fragment light texture draw: screen tiles of ``tile_size``
+    pixels square, ``counts`` = (tiles across, tiles up, depth slices), and slice k holding the
+    eye-space depths z0 * exp(k / scale) to z0 * exp((k + 1) / scale), ``depths`` = (z0, scale)."""
+
+    tile_size: int
+    counts: tuple[int, int, int]
+    depths: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class DrawInputs:
     """What one draw's uniform values are computed from (matrices in float64, eye space)."""
 
@@ -142,6 +156,12 @@ class DrawInputs:
     back_material: Material
     global_ambient: Color
     object_id: int  # the object's index + 1 (0 is the background in the coverage output)
+    clusters: ClusterGrid | None = None  # per fragment with the light texture
+
+
+def _clusters(d: DrawInputs) -> ClusterGrid:
+    assert d.clusters is not None, "a per-fragment light texture draw has its cluster grid"
+    return d.clusters
 
 
 def matrix_bytes(m: np.ndarray) -> bytes:
@@ -205,6 +225,19 @@ def _material_uniforms(name: str, side: str, two_sided: bool) -> tuple[Uniform, 
                  for field, glsl_type, predicate, condition in _MATERIAL_FIELDS)
 
 
+# The light texture's texture units: after the material maps and the modulation map (SAMPLERS).
+LIGHT_TEXTURE_UNIT = len(MATERIAL_TERMS) + 1
+LIGHT_LIST_UNIT = LIGHT_TEXTURE_UNIT + 1
+# The light texture's layout (pgl_light_list.glsl's PGL_LIGHT_TEXELS, PGL_LIGHT_ROW, PGL_LIST_ROW):
+LIGHT_TEXELS = 6  # RGBA32F texels a light: LIGHT_DTYPE's 96 bytes
+LIGHT_ROW = 384  # texels a row of the light texture: 64 lights
+LIST_ROW = 1024  # entries a row of the light lists (GL 3.3 guarantees 1024-texel rows)
+
+
+def _per_fragment_texture(variant: ShaderVariant) -> bool:
+    return variant.light_texture and variant.shading == "fragment"
+
+
 UNIFORMS: tuple[Uniform, ...] = (
     _uniform("u_model_view", "mat4", "vertex", _always, lambda d: matrix_bytes(d.model_view), "always",
              "object -> eye space"),
@@ -217,6 +250,16 @@ UNIFORMS: tuple[Uniform, ...] = (
     *_material_uniforms("u_back_material", "back_material", two_sided=True),
     _uniform("u_light_model_ambient", "vec4", "lighting", lambda v: v.uses("ambient"),
              lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT", "a_global (GL_LIGHT_MODEL_AMBIENT)"),
+    _uniform("u_light_texture", "sampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_TEXTURE_UNIT,
+             "PGL_LIGHT_TEXTURE", "the unit of the light texture ([layout](#light-texture-layout))"),
+    _uniform("u_light_list", "isampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_LIST_UNIT,
+             "PGL_LIGHT_TEXTURE", "the unit of the light lists ([layout](#light-texture-layout))"),
+    _uniform("u_light_clusters", "ivec3", "fragment", _per_fragment_texture, lambda d: _clusters(d).counts,
+             "PGL_LIGHT_TEXTURE, per fragment", "tiles across, tiles up, depth slices"),
+    _uniform("u_light_tile_size", "int", "fragment", _per_fragment_texture, lambda d: _clusters(d).tile_size,
+             "PGL_LIGHT_TEXTURE, per fragment", "a tile's side in pixels"),
+    _uniform("u_light_depths", "vec2", "fragment", _per_fragment_texture, lambda d: _clusters(d).depths,
+             "PGL_LIGHT_TEXTURE, per fragment", "(z0, s): eye-space depth z is in slice floor(s log(z / z0))"),
     _uniform("u_object_id", "int", "fragment", lambda v: v.output_id, lambda d: d.object_id, "PGL_OUTPUT_ID",
              "object index + 1, written to o_id"),
 )
@@ -360,7 +403,20 @@ def markdown_tables() -> dict[str, str]:
         "samplers": _table(("unit the host uses", "sampler", "stage", "declared when", "map"),
                            [(s.unit, f"`{s.name}`", _stage(s.stage), _code(s.condition), s.doc) for s in SAMPLERS]),
         "light-block": _table(("offset", "field", "type", "meaning"), light_fields),
+        "light-texture": _table(("texel", "x", "y", "z", "w"), _light_texels()),
     }
+
+
+def _light_texels() -> list[tuple[object, ...]]:
+    """Which LIGHT_DTYPE fields each RGBA32F texel of a light holds (the same bytes as the block's)."""
+    names, fields = LIGHT_DTYPE.names, LIGHT_DTYPE.fields
+    assert names is not None and fields is not None  # a structured dtype has both
+    slots = []
+    for name in names:
+        shape = fields[name][0].shape
+        slots += [f"`{name}.{'xyzw'[k]}`" for k in range(shape[0])] if shape else [f"`{name}`"]
+    assert len(slots) == 4 * LIGHT_TEXELS
+    return [(j, *slots[4 * j:4 * j + 4]) for j in range(LIGHT_TEXELS)]
 
 
 README = Path(__file__).resolve().parent.parent / "shaders" / "README.md"

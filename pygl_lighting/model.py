@@ -24,7 +24,8 @@ MaterialTerm = Literal["emission", "ambient", "diffuse", "specular", "shininess"
 MATERIAL_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular", "shininess")
 Attribute = Literal["colors", "gloss", "texcoords"]  # the optional per-vertex attributes of a mesh
 
-MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum, and the shader's compile-time bound
+MAX_LIGHTS = 8  # OpenGL 2.1's GL_MAX_LIGHTS minimum (the gl21 profile's limit), and the light block's bound
+MAX_SCENE_LIGHTS = 1024  # a scene's limit otherwise: more than MAX_LIGHTS come from the light texture
 
 
 @dataclass(frozen=True)

@@ -26,15 +26,20 @@ from typing import Literal
 
 import numpy as np
 
+from .culling import attenuation_maxima, kept_lights, light_strengths
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
-from .model import Attribute, Material, Scene, SceneObject, lit_materials, specular_model_of
+from .model import MAX_LIGHTS, Attribute, Light, Material, Scene, SceneObject, lit_materials, specular_model_of
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
 LightingSpace = Literal["eye", "world"]
 _CHUNK = 8192  # pixels per batch
+# The most a light may give a pixel, summed over the lights the oracle leaves out (1e-7 per
+# channel, below float32's resolution of a colour near 1); scenes of at most MAX_LIGHTS keep all.
+ORACLE_SKIP = 1e-7
+_TILE = 32  # pixels: the side of the tiles a batch is made of (8 of them)
 
 
 # What the GPU's float32 arithmetic may legitimately change; see float32_reach.
@@ -241,14 +246,16 @@ def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None,
     """The surface ``scene`` shows at ``pixels`` (flat indices into the GPU's coverage ``ids``
     (H, W, 2), row-major; default: every covered pixel), sampled at the pixel centres moved by
     ``sample_offset`` (pixels, x right, y up), with positions and normals in ``space``: in batches
-    of one object's pixels, at most _CHUNK each (in the order of ``pixels``), so that the
-    temporaries stay in the CPU's cache. Pixels that no object covers are left out.
+    of one object's pixels, at most _CHUNK each (in the order of ``pixels``; by default tile by
+    tile, so that a batch is a compact patch of surface which fewer lights reach, see
+    ``_reaching``), so that the temporaries stay in the CPU's cache. Pixels that no object covers
+    are left out.
 
     World space is the default because the scene's own numbers are exact there: a light placed in
     the plane of a floor is at N.L = 0 exactly, where eye space would round it to +-1e-17."""
     height, width = ids.shape[:2]
     flat_ids = ids.reshape(-1, 2)
-    pixels = np.flatnonzero(flat_ids[:, 0] > 0) if pixels is None else np.asarray(pixels, np.intp)
+    pixels = _tile_order(np.flatnonzero(flat_ids[:, 0] > 0), width) if pixels is None else np.asarray(pixels, np.intp)
     objects = flat_ids[pixels, 0]
     view = view_matrix(scene.camera)
     clip_from_world = projection_matrix(scene.camera, width / height) @ view
@@ -343,6 +350,12 @@ def _facing_in_reach(clip_xyw: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     return ahead & (np.abs(area) <= perimeter * FACING_SNAP_PIXELS)
 
 
+def _tile_order(pixels: np.ndarray, width: int) -> np.ndarray:
+    """``pixels`` (flat, row-major) reordered tile by tile (_TILE pixels square, rows of tiles)."""
+    rows, cols = np.divmod(pixels, width)
+    return pixels[np.lexsort((pixels, cols // _TILE, rows // _TILE))]
+
+
 def _batches(pixels: np.ndarray, slot: np.ndarray, size: tuple[int, int], sample_offset: tuple[float, float]
              ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """``pixels`` (k,) and their triangles' ``slot`` (k,) in batches of at most _CHUNK, each with
@@ -402,10 +415,32 @@ class _SceneLights:
     firsts: np.ndarray
 
 
+def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: np.ndarray) -> tuple[Light, ...]:
+    """The scene's lights less the weakest whose largest contributions to one channel at any of
+    ``positions`` (3, n; in the space ``to_space`` maps world space to, a rigid motion) sum to at
+    most ORACLE_SKIP (``culling``'s bound at the nearest distance to the points' bounding box,
+    widened by a millionth of its size for the float32 nudges of ``float32_reach``)."""
+    lights = scene.lights
+    if not len(positions.T) or len(lights) <= MAX_LIGHTS:
+        return lights
+    lo, hi = positions.min(axis=1), positions.max(axis=1)
+    margin = 1e-6 * (np.abs(lo).max() + np.abs(hi).max() + 1.0)
+    at = np.array([light_vector(to_space, l) for l in lights])
+    gap = np.maximum(np.maximum(lo - margin - at, at - hi - margin), 0.0)
+    positional = np.array([l.type == "positional" for l in lights])
+    strength = light_strengths(scene, obj, lights)
+    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
+        bounds = np.where(strength > 0.0, strength * np.where(
+            positional, attenuation_maxima(scene, lights, np.linalg.norm(gap, axis=1)), 1.0), 0.0)
+    return tuple(l for l, keep in zip(lights, kept_lights(bounds, ORACLE_SKIP)) if keep)
+
+
 def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _SceneLights:
-    """The scene's lights, eye and viewer in the space of ``samples``, with ``obj``'s specular model."""
+    """The scene's lights that reach ``samples`` (``_reaching``), eye and viewer in the space of
+    ``samples``, with ``obj``'s specular model."""
     view = samples.view
     to_space = view if samples.space == "eye" else np.eye(4)
+    scene_lights = _reaching(scene, obj, samples.points.position, to_space)
     eye = transform_points(to_space, np.asarray([scene.camera.eye], np.float64))[0]
     # Viewer at infinity: eye space's +Z, the direction back towards the camera (in world space,
     # the view rotation's third row).
@@ -413,7 +448,7 @@ def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _S
                                                       else view[2, :3].copy())
     lighting = Lighting(
         lights=[SpaceLight(l, light_vector(to_space, l), to_space[:3, :3] @ np.asarray(l.spot_direction))
-                for l in scene.lights],
+                for l in scene_lights],
         global_ambient=scene.global_ambient,
         specular_model=specular_model_of(scene, obj),
         attenuation_form=scene.attenuation,
@@ -421,8 +456,8 @@ def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _S
         view_direction=view_direction,
     )
     errors = np.array([0.0 if l.type == "directional" else ATTRIBUTE_EPSILON * np.abs(light_vector(view, l)).max()
-                       for l in scene.lights])
-    keys = [(l.type, l.vector) + ((l.spot_direction, l.spot_cutoff_deg) if l.is_spot else ()) for l in scene.lights]
+                       for l in scene_lights])
+    keys = [(l.type, l.vector) + ((l.spot_direction, l.spot_cutoff_deg) if l.is_spot else ()) for l in scene_lights]
     group_of: dict[tuple, int] = {}
     groups = np.array([group_of.setdefault(key, len(group_of)) for key in keys], np.intp)
     return _SceneLights(lighting, errors, groups, np.array([keys.index(key) for key in group_of], np.intp))

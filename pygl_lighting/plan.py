@@ -12,13 +12,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .clusters import cluster_lists, light_list_entries
 from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
     ATTRIBUTES,
     LIGHT_DTYPE,
+    LIGHT_ROW,
+    LIGHT_TEXELS,
     SAMPLERS,
     UNIFORMS,
+    ClusterGrid,
     DrawInputs,
     Sampler,
     UniformValue,
@@ -41,8 +45,9 @@ from .variant import ShaderVariant, active_lights, variant_for
 class DrawItem:
     """One object's draw: ``uniforms`` hold every uniform the variant's program declares (samplers
     with their units), ``lights`` the std140 bytes of its light block (empty without lights),
-    ``maps`` (unit, map) pairs; ``cull_back_faces`` where back faces are hidden behind front ones
-    (``culling.back_faces_hidden``)."""
+    ``light_list`` the entries of its light lists with the light texture (``clusters``; None
+    otherwise), ``maps`` (unit, map) pairs; ``cull_back_faces`` where back faces are hidden behind
+    front ones (``culling.back_faces_hidden``)."""
 
     object_index: int
     name: str
@@ -51,6 +56,7 @@ class DrawItem:
     attributes: tuple[VertexAttribute, ...]
     uniforms: tuple[tuple[str, UniformValue], ...]
     lights: bytes
+    light_list: np.ndarray | None
     maps: tuple[tuple[int, TextureMap], ...]
     cull_back_faces: bool
 
@@ -58,14 +64,16 @@ class DrawItem:
 @dataclass(frozen=True)
 class RenderPlan:
     """A whole render: the target (size, RGBA ``dtype``, coverage ``ids``), its clear colour, the
-    draws in order, and what culling skipped: light x object pairs (of ``lit_pairs``, the pairs
-    that could light something) and objects outside the view."""
+    draws in order, the light texture's texels (rows, LIGHT_ROW, 4) when a draw reads it (every
+    scene light, in the scene's order), and what culling skipped: light x object pairs (of
+    ``lit_pairs``, the pairs that could light something) and objects outside the view."""
 
     size: tuple[int, int]
     dtype: str
     ids: bool
     background: Color
     items: tuple[DrawItem, ...]
+    light_texels: np.ndarray | None = None
     lit_pairs: int = 0
     skipped_lights: int = 0
     skipped_objects: tuple[str, ...] = ()
@@ -112,19 +120,48 @@ def front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
     return sorted(range(len(scene.objects)), key=depth.__getitem__)
 
 
+def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
+    """The light texture's RGBA32F texels (rows, LIGHT_ROW, 4): ``lights`` in eye space, each the
+    LIGHT_TEXELS texels of its std140 block entry, rows filled up with zeros."""
+    per_row = LIGHT_ROW // LIGHT_TEXELS
+    texels = np.frombuffer(pack_lights(lights, view), np.float32).reshape(-1, 4)
+    rows = -(-len(lights) // per_row)
+    return np.concatenate([texels, np.zeros((rows * LIGHT_ROW - len(texels), 4), np.float32)]).reshape(rows,
+                                                                                                      LIGHT_ROW, 4)
+
+
+def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
+                lights: tuple[Light, ...], view: np.ndarray, size: tuple[int, int],
+                light_epsilon: float) -> tuple[np.ndarray | None, ClusterGrid | None]:
+    """The light list entries of a draw that reads the light texture (light indices in the scene's
+    order) and, per fragment, its clusters: per vertex the object's one list of ``lights``, per
+    fragment each cluster's of ``candidates``."""
+    if not variant.light_texture:
+        return None, None
+    index = {id(light): i for i, light in enumerate(scene.lights)}
+    if variant.shading == "vertex":
+        return light_list_entries([np.array([index[id(l)] for l in lights], np.int64)]), None
+    indices = np.array([index[id(l)] for l in candidates], np.int64)
+    lists = cluster_lists(scene, obj, candidates, indices, view, size, light_epsilon)
+    return lists.entries, lists.grid
+
+
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
-          lights: tuple[Light, ...], cull_back_faces: bool) -> DrawItem:
+          candidates: tuple[Light, ...], lights: tuple[Light, ...], cull_back_faces: bool,
+          size: tuple[int, int], light_epsilon: float) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights)
+    light_list, clusters = _light_list(scene, obj, variant, candidates, lights, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
-    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1)
+    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
+                        clusters)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
+    block = pack_lights(lights, view) if variant.num_lights else b""
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
-                    tuple(uniforms), pack_lights(lights, view) if lights else b"",
-                    tuple((sampler.unit, texture) for sampler, texture in maps),
+                    tuple(uniforms), block, light_list, tuple((sampler.unit, texture) for sampler, texture in maps),
                     cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))
 
 
@@ -149,6 +186,8 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
         lights = reaching_lights(scene, obj, candidates, light_epsilon)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, lights, cull_back_faces))
-    return RenderPlan(size, dtype, ids, scene.background, tuple(items), lit_pairs, skipped_lights,
+        items.append(_item(scene, index, view, projection, ids, candidates, lights, cull_back_faces, size,
+                           light_epsilon))
+    texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
+    return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,
                       tuple(skipped_objects))

@@ -22,6 +22,7 @@ from .geometry import PRIMITIVE_PARAMS, build_mesh, check_budget, require
 from .model import (
     MATERIAL_TERMS,
     MAX_LIGHTS,
+    MAX_SCENE_LIGHTS,
     AttenuationForm,
     Camera,
     Color,
@@ -61,13 +62,14 @@ class Profile:
     local_viewer: bool
     shading: Shading
     first_light_only: bool  # OpenGL: light 0 is white, lights 1-7 black, unless given
+    max_lights: int  # OpenGL 2.1 has 8; past 8 the shader reads the lights from a texture
 
 
 PROFILES: dict[ProfileName, Profile] = {
     "lecture": Profile(max_exponent=10_000.0, attenuation=None, local_viewer=True, shading="fragment",
-                       first_light_only=False),
+                       first_light_only=False, max_lights=MAX_SCENE_LIGHTS),
     "gl21": Profile(max_exponent=128.0, attenuation="unclamped", local_viewer=False, shading="vertex",
-                    first_light_only=True),
+                    first_light_only=True, max_lights=MAX_LIGHTS),
 }
 MAX_DIVISIONS = 4096  # per mesh parameter: 4096 x 4096 quads is already 33 M triangles
 # Magnitudes the shader's float32 arithmetic handles without overflow, underflow or flushing:
@@ -308,8 +310,9 @@ def _attenuation(value: Any, where: str) -> Vec3:
 def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
     if not isinstance(data, list):
         raise SceneError(where, f"must be an array, not {_json_type(data)}")
-    if len(data) > MAX_LIGHTS:
-        raise SceneError(where, f"at most {MAX_LIGHTS} lights are supported, not {len(data)}")
+    if len(data) > profile.max_lights:
+        in_profile = " in the gl21 profile" if profile.max_lights == MAX_LIGHTS else ""
+        raise SceneError(where, f"at most {profile.max_lights} lights are supported{in_profile}, not {len(data)}")
     return tuple(_light(item, f"{where}[{i}]", i, profile) for i, item in enumerate(data))
 
 

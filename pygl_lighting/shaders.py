@@ -88,7 +88,8 @@ def flatten(name: str) -> str:
 ES_PRIMITIVE_ID_ATTRIBUTE = "a_primitive_id"
 ES_PRIMITIVE_ID_LOCATION = 5
 _ES_PRIMITIVE_ID_VARYING = "v_primitive_id"
-_ES_PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;")
+_ES_PRECISION = ("precision highp float;", "precision highp int;", "precision highp sampler2D;",
+                 "precision highp isampler2D;")
 
 
 def _es_if_output_id(*lines: str) -> list[str]:

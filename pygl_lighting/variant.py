@@ -55,6 +55,7 @@ class ShaderVariant:
     num_directional: int = 1
     num_point: int = 1
     num_spot: int = 0
+    light_texture: bool = False  # the lights (any number) from the light texture, through light lists
     emission_source: SourceKind | None = "object"
     ambient_source: SourceKind | None = "object"
     diffuse_source: SourceKind | None = "object"
@@ -82,7 +83,13 @@ class ShaderVariant:
 
     @property
     def num_lights(self) -> int:
+        """The light block's lights (0 with the light texture)."""
         return self.num_directional + self.num_point + self.num_spot
+
+    @property
+    def lit(self) -> bool:
+        """Whether any light is part of the program (from the block or the texture)."""
+        return self.num_lights > 0 or self.light_texture
 
     @property
     def needs_color(self) -> bool:
@@ -107,7 +114,8 @@ class ShaderVariant:
     @property
     def needs_position(self) -> bool:
         """Whether the lighting reads the eye-space position (per fragment: v_position)."""
-        return bool(self.uses("specular") and self.local_viewer) or self.num_point + self.num_spot > 0
+        return (bool(self.uses("specular") and self.local_viewer) or self.num_point + self.num_spot > 0
+                or self.light_texture)
 
     @property
     def split_specular(self) -> bool:
@@ -117,27 +125,30 @@ class ShaderVariant:
 
 def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
-               modulate: bool, separate_specular: bool, output_id: bool) -> ShaderVariant:
+               modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False) -> ShaderVariant:
     """The variant for these settings with everything that cannot change the result left out:
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
     lights; separate sums differ from one sum only where something comes between the sum and its
     clamp (the texture's modulation, or per-vertex clamping followed by interpolation).
-    ``lights`` = (directional, point, spot) counts; ``sources`` a term's source or None (off)."""
+    ``lights`` = (directional, point, spot) counts, all 0 with ``light_texture`` (any number of
+    lights of any type, from the light texture); ``sources`` a term's source or None (off)."""
     on = dict(sources)
-    if not sum(lights):
+    if light_texture:
+        lights = (0, 0, 0)
+    if not (sum(lights) or light_texture):
         on["diffuse"] = on["specular"] = None
     if not (on["ambient"] or on["diffuse"] or on["specular"]):
-        lights = (0, 0, 0)
+        lights, light_texture = (0, 0, 0), False
     specular = on["specular"] is not None
     if not specular:
         on["shininess"] = None
     nd, np_, ns = lights
     return ShaderVariant(
-        shading=shading, num_directional=nd, num_point=np_, num_spot=ns,
+        shading=shading, num_directional=nd, num_point=np_, num_spot=ns, light_texture=light_texture,
         **{f"{term}_source": on[term] for term in MATERIAL_TERMS},
         specular_model=specular_model if specular else None,
-        attenuation_clamp=attenuation_clamp if np_ + ns else None,
+        attenuation_clamp=attenuation_clamp if np_ + ns or light_texture else None,
         local_viewer=local_viewer if specular else None,
         two_sided=two_sided, output_id=output_id, modulate=modulate,
         separate_specular=separate_specular and specular and (modulate or shading == "vertex"),
@@ -186,13 +197,17 @@ def light_counts(lights: tuple[Light, ...]) -> tuple[int, int, int]:
 def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
                 lights: tuple[Light, ...] | None = None) -> ShaderVariant:
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly, or under
-    ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips)."""
+    ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips): up to
+    MAX_LIGHTS from the light block with compile-time counts (the faster loops), more from the
+    light texture."""
     on = _terms(scene, obj)
+    lights = active_lights(scene, obj) if lights is None else lights
     return normalized(
-        scene.shading, light_counts(active_lights(scene, obj) if lights is None else lights),
+        scene.shading, light_counts(lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
-        modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id)
+        modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
+        light_texture=len(lights) > MAX_LIGHTS)
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
@@ -202,14 +217,18 @@ def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
 @cache
 def light_structure_variants() -> tuple[ShaderVariant, ...]:
     """Every light structure ``variant_for`` can return, with every material term from the object:
-    all light counts, specular models, viewers, attenuation forms and term subsets."""
-    counts = [(nd, np_, ns) for nd, np_, ns in itertools.product(range(MAX_LIGHTS + 1), repeat=3)
-              if nd + np_ + ns <= MAX_LIGHTS]
+    all light counts of the block and the light texture (None), specular models, viewers,
+    attenuation forms and term subsets."""
+    counts: list[tuple[int, int, int] | None] = [
+        (nd, np_, ns) for nd, np_, ns in itertools.product(range(MAX_LIGHTS + 1), repeat=3)
+        if nd + np_ + ns <= MAX_LIGHTS]
+    counts.append(None)
     shadings: tuple[Shading, ...] = ("fragment", "vertex")
     models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
     return _distinct(
-        normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model, clamp, local,
-                   two_sided, modulate=False, separate_specular=False, output_id=output_id)
+        normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
+                   clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
+                   light_texture=lights is None)
         for shading, two_sided, lights, output_id in itertools.product(shadings, (False, True), counts, (False, True))
         for terms in itertools.product((None, "object"), repeat=4)
         for model, local, clamp in itertools.product(models, (True, False), (True, False)))

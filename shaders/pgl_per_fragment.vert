@@ -31,6 +31,9 @@
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8 directional lights (position.w = 0)
 //   PGL_NUM_POINT_LIGHTS       [1]   0..8 point lights (positional, position.w = 1, no cone)
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
+//                              looping over a list of them in u_light_list (pgl_light_list.glsl);
+//                              the PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -59,6 +62,9 @@
 #endif
 #ifndef PGL_NUM_SPOT_LIGHTS
 #define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LIGHT_TEXTURE
+#define PGL_LIGHT_TEXTURE 0
 #endif
 #ifndef PGL_LOCAL_VIEWER
 #define PGL_LOCAL_VIEWER 1
@@ -119,6 +125,9 @@
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
+#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
 #endif
@@ -128,7 +137,7 @@
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0 || PGL_LIGHT_TEXTURE)
 // Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
 #define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
 #define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)

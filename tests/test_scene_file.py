@@ -296,8 +296,8 @@ CASES = [
     pytest.param(put("camera", "near", 100), "camera.near", "must satisfy 0 < near < far", id="near-equals-far"),
     pytest.param(put("camera", "far", 0.05), "camera.near", "must satisfy 0 < near < far", id="far-below-near"),
     # lights
-    pytest.param(put("lights", [{"type": "directional", "to_light": [0, 1, 0]}] * 9), "lights",
-                 "at most 8 lights are supported, not 9", id="lights-9"),
+    pytest.param(put("lights", [{"type": "directional", "to_light": [0, 1, 0]}] * 1025), "lights",
+                 "at most 1024 lights are supported, not 1025", id="lights-1025"),
     pytest.param(put("lights", 0, "to_light", [0, 0, 0]), "lights[0].to_light", "must not be the zero vector",
                  id="directional-to_light-zero"),
     pytest.param(put("lights", 0, "attenuation", [1, 0, 0]), "lights[0].attenuation",
@@ -876,6 +876,15 @@ def test_lecture_profile_allows_what_gl21_rejects():
 
 def test_unknown_profile():
     assert_error(scene_error(broken(put("profile", "gl46"))), "profile", "must be one of 'lecture', 'gl21', not 'gl46'")
+
+
+def test_the_gl21_profile_keeps_opengl_2_1s_eight_lights():
+    data = base()
+    data["profile"] = "gl21"
+    data["lights"] = [{"type": "directional", "to_light": [0, 1, 0]}] * 9
+    assert_error(scene_error(data), "lights", "at most 8 lights are supported in the gl21 profile, not 9")
+    data["lights"] = data["lights"][:8]
+    assert len(parse_scene(data, Path("."), SOURCE).lights) == 8
 
 
 def test_two_sided_lighting_and_back_material():

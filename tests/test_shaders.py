@@ -69,6 +69,13 @@ def test_define_flags_as_a_foreign_app_would_pass_them(pair, pack):
     assert _validate(*(shader_dir() / f"{pack}{name}" for name in pair), defines=d) == ""
 
 
+@pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
+@pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
+def test_the_light_texture_as_a_foreign_app_would_ask_for_it(pair, pack):
+    d = ("-DPGL_LIGHT_TEXTURE=1", "-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POINT_LIGHTS=0")
+    assert _validate(*(shader_dir() / f"{pack}{name}" for name in pair), defines=d) == ""
+
+
 @pytest.mark.parametrize("name", SHIPPED + ES_SHIPPED)
 def test_shipped_files_are_generated_from_the_current_sources(name):
     """The standalone files must be what `python -m pygl_lighting.shaders` makes of shaders/src."""
@@ -81,7 +88,7 @@ def test_es_files_are_es_300_with_highp_and_no_primitive_id():
     for name in ES_SHIPPED:
         es = read_shader(name)
         assert es.startswith("#version 300 es\n"), name
-        assert all(f"precision highp {t};" in es for t in ("float", "int", "sampler2D")), name
+        assert all(f"precision highp {t};" in es for t in ("float", "int", "sampler2D", "isampler2D")), name
         assert "gl_PrimitiveID" not in es, name
 
 
@@ -89,6 +96,8 @@ def test_bad_knob_values_stop_compilation_with_a_message():
     for name in SHIPPED + ES_SHIPPED:
         out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POINT_LIGHTS=8",))
         assert "at most 8 lights" in out, name
+        out = _validate(shader_dir() / name, defines=("-DPGL_LIGHT_TEXTURE=1",))  # the default counts are 1, 1, 0
+        assert "with 1 every PGL_NUM_*_LIGHTS must be 0" in out, name
     for pack in PACKS:
         out = _validate(shader_dir() / f"{pack}pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
         assert "PGL_SPECULAR_MODEL must be" in out
@@ -108,12 +117,12 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant, pack: str = 
 def test_every_host_variant_compiles(tmp_path, pack, stride):
     """Each stage of every variant of both families (every light structure; every material and
     texture configuration), compiled by glslangValidator in batches (one process compiles many
-    files, each on its own), so that all 114,512 take under two minutes (107 s measured). The ES
+    files, each on its own), so that all 115,120 take under two minutes (107 s measured). The ES
     files are the same text with a fixed head, so every 8th variant of each family stands for them."""
     variants = list(all_variants())
     # shaders/README.md quotes these counts.
-    assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97312, 17200)
-    assert len(set(variants)) == len(variants) == 97312 + 17200
+    assert (len(list(light_structure_variants())), len(list(material_variants()))) == (97920, 17200)
+    assert len(set(variants)) == len(variants) == 97920 + 17200
     variants = variants[::stride]
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
 

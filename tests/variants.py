@@ -16,12 +16,14 @@ def stage_interface_variants() -> list[ShaderVariant]:
 
 
 def host_interface_variants() -> list[ShaderVariant]:
-    """The stage interfaces, and one variant for each set of samplers in each shading: together
-    they give every row of the interface tables both values, in every stage that declares it."""
+    """The stage interfaces, one variant for each set of samplers in each shading, and both light
+    storages per shading and sidedness: together they give every row of the interface tables both
+    values, in every stage that declares it."""
     representatives: dict[tuple, ShaderVariant] = {}
     for variant in all_variants():
         representatives.setdefault(_stages(variant), variant)
         representatives.setdefault((variant.shading, frozenset(s.name for s in SAMPLERS if s.needed(variant))), variant)
+        representatives.setdefault((variant.shading, variant.light_texture, variant.two_sided), variant)
     return list(dict.fromkeys(representatives.values()))
 
 

@@ -17,6 +17,9 @@ from ..geometry import build_mesh, require
 from ..interface import (
     LIGHT_BLOCK,
     LIGHT_BLOCK_BINDING,
+    LIGHT_LIST_UNIT,
+    LIGHT_TEXTURE_UNIT,
+    LIST_ROW,
     MeshField,
     ProgramInterface,
     interface_of,
@@ -91,6 +94,9 @@ class Renderer:
         self._targets: OrderedDict[tuple[tuple[int, int], str, bool], _Target] = OrderedDict()
         self._textures: OrderedDict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = OrderedDict()
         self._lights: moderngl.Buffer | None = None  # every draw's light block, at aligned offsets
+        # The light texture (key None) and each draw's light lists (key: its object index), with
+        # the array each was uploaded from: uploaded again only when the plan changes.
+        self._light_data: dict[int | None, tuple[np.ndarray, moderngl.Texture]] = {}
         self._active: dict[ShaderVariant, frozenset[str]] = {}  # checked against the tables
         self._last_plan: tuple[tuple[object, ...], RenderPlan] | None = None
         self.uploads = 0  # how many meshes were uploaded (the tests check caching with it)
@@ -143,6 +149,9 @@ class Renderer:
         vaos = [self._vao(item, program) for item, (program, _) in zip(plan.items, programs)]
         textures = [[(unit, self._texture(texture)) for unit, texture in item.maps] for item in plan.items]
         light_ranges = self._upload_lights([item.lights for item in plan.items])
+        light_texture = None if plan.light_texels is None else self._data_texture(None, plan.light_texels, "f4")
+        light_lists = [None if item.light_list is None else self._data_texture(item.object_index, item.light_list, "i4")
+                       for item in plan.items]
         target = self._target(plan.size, plan.dtype, plan.ids)
 
         ctx = self.ctx
@@ -153,8 +162,8 @@ class Renderer:
             ctx.clear(0.0, 0.0, 0.0, 0.0)  # all-zero bits: integer 0 = background
         target.draw.use()
         ctx.enable(moderngl.DEPTH_TEST)
-        for item, (program, active), vao, units, light_range in zip(plan.items, programs, vaos, textures,
-                                                                    light_ranges):
+        for item, (program, active), vao, units, light_range, light_list in zip(plan.items, programs, vaos, textures,
+                                                                                light_ranges, light_lists):
             if item.cull_back_faces:
                 ctx.enable(moderngl.CULL_FACE)
             else:
@@ -170,6 +179,10 @@ class Renderer:
                     uniform.value = value
             for unit, gl_texture in units:
                 gl_texture.use(unit)
+            if light_list is not None:
+                assert light_texture is not None  # a plan with light lists has the light texture
+                light_texture.use(LIGHT_TEXTURE_UNIT)
+                light_list.use(LIGHT_LIST_UNIT)
             if light_range is not None:
                 assert self._lights is not None
                 cast(moderngl.UniformBlock, program[LIGHT_BLOCK]).binding = LIGHT_BLOCK_BINDING  # a block, by name
@@ -212,6 +225,9 @@ class Renderer:
             target.release()
         if self._lights is not None:
             self._lights.release()
+        for _, texture in self._light_data.values():
+            texture.release()
+        self._light_data.clear()
         self.programs.release()
         for cache in (self._vaos, self._meshes, self._textures, self._targets):
             cache.clear()
@@ -252,6 +268,25 @@ class Renderer:
                 self._lights = self.ctx.buffer(reserve=len(data))
             self._lights.write(bytes(data))
         return ranges
+
+    def _data_texture(self, key: int | None, data: np.ndarray, dtype: str) -> moderngl.Texture:
+        """A texture (nearest, no filtering: texelFetch only) holding ``data``: texels (rows, width,
+        components), or light list entries (``_rows``); uploaded unless ``key``'s texture already
+        holds this very array."""
+        uploaded, texture = self._light_data.get(key, (None, None))
+        if uploaded is data and texture is not None:
+            return texture
+        if texture is not None:
+            texture.release()
+        texels = data if data.ndim == 3 else _rows(data)
+        rows, width, components = texels.shape
+        try:
+            texture = self.ctx.texture((width, rows), components, np.ascontiguousarray(texels), dtype=dtype)
+        except moderngl.Error as exc:
+            raise RenderError(f"cannot create a {width}x{rows} light texture: {exc}") from None
+        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self._light_data[key] = (data, texture)
+        return texture
 
     def _mesh(self, source: MeshSource) -> _GpuMesh:
         gpu = self._meshes.get(source)
@@ -352,6 +387,12 @@ class Renderer:
         """Bind framebuffer 0 before deleting targets: moderngl rebinds the last framebuffer used
         after creating one, and binding a deleted one is GL_INVALID_OPERATION."""
         self.ctx.detect_framebuffer(0).use()
+
+
+def _rows(entries: np.ndarray) -> np.ndarray:
+    """Light list ``entries`` as the rows (rows, LIST_ROW, 1) of ``u_light_list``, the last filled up."""
+    rows = -(-len(entries) // LIST_ROW)
+    return np.concatenate([entries, np.zeros(rows * LIST_ROW - len(entries), np.int32)]).reshape(rows, LIST_ROW, 1)
 
 
 def check_interface(program: moderngl.Program, variant: ShaderVariant) -> frozenset[str]:

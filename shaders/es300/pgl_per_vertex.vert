@@ -3,6 +3,7 @@
 precision highp float;
 precision highp int;
 precision highp sampler2D;
+precision highp isampler2D;
 #ifdef PGL_OUTPUT_ID
 #if PGL_OUTPUT_ID
 layout(location = 5) in int a_primitive_id;
@@ -41,6 +42,9 @@ flat out int v_primitive_id;
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8 directional lights (position.w = 0)
 //   PGL_NUM_POINT_LIGHTS       [1]   0..8 point lights (positional, position.w = 1, no cone)
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
+//                              looping over a list of them in u_light_list (pgl_light_list.glsl);
+//                              the PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -69,6 +73,9 @@ flat out int v_primitive_id;
 #endif
 #ifndef PGL_NUM_SPOT_LIGHTS
 #define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LIGHT_TEXTURE
+#define PGL_LIGHT_TEXTURE 0
 #endif
 #ifndef PGL_LOCAL_VIEWER
 #define PGL_LOCAL_VIEWER 1
@@ -129,6 +136,9 @@ flat out int v_primitive_id;
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
+#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
 #endif
@@ -138,7 +148,7 @@ flat out int v_primitive_id;
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0 || PGL_LIGHT_TEXTURE)
 // Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
 #define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
 #define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)
@@ -200,6 +210,80 @@ layout(std140) uniform pgl_LightBlock {
 };
 #endif
 // ---- end of pgl_parameters.glsl ------------------------------------------------------------
+// per vertex the object has one light list (pgl_light_list.glsl)
+#define PGL_LIGHT_CLUSTERS 0
+// ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
+//
+// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop); otherwise the
+// lights are the uniform block's u_light[] (pgl_parameters.glsl), looped over with compile-time
+// counts. Textures, not a block or a buffer texture, because they work unchanged in GL 3.3 core
+// and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
+//
+// Uniforms
+//   sampler2D u_light_texture   RGBA32F, PGL_LIGHT_TEXELS texels a light, the fields of
+//       pgl_LightSourceParameters in their order (the same 96 bytes as a block entry); light i's
+//       texel j at texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
+//   isampler2D u_light_list     R32I, entry e at (e % PGL_LIST_ROW, e / PGL_LIST_ROW):
+//       entries 0..n are the offsets of n lists (list c holds the entries offset[c]..offset[c+1]),
+//       then the lists' light indices. Per vertex there is one list, the object's. Per fragment
+//       (PGL_LIGHT_CLUSTERS) there is one per cluster of the view: a screen tile of
+//       u_light_tile_size pixels square times a slice of eye-space depth; u_light_clusters holds
+//       the counts (tiles across, tiles up, depth slices) and u_light_depths = (z0, s) with slice
+//       floor(s * log(depth / z0)). The host leaves a light out of a list only where it proved
+//       that the light cannot change a point of that cluster (pygl_lighting.culling).
+
+#if PGL_LIGHT_TEXTURE
+#define PGL_LIGHT_TEXELS 6
+#define PGL_LIGHT_ROW 384
+#define PGL_LIST_ROW 1024
+
+uniform sampler2D u_light_texture;
+uniform isampler2D u_light_list;
+#if PGL_LIGHT_CLUSTERS
+uniform ivec3 u_light_clusters;
+uniform int u_light_tile_size;
+uniform vec2 u_light_depths;
+#endif
+
+/// Entry ``e`` of the light lists.
+int pgl_list_entry(int e)
+{
+    return texelFetch(u_light_list, ivec2(e % PGL_LIST_ROW, e / PGL_LIST_ROW), 0).r;
+}
+
+/// Texel ``j`` of light ``index``.
+vec4 pgl_light_texel(int index, int j)
+{
+    int t = PGL_LIGHT_TEXELS * index + j;
+    return texelFetch(u_light_texture, ivec2(t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW), 0);
+}
+
+/// Light ``index`` of the light texture.
+pgl_LightSourceParameters pgl_fetch_light(int index)
+{
+    vec4 spot = pgl_light_texel(index, 4);
+    vec4 attenuation = pgl_light_texel(index, 5);
+    return pgl_LightSourceParameters(pgl_light_texel(index, 0), pgl_light_texel(index, 1), pgl_light_texel(index, 2),
+                                     pgl_light_texel(index, 3), spot.xyz, spot.w,
+                                     attenuation.x, attenuation.y, attenuation.z, attenuation.w);
+}
+
+/// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
+/// its cluster's per fragment, the object's per vertex.
+ivec2 pgl_light_range(vec3 P)
+{
+#if PGL_LIGHT_CLUSTERS
+    ivec2 tile = min(ivec2(gl_FragCoord.xy) / u_light_tile_size, u_light_clusters.xy - 1);
+    int slice = int(floor(u_light_depths.y * log(max(-P.z, 1e-30) / u_light_depths.x)));
+    slice = clamp(slice, 0, u_light_clusters.z - 1);
+    int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
+    return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
+#else
+    return ivec2(pgl_list_entry(0), pgl_list_entry(1));
+#endif
+}
+#endif
+// ---- end of pgl_light_list.glsl ------------------------------------------------------------
 // ---- pgl_lighting.glsl: the historical OpenGL lighting equation (pygl_lighting) -----------
 //
 //   colour = k_emission
@@ -230,7 +314,8 @@ layout(std140) uniform pgl_LightBlock {
 //   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
 //     0 unclamped (instead of 1/0).
 //
-// The structs and uniforms it reads are declared in pgl_parameters.glsl.
+// The structs and uniforms it reads are declared in pgl_parameters.glsl, and with
+// PGL_LIGHT_TEXTURE the light lists in pgl_light_list.glsl.
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -352,6 +437,19 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
     }
     for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
         pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
+    }
+#endif
+#if PGL_LIGHT_TEXTURE
+    // Lights of every type from the texture: a spotlight's cutoff is at most 90 degrees
+    // (cos >= 0), a point light's 180 (cos = -1).
+    ivec2 range = pgl_light_range(P);
+    for (int e = range.x; e < range.y; ++e) {
+        pgl_LightSourceParameters light = pgl_fetch_light(pgl_list_entry(e));
+        if (light.position.w == 0.0) {
+            pgl_add_light(sums, light, material, N, pgl_safe_normalize(light.position.xyz), V, 1.0);
+        } else {
+            pgl_add_positional_light(sums, light, material, P, N, V, light.spotCosCutoff >= 0.0);
+        }
     }
 #endif
     return sums;

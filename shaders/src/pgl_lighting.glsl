@@ -28,7 +28,8 @@
 //   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
 //     0 unclamped (instead of 1/0).
 //
-// The structs and uniforms it reads are declared in pgl_parameters.glsl.
+// The structs and uniforms it reads are declared in pgl_parameters.glsl, and with
+// PGL_LIGHT_TEXTURE the light lists in pgl_light_list.glsl.
 
 /// v / |v|, and the zero vector for a zero-length v (where normalize() is undefined).
 vec3 pgl_safe_normalize(vec3 v)
@@ -150,6 +151,19 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
     }
     for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
         pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
+    }
+#endif
+#if PGL_LIGHT_TEXTURE
+    // Lights of every type from the texture: a spotlight's cutoff is at most 90 degrees
+    // (cos >= 0), a point light's 180 (cos = -1).
+    ivec2 range = pgl_light_range(P);
+    for (int e = range.x; e < range.y; ++e) {
+        pgl_LightSourceParameters light = pgl_fetch_light(pgl_list_entry(e));
+        if (light.position.w == 0.0) {
+            pgl_add_light(sums, light, material, N, pgl_safe_normalize(light.position.xyz), V, 1.0);
+        } else {
+            pgl_add_positional_light(sums, light, material, P, N, V, light.spotCosCutoff >= 0.0);
+        }
     }
 #endif
     return sums;

@@ -17,6 +17,9 @@
 
 #include "pgl_config.glsl"
 #include "pgl_parameters.glsl"
+// per fragment each cluster of the view has its own light list (pgl_light_list.glsl)
+#define PGL_LIGHT_CLUSTERS PGL_LIGHT_TEXTURE
+#include "pgl_light_list.glsl"
 #include "pgl_lighting.glsl"
 #include "pgl_material.glsl"
 #include "pgl_texture_env.glsl"

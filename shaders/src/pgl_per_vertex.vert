@@ -27,6 +27,9 @@
 
 #include "pgl_config.glsl"
 #include "pgl_parameters.glsl"
+// per vertex the object has one light list (pgl_light_list.glsl)
+#define PGL_LIGHT_CLUSTERS 0
+#include "pgl_light_list.glsl"
 #include "pgl_lighting.glsl"
 #include "pgl_material.glsl"
 

@@ -1,0 +1,72 @@
+// ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
+//
+// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop); otherwise the
+// lights are the uniform block's u_light[] (pgl_parameters.glsl), looped over with compile-time
+// counts. Textures, not a block or a buffer texture, because they work unchanged in GL 3.3 core
+// and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
+//
+// Uniforms
+//   sampler2D u_light_texture   RGBA32F, PGL_LIGHT_TEXELS texels a light, the fields of
+//       pgl_LightSourceParameters in their order (the same 96 bytes as a block entry); light i's
+//       texel j at texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
+//   isampler2D u_light_list     R32I, entry e at (e % PGL_LIST_ROW, e / PGL_LIST_ROW):
+//       entries 0..n are the offsets of n lists (list c holds the entries offset[c]..offset[c+1]),
+//       then the lists' light indices. Per vertex there is one list, the object's. Per fragment
+//       (PGL_LIGHT_CLUSTERS) there is one per cluster of the view: a screen tile of
+//       u_light_tile_size pixels square times a slice of eye-space depth; u_light_clusters holds
+//       the counts (tiles across, tiles up, depth slices) and u_light_depths = (z0, s) with slice
+//       floor(s * log(depth / z0)). The host leaves a light out of a list only where it proved
+//       that the light cannot change a point of that cluster (pygl_lighting.culling).
+
+#if PGL_LIGHT_TEXTURE
+#define PGL_LIGHT_TEXELS 6
+#define PGL_LIGHT_ROW 384
+#define PGL_LIST_ROW 1024
+
+uniform sampler2D u_light_texture;
+uniform isampler2D u_light_list;
+#if PGL_LIGHT_CLUSTERS
+uniform ivec3 u_light_clusters;
+uniform int u_light_tile_size;
+uniform vec2 u_light_depths;
+#endif
+
+/// Entry ``e`` of the light lists.
+int pgl_list_entry(int e)
+{
+    return texelFetch(u_light_list, ivec2(e % PGL_LIST_ROW, e / PGL_LIST_ROW), 0).r;
+}
+
+/// Texel ``j`` of light ``index``.
+vec4 pgl_light_texel(int index, int j)
+{
+    int t = PGL_LIGHT_TEXELS * index + j;
+    return texelFetch(u_light_texture, ivec2(t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW), 0);
+}
+
+/// Light ``index`` of the light texture.
+pgl_LightSourceParameters pgl_fetch_light(int index)
+{
+    vec4 spot = pgl_light_texel(index, 4);
+    vec4 attenuation = pgl_light_texel(index, 5);
+    return pgl_LightSourceParameters(pgl_light_texel(index, 0), pgl_light_texel(index, 1), pgl_light_texel(index, 2),
+                                     pgl_light_texel(index, 3), spot.xyz, spot.w,
+                                     attenuation.x, attenuation.y, attenuation.z, attenuation.w);
+}
+
+/// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
+/// its cluster's per fragment, the object's per vertex.
+ivec2 pgl_light_range(vec3 P)
+{
+#if PGL_LIGHT_CLUSTERS
+    ivec2 tile = min(ivec2(gl_FragCoord.xy) / u_light_tile_size, u_light_clusters.xy - 1);
+    int slice = int(floor(u_light_depths.y * log(max(-P.z, 1e-30) / u_light_depths.x)));
+    slice = clamp(slice, 0, u_light_clusters.z - 1);
+    int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
+    return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
+#else
+    return ivec2(pgl_list_entry(0), pgl_list_entry(1));
+#endif
+}
+#endif
+// ---- end of pgl_light_list.glsl ------------------------------------------------------------

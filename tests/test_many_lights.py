@@ -1,0 +1,151 @@
+"""More lights than the light block holds: the light texture with per-object (per vertex) and
+clustered (per fragment) light lists, proven by the oracle of every light."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pygl_lighting.clusters import ClusterLists, cluster_boxes, cluster_lists, light_list_entries
+from pygl_lighting.culling import LIGHT_EPSILON, attenuation_maxima, light_bound, light_bounds, light_strengths
+from pygl_lighting.interface import LIGHT_ROW, LIGHT_TEXELS, LIST_ROW, ClusterGrid
+from pygl_lighting.oracle import interpolate, reference_image
+from pygl_lighting.plan import plan_render
+from pygl_lighting.shaders import SOURCE_DIR, shader_dir
+from pygl_lighting.transforms import view_matrix
+from pygl_lighting.variant import active_lights
+from pygl_lighting.verify import check_scene
+
+from .many_lights import lamp_grid_scene
+
+SIZE = (80, 60)
+# Lamps that reach a grid cell or two above the epsilon (about 2 units: each cluster keeps a few),
+# and lamps that reach everywhere (each cluster keeps all).
+STEEP, GENTLE = 4e6, 40.0
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("count, quadratic", [(9, GENTLE), (64, GENTLE), (64, STEEP), (1024, STEEP)],
+                         ids=["9", "64", "64-steep", "1024-steep"])
+def test_many_lights_pass_check_against_every_light(renderer, shading, count, quadratic):
+    scene = lamp_grid_scene(count, quadratic=quadratic, shading=shading)
+    check = check_scene(renderer, scene, SIZE)
+    assert check.report.passed, check.report
+    plan = renderer.last_plan
+    assert plan is not None and plan.light_texels is not None
+    ground = next(item for item in plan.items if item.name == "ground")
+    assert ground.variant.light_texture and ground.variant.num_lights == 0 and ground.lights == b""
+    if quadratic == GENTLE:
+        assert check.frame.color[..., :3].max() > 0.2  # the lamps light the ground
+
+
+def test_1024_gentle_lights_pass_check_per_fragment(renderer):
+    """Every lamp reaches every pixel: the lists hold all 1024 everywhere."""
+    check = check_scene(renderer, lamp_grid_scene(1024, quadratic=4000.0), (48, 36))
+    assert check.report.passed, check.report
+
+
+def test_up_to_eight_lights_keep_the_light_block(renderer):
+    plan = plan_render(lamp_grid_scene(8), SIZE)
+    assert plan.light_texels is None
+    assert all(not item.variant.light_texture and item.light_list is None for item in plan.items)
+
+
+def _ground_lists(scene, size=SIZE, epsilon=LIGHT_EPSILON) -> tuple[ClusterLists, tuple]:
+    ground = scene.objects[0]
+    lights = active_lights(scene, ground)
+    return cluster_lists(scene, ground, lights, np.arange(len(lights)), view_matrix(scene.camera), size,
+                         epsilon), lights
+
+
+def _pixel_clusters(lists: ClusterLists, scene, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The ground's eye-space surface points (k, 3) at its covered pixels, as the oracle finds
+    them, and each pixel's cluster as the fragment shader finds it (pgl_light_list.glsl), in float64."""
+    height, width = ids.shape[:2]
+    batches = [s for s in interpolate(scene, ids, space="eye") if s.object == 0]
+    position = np.concatenate([s.points.position for s in batches], axis=1).T
+    rows, cols = np.divmod(np.concatenate([s.pixels for s in batches]), width)
+    (nx, ny, slices), (z0, scale), tile = lists.grid.counts, lists.grid.depths, lists.grid.tile_size
+    tx, ty = np.minimum(cols // tile, nx - 1), np.minimum((height - 1 - rows) // tile, ny - 1)
+    s = np.clip(np.floor(scale * np.log(-position[:, 2] / z0)).astype(int), 0, slices - 1)
+    return position, (s * ny + ty) * nx + tx
+
+
+def test_every_ground_point_lies_in_the_box_of_its_cluster(renderer):
+    """The fragment shader's cluster of each covered pixel (from its pixel and eye-space depth)
+    holds the surface point the oracle finds there, so the bound over the box bounds the light."""
+    scene = lamp_grid_scene(64, quadratic=STEEP)
+    lists, _ = _ground_lists(scene)
+    ids = renderer.render(scene, SIZE, "f4", ids=True).ids
+    position, cluster = _pixel_clusters(lists, scene, ids)
+    lo, hi = cluster_boxes(scene.camera, lists.grid, SIZE)
+    assert len(np.unique(cluster)) > 20
+    assert np.all(lo[cluster] <= position) and np.all(position <= hi[cluster])
+
+
+def test_the_lights_cut_from_a_cluster_sum_to_at_most_epsilon_there():
+    scene = lamp_grid_scene(64, quadratic=STEEP)
+    lists, lights = _ground_lists(scene)
+    lo, hi = cluster_boxes(scene.camera, lists.grid, SIZE)
+    view = view_matrix(scene.camera)
+    eye = np.array([view[:3, :3] @ np.asarray(l.vector) + view[:3, 3] for l in lights])
+    strength = light_strengths(scene, scene.objects[0], lights)
+    sizes = []
+    for c in range(len(lo)):
+        cut = np.setdiff1d(np.arange(len(lights)), lists.cluster(c))
+        gap = np.maximum(np.maximum(lo[c] - eye[cut], eye[cut] - hi[c]), 0.0)
+        bounds = strength[cut] * attenuation_maxima(scene, tuple(lights[i] for i in cut), np.linalg.norm(gap, axis=1))
+        assert bounds.sum() <= LIGHT_EPSILON, c
+        sizes.append(len(lists.cluster(c)))
+    assert min(sizes) > 0 and max(sizes) < len(lights)  # the steep lamps are culled, not all kept everywhere
+
+
+def test_dropping_one_light_from_one_cluster_fails_check(renderer):
+    """The lists are what check verifies: one light fewer in one cluster (the fullest cluster of the
+    ground's pixels, its nearest light) puts those pixels far beyond check's tolerance (2e-5)."""
+    scene = lamp_grid_scene(64, quadratic=GENTLE)
+    plan = plan_render(scene, SIZE, ids=True)
+    index = next(i for i, item in enumerate(plan.items) if item.name == "ground")
+    ground = plan.items[index]
+    assert ground.light_list is not None
+    lists = ClusterLists(_grid(ground), ground.light_list)
+    assert np.array_equal(lists.entries, _ground_lists(scene)[0].entries)  # the plan's are these
+    frame = renderer.render_plan(plan)
+    assert frame.ids is not None
+    reference = reference_image(scene, frame.ids)
+    assert np.abs(frame.color - reference).max() < 1e-4
+    position, cluster = _pixel_clusters(lists, scene, frame.ids)
+    target = int(np.bincount(cluster).argmax())
+    kept = [lists.cluster(c) for c in range(int(np.prod(lists.grid.counts)))]
+    centre = position[cluster == target].mean(axis=0)
+    view = view_matrix(scene.camera)
+    distance = [np.linalg.norm(view[:3, :3] @ np.asarray(scene.lights[i].vector) + view[:3, 3] - centre)
+                for i in kept[target]]
+    kept[target] = np.delete(kept[target], int(np.argmin(distance)))
+    broken = replace(ground, light_list=light_list_entries(kept))
+    broken_plan = replace(plan, items=plan.items[:index] + (broken,) + plan.items[index + 1:])
+    assert np.abs(renderer.render_plan(broken_plan).color - reference).max() > 1e-3
+
+
+def _grid(item) -> ClusterGrid:
+    """The cluster grid a draw item's uniforms carry."""
+    values = dict(item.uniforms)
+    return ClusterGrid(values["u_light_tile_size"], tuple(values["u_light_clusters"]), tuple(values["u_light_depths"]))
+
+
+def test_the_light_texture_layout_is_the_shaders():
+    text = (shader_dir() / SOURCE_DIR / "pgl_light_list.glsl").read_text()
+    defined = dict(re.findall(r"^#define (PGL_\w+) (\d+)$", text, re.M))
+    assert defined == {"PGL_LIGHT_TEXELS": str(LIGHT_TEXELS), "PGL_LIGHT_ROW": str(LIGHT_ROW),
+                       "PGL_LIST_ROW": str(LIST_ROW)}
+    assert LIGHT_ROW % LIGHT_TEXELS == 0
+
+
+def test_the_object_bound_is_the_lights_bound_one_by_one():
+    scene = lamp_grid_scene(64, quadratic=STEEP)
+    ground = scene.objects[0]
+    bounds = light_bounds(scene, ground, scene.lights)
+    assert bounds == pytest.approx([light_bound(scene, ground, l) for l in scene.lights])
