@@ -4,10 +4,11 @@ The view is cut into clusters: screen tiles of ``TILE_SIZE`` pixels square, time
 eye-space depth, logarithmic over the object's depth range. A fragment of the object lies in the
 cluster of its pixel and depth, so a light's largest contribution to it is bounded by
 ``culling``'s bound at the nearest distance between the light and that cluster's box (or the
-object's bounding sphere, whichever is farther). Each cluster's list leaves out the weakest lights
-whose bounds sum to at most epsilon, as ``culling.reaching_lights`` does for a whole object, so the
-image differs from the all-lights one by at most epsilon per channel; the oracle keeps every light
-(up to its own proven 1e-7), so ``check`` verifies the lists on every render.
+object's bounding sphere, whichever is farther). Each cluster's list leaves out lights whose
+bounds are each below epsilon (1e-7), weakest first while they sum to at most
+``culling.MANY_LIGHTS_TAIL`` (4e-6), so the image differs from the all-lights one by at most that
+per channel; the oracle skips by the same rule on its own, finer bound (the points it shades), so
+``check`` verifies the lists on every render.
 
 The fragment shader finds its cluster from ``gl_FragCoord`` and its interpolated eye-space depth:
 the boxes are widened by ``_MARGIN`` (relative) so that float32 rounding at a boundary cannot put
@@ -16,19 +17,28 @@ a point in a cluster whose box does not hold it.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .culling import attenuation_maxima, bounding_sphere, kept_lights, light_strengths, spot_maxima
+from .culling import (
+    MANY_LIGHTS_TAIL,
+    attenuation_maxima,
+    attenuations,
+    bounding_sphere,
+    kept_lights,
+    light_strengths,
+    spot_maxima,
+)
 from .interface import ClusterGrid
 from .model import Camera, Light, Scene, SceneObject
 
 TILE_SIZE = 32  # pixels; a tile's side
 MAX_SLICES = 16  # depth slices over an object's depth range
 _MARGIN = 1e-4  # relative widening of each cluster's box: far above float32's rounding of depth and pixel
-_CHUNK = 2048  # clusters whose bounds are computed at once (memory: chunk x lights floats)
+BLOCK = 4  # tiles a side of the blocks whose lights are chosen first (see cluster_lists)
 
 
 @dataclass(frozen=True)
@@ -96,22 +106,64 @@ def cluster_boxes(camera: Camera, grid: ClusterGrid, size: tuple[int, int]) -> t
 def cluster_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
                   view: np.ndarray, size: tuple[int, int], epsilon: float) -> ClusterLists:
     """The light lists of ``obj``'s clusters at ``size``: of ``lights`` (with their ``indices`` in
-    the light texture), each cluster keeps all but the weakest whose bounds there sum to at most
-    ``epsilon`` (0 keeps every light everywhere)."""
+    the light texture), each cluster leaves out lights whose bounds there are each at most
+    ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first (``epsilon`` 0 keeps every light
+    everywhere); a cluster whose box misses the object's bounding sphere holds none of its
+    fragments and gets an empty list.
+
+    Two steps, each with half the tail: a block of BLOCK x BLOCK tiles of one slice keeps the
+    lights that its whole box does not let skip, and each of its clusters skips from those. A light
+    skipped by the block is bounded at each of its clusters by its bound over the block, so each
+    cluster's skipped lights still sum to at most MANY_LIGHTS_TAIL."""
     grid = cluster_grid(scene.camera, obj, view, size)
     lo, hi = cluster_boxes(scene.camera, grid, size)
-    positional = np.array([l.type == "positional" for l in lights])
-    eye = np.array([view[:3, :3] @ np.asarray(l.vector, np.float64) + view[:3, 3] for l in lights]).reshape(-1, 3)
-    centre, radius = bounding_sphere(obj)
-    centre = view[:3, :3] @ centre + view[:3, 3]
-    object_distance = np.maximum(np.linalg.norm(eye - centre, axis=1) - radius, 0.0)
-    strength = light_strengths(scene, obj, lights) * spot_maxima(obj, lights)
-    lists: list[np.ndarray] = []
-    for start in range(0, len(lo), _CHUNK):
-        gap = np.maximum(np.maximum(lo[start:start + _CHUNK, None] - eye, eye - hi[start:start + _CHUNK, None]), 0.0)
-        distance = np.maximum(np.linalg.norm(gap, axis=2), object_distance)  # (clusters, lights)
-        with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
-            bounds = np.where(strength > 0.0, strength * np.where(positional, attenuation_maxima(
-                scene, lights, distance), 1.0), 0.0)
-        lists += [indices[keep] for keep in kept_lights(bounds, epsilon)]
+    bound = _Bound(scene, obj, lights, view)
+    nx, ny, slices = grid.counts
+    lists: list[np.ndarray] = [_EMPTY] * len(lo)
+    budget = MANY_LIGHTS_TAIL / 2.0 if epsilon > 0.0 else 0.0
+    for s, by, bx in itertools.product(range(slices), range(0, ny, BLOCK), range(0, nx, BLOCK)):
+        j, i = np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")
+        clusters = ((s * ny + j) * nx + i).ravel()
+        clusters = clusters[_box_distance(lo[clusters], hi[clusters], bound.centre[None])[:, 0] <= bound.radius]
+        if not len(clusters):
+            continue
+        block_lo, block_hi = lo[clusters].min(axis=0), hi[clusters].max(axis=0)
+        candidates = np.flatnonzero(kept_lights(bound(block_lo[None], block_hi[None])[0], budget, epsilon))
+        kept = kept_lights(bound(lo[clusters], hi[clusters], candidates), budget, epsilon)
+        for c, keep in zip(clusters, kept):
+            lists[c] = indices[candidates[keep]]
     return ClusterLists(grid, light_list_entries(lists))
+
+
+_EMPTY = np.zeros(0, np.int64)
+
+
+def _box_distance(lo: np.ndarray, hi: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distances (boxes, points) from boxes (lo, hi each (boxes, 3)) to ``points`` (points, 3)."""
+    gap = np.maximum(np.maximum(lo[:, None] - points, points - hi[:, None]), 0.0)
+    distance: np.ndarray = np.linalg.norm(gap, axis=-1)
+    return distance
+
+
+class _Bound:
+    """culling's bound of each light over eye-space boxes intersected with ``obj``'s bounding sphere:
+    at the farther of the nearest distances to the box and to the sphere."""
+
+    def __init__(self, scene: Scene, obj: SceneObject, lights: tuple[Light, ...], view: np.ndarray) -> None:
+        self.scene, self.attenuations = scene, attenuations(lights)
+        self.positional = np.array([l.type == "positional" for l in lights], bool)
+        self.eye = np.array([view[:3, :3] @ np.asarray(l.vector, np.float64) + view[:3, 3]
+                             for l in lights]).reshape(-1, 3)
+        centre, self.radius = bounding_sphere(obj)
+        self.centre = view[:3, :3] @ centre + view[:3, 3]
+        self.object_distance = np.maximum(np.linalg.norm(self.eye - self.centre, axis=1) - self.radius, 0.0)
+        self.strength = light_strengths(scene, obj, lights) * spot_maxima(obj, lights)
+
+    def __call__(self, lo: np.ndarray, hi: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
+        """The bounds (boxes, lights) of the lights ``which`` (default: all) over the boxes."""
+        which = np.arange(len(self.strength)) if which is None else which
+        distance = np.maximum(_box_distance(lo, hi, self.eye[which]), self.object_distance[which])
+        attenuation = attenuation_maxima(self.scene, self.attenuations[which], distance)
+        strength = self.strength[which]
+        with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
+            return np.where(strength > 0.0, strength * np.where(self.positional[which], attenuation, 1.0), 0.0)

@@ -48,6 +48,11 @@ from .transforms import model_matrix, transform_points
 # 1.2e-7) and a 40,000th of an 8-bit step; the shader's own float32 arithmetic is off by more (about
 # 1e-6), so a skip moves an 8-bit value only where the GPU's rounding already decides it by chance.
 LIGHT_EPSILON = 1e-7
+# With more lights than the light block holds, each light below LIGHT_EPSILON where it is left out
+# (per view cluster, and in the oracle per batch of pixels) but their sum up to this: the tails of
+# hundreds of attenuated lights, 1/(c2 d^2) each, add up to more than LIGHT_EPSILON everywhere, while
+# 4e-6 is a fifth of check's float32 tolerance (2e-5) and a thousandth of an 8-bit step.
+MANY_LIGHTS_TAIL = 4e-6
 # Angular margin on a spotlight's cone: the GPU compares -L.D with cos(cutoff) in float32.
 _CONE_MARGIN_RAD = 1e-3
 # The primitives that are closed surfaces (the plane is open: from below it shows its back).
@@ -70,10 +75,15 @@ def bounding_sphere(obj: SceneObject) -> tuple[np.ndarray, float]:
     return m[:3, :3] @ centre + m[:3, 3], radius * float(np.linalg.norm(m[:3, :3], 2))
 
 
-def attenuation_maxima(scene: Scene, lights: tuple[Light, ...], distance: np.ndarray) -> np.ndarray:
-    """f_att's largest value (..., lights) over points at least ``distance`` from each light (c >= 0,
-    so the denominator is smallest there); unclamped, a zero denominator is unbounded."""
-    c = np.array([l.attenuation for l in lights], np.float64).reshape(-1, 3)
+def attenuations(lights: tuple[Light, ...]) -> np.ndarray:
+    """The lights' attenuation coefficients (lights, 3): c0, c1, c2."""
+    return np.array([l.attenuation for l in lights], np.float64).reshape(-1, 3)
+
+
+def attenuation_maxima(scene: Scene, c: np.ndarray, distance: np.ndarray) -> np.ndarray:
+    """f_att's largest value (..., lights) over points at least ``distance`` from each light with
+    coefficients ``c`` (lights, 3; ``attenuations``): c >= 0, so the denominator is smallest
+    there; unclamped, a zero denominator is unbounded."""
     denominator = c[:, 0] + c[:, 1] * distance + c[:, 2] * distance * distance
     if scene.attenuation == "clamped":
         return 1.0 / np.maximum(denominator, 1.0)
@@ -120,7 +130,8 @@ def light_bounds(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> n
     positional = np.array([l.type == "positional" for l in lights], bool)
     positions = np.array([l.vector for l in lights], np.float64).reshape(-1, 3)
     d_min = np.maximum(np.linalg.norm(positions - centre, axis=1) - radius, 0.0)
-    factor = np.where(positional, attenuation_maxima(scene, lights, d_min) * spot_maxima(obj, lights), 1.0)
+    attenuation = attenuation_maxima(scene, attenuations(lights), d_min)
+    factor = np.where(positional, attenuation * spot_maxima(obj, lights), 1.0)
     strength = light_strengths(scene, obj, lights)
     with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
         return np.where(strength > 0.0, factor * strength, 0.0)
@@ -131,11 +142,14 @@ def light_bound(scene: Scene, obj: SceneObject, light: Light) -> float:
     return float(light_bounds(scene, obj, (light,))[0])
 
 
-def kept_lights(bounds: np.ndarray, epsilon: float) -> np.ndarray:
+def kept_lights(bounds: np.ndarray, epsilon: float, each: float | None = None) -> np.ndarray:
     """Which lights stay, per row of ``bounds`` (..., lights): all but the weakest whose bounds sum
-    to at most ``epsilon`` (0 keeps them all)."""
+    to at most ``epsilon`` (0 keeps them all); with ``each``, only lights whose own bound is at
+    most ``each`` may be left out."""
     if epsilon <= 0.0:
         return np.ones(bounds.shape, bool)
+    if each is not None:
+        bounds = np.where(bounds <= each, bounds, np.inf)
     order = np.argsort(bounds, axis=-1, kind="stable")
     skipped = np.cumsum(np.take_along_axis(bounds, order, axis=-1), axis=-1) <= epsilon
     kept = np.ones(bounds.shape, bool)
@@ -150,6 +164,15 @@ def reaching_lights(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], e
         return lights
     kept = kept_lights(light_bounds(scene, obj, lights), epsilon)
     return tuple(light for light, keep in zip(lights, kept) if keep)
+
+
+def strongest_lights(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], count: int) -> tuple[Light, ...]:
+    """The ``count`` of ``lights`` with the largest bounds on ``obj`` (in their order): not a proven
+    skip, a baseline for comparisons."""
+    if len(lights) <= count:
+        return lights
+    keep = set(np.argsort(-light_bounds(scene, obj, lights), kind="stable")[:count].tolist())
+    return tuple(light for i, light in enumerate(lights) if i in keep)
 
 
 def in_view(camera: Camera, aspect: float, obj: SceneObject, view: np.ndarray) -> bool:

@@ -26,7 +26,7 @@ from typing import Literal
 
 import numpy as np
 
-from .culling import attenuation_maxima, kept_lights, light_strengths
+from .culling import MANY_LIGHTS_TAIL, attenuation_maxima, attenuations, kept_lights, light_strengths
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
@@ -36,8 +36,8 @@ from .transforms import light_vector, model_matrix, normal_matrix, projection_ma
 
 LightingSpace = Literal["eye", "world"]
 _CHUNK = 8192  # pixels per batch
-# The most a light may give a pixel, summed over the lights the oracle leaves out (1e-7 per
-# channel, below float32's resolution of a colour near 1); scenes of at most MAX_LIGHTS keep all.
+# The most a light the oracle leaves out may give a pixel (1e-7 per channel, below float32's
+# resolution of a colour near 1); scenes of at most MAX_LIGHTS keep every light.
 ORACLE_SKIP = 1e-7
 _TILE = 32  # pixels: the side of the tiles a batch is made of (8 of them)
 
@@ -416,10 +416,11 @@ class _SceneLights:
 
 
 def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: np.ndarray) -> tuple[Light, ...]:
-    """The scene's lights less the weakest whose largest contributions to one channel at any of
-    ``positions`` (3, n; in the space ``to_space`` maps world space to, a rigid motion) sum to at
-    most ORACLE_SKIP (``culling``'s bound at the nearest distance to the points' bounding box,
-    widened by a millionth of its size for the float32 nudges of ``float32_reach``)."""
+    """The lights that reach ``positions`` (3, n; in the space ``to_space`` maps world space to,
+    a rigid motion): every light of a scene of at most MAX_LIGHTS; of more, all but the weakest
+    whose largest contributions to one channel at any of the points are each at most ORACLE_SKIP
+    and sum to at most ``culling.MANY_LIGHTS_TAIL`` (``culling``'s bound at the nearest distance to
+    the points' bounding box, widened by a millionth of its size for ``float32_reach``'s nudges)."""
     lights = scene.lights
     if not len(positions.T) or len(lights) <= MAX_LIGHTS:
         return lights
@@ -431,8 +432,8 @@ def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: n
     strength = light_strengths(scene, obj, lights)
     with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
         bounds = np.where(strength > 0.0, strength * np.where(
-            positional, attenuation_maxima(scene, lights, np.linalg.norm(gap, axis=1)), 1.0), 0.0)
-    return tuple(l for l, keep in zip(lights, kept_lights(bounds, ORACLE_SKIP)) if keep)
+            positional, attenuation_maxima(scene, attenuations(lights), np.linalg.norm(gap, axis=1)), 1.0), 0.0)
+    return tuple(l for l, keep in zip(lights, kept_lights(bounds, MANY_LIGHTS_TAIL, ORACLE_SKIP)) if keep)
 
 
 def _scene_lights(scene: Scene, obj: SceneObject, samples: SurfaceSamples) -> _SceneLights:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .clusters import cluster_lists, light_list_entries
-from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights
+from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights, strongest_lights
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
     ATTRIBUTES,
@@ -167,12 +167,14 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
                 light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True,
-                cull_back_faces: bool = True) -> RenderPlan:
+                cull_back_faces: bool = True, strongest: int | None = None) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
     light), objects wholly outside the view are not drawn unless ``cull_outside_view`` is False, and
-    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False."""
+    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False. With
+    ``strongest`` an object keeps only that many of its lights, the strongest by culling's bound:
+    an approximation (``check`` fails it), the baseline the many-lights benchmark times against."""
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
@@ -184,6 +186,8 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
             continue
         candidates = active_lights(scene, obj)
         lights = reaching_lights(scene, obj, candidates, light_epsilon)
+        if strongest is not None:
+            lights = strongest_lights(scene, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
         items.append(_item(scene, index, view, projection, ids, candidates, lights, cull_back_faces, size,

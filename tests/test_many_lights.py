@@ -10,7 +10,15 @@ import numpy as np
 import pytest
 
 from pygl_lighting.clusters import ClusterLists, cluster_boxes, cluster_lists, light_list_entries
-from pygl_lighting.culling import LIGHT_EPSILON, attenuation_maxima, light_bound, light_bounds, light_strengths
+from pygl_lighting.culling import (
+    LIGHT_EPSILON,
+    MANY_LIGHTS_TAIL,
+    attenuation_maxima,
+    attenuations,
+    light_bound,
+    light_bounds,
+    light_strengths,
+)
 from pygl_lighting.interface import LIGHT_ROW, LIGHT_TEXELS, LIST_ROW, ClusterGrid
 from pygl_lighting.oracle import interpolate, reference_image
 from pygl_lighting.plan import plan_render
@@ -86,7 +94,7 @@ def test_every_ground_point_lies_in_the_box_of_its_cluster(renderer):
     assert np.all(lo[cluster] <= position) and np.all(position <= hi[cluster])
 
 
-def test_the_lights_cut_from_a_cluster_sum_to_at_most_epsilon_there():
+def test_the_lights_cut_from_a_cluster_are_each_below_epsilon_there_and_sum_to_at_most_the_tail():
     scene = lamp_grid_scene(64, quadratic=STEEP)
     lists, lights = _ground_lists(scene)
     lo, hi = cluster_boxes(scene.camera, lists.grid, SIZE)
@@ -97,10 +105,10 @@ def test_the_lights_cut_from_a_cluster_sum_to_at_most_epsilon_there():
     for c in range(len(lo)):
         cut = np.setdiff1d(np.arange(len(lights)), lists.cluster(c))
         gap = np.maximum(np.maximum(lo[c] - eye[cut], eye[cut] - hi[c]), 0.0)
-        bounds = strength[cut] * attenuation_maxima(scene, tuple(lights[i] for i in cut), np.linalg.norm(gap, axis=1))
-        assert bounds.sum() <= LIGHT_EPSILON, c
+        bounds = strength[cut] * attenuation_maxima(scene, attenuations(lights)[cut], np.linalg.norm(gap, axis=1))
+        assert bounds.max(initial=0.0) <= LIGHT_EPSILON and bounds.sum() <= MANY_LIGHTS_TAIL, c
         sizes.append(len(lists.cluster(c)))
-    assert min(sizes) > 0 and max(sizes) < len(lights)  # the steep lamps are culled, not all kept everywhere
+    assert 0 < max(sizes) < len(lights)  # the steep lamps are culled, not all kept everywhere
 
 
 def test_dropping_one_light_from_one_cluster_fails_check(renderer):

@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import RenderError
 from ..float32 import gpu_float
 from ..geometry import Mesh, build_mesh
-from ..model import MATERIAL_TERMS, MaterialTerm, MeshSource, Scene, SceneObject, TextureMap, specular_model_of
+from ..model import MATERIAL_TERMS, MAX_LIGHTS, MaterialTerm, MeshSource, Scene, SceneObject, TextureMap, specular_model_of
 from ..scene_file import load_scene
 from ..textures import load_texture
 from ..transforms import model_matrix, projection_matrix, view_matrix
@@ -84,6 +84,8 @@ _ARRAYS = {
 
 def unsupported(scene: Scene) -> str | None:
     """What in ``scene`` fixed-function OpenGL cannot express, or None if it can render it."""
+    if len(scene.lights) > MAX_LIGHTS:
+        return f"fixed-function OpenGL has {MAX_LIGHTS} lights, not {len(scene.lights)}"
     if any(specular_model_of(scene, obj) != "blinn-phong" for obj in scene.objects):
         return "fixed-function OpenGL has no Phong (R.V) model"
     for obj in scene.objects:

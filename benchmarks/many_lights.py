@@ -1,0 +1,172 @@
+"""Many-lights benchmark: 1024 lamps with clustered light lists against the 8 strongest lights of each object.
+
+Measured (run as ``.venv/bin/python benchmarks/many_lights.py [--size 1920x1080] [--frames 10] [--rounds 3]
+[--picture docs/many_lights.png]``):
+
+1. ms per frame (``Renderer.execute`` of a plan + ``ctx.finish()``, f4 target, no readback) of
+   ``scenes/lights_1024.json`` as rendered (every light that can reach an object above the
+   epsilon: the ground reads the light texture through its clusters' lists), and of the same scene
+   keeping only the 8 strongest lights of each object (``plan_render(strongest=8)``, the light
+   block), interleaved round by round; the ratio of medians is the cost of rendering every light.
+   Planning (the lists) is timed once, apart.
+2. the lights the lists hold: per covered pixel of the ground, its cluster's list length.
+3. the float64 oracle (``reference_image``, single-threaded) on the covered pixels, as pixel-lights
+   per second counting the lights it evaluates (those ``oracle._reaching`` keeps per batch).
+
+With ``--picture`` it writes the render beside a map of the light list length at each pixel.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"  # before numpy is imported: the oracle is measured single-threaded
+
+import argparse  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from pygl_lighting.arguments import parse_size  # noqa: E402
+from pygl_lighting.bench.timing import FrameStats, interleave, time_frames  # noqa: E402
+from pygl_lighting.clusters import ClusterLists  # noqa: E402
+from pygl_lighting.gl import Renderer, create_context  # noqa: E402
+from pygl_lighting.interface import ClusterGrid  # noqa: E402
+from pygl_lighting.oracle import _reaching, interpolate, reference_image  # noqa: E402
+from pygl_lighting.plan import DrawItem, RenderPlan, plan_render  # noqa: E402
+from pygl_lighting.scene_file import load_scene  # noqa: E402
+
+SCENE = Path(__file__).resolve().parent / "scenes" / "lights_1024.json"
+
+
+def parse_args() -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=parse_size, default=(1920, 1080), metavar="WxH",
+                        help="image size (default 1920x1080)")
+    parser.add_argument("--frames", type=int, default=10, help="timed frames per case per round (default 10)")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (default 3)")
+    parser.add_argument("--oracle-size", type=parse_size, default=(480, 270), metavar="WxH",
+                        help="image size of the oracle's run (default 480x270)")
+    parser.add_argument("--picture", type=Path, help="write the render and its light-list map to this PNG")
+    return parser.parse_args()
+
+
+def _grid(item: DrawItem) -> ClusterGrid:
+    values = dict(item.uniforms)
+    return ClusterGrid(int(values["u_light_tile_size"]), tuple(values["u_light_clusters"]),  # type: ignore[arg-type]
+                       tuple(values["u_light_depths"]))  # type: ignore[arg-type]
+
+
+def list_lengths(plan: RenderPlan, ids: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    """Per pixel (H, W), the length of the light list its fragment read (its cluster's, or its
+    object's block count), from the coverage ``ids`` and the eye-space ``depth`` (H, W)."""
+    height, width = ids.shape[:2]
+    lengths = np.zeros((height, width), np.int64)
+    rows, cols = np.mgrid[0:height, 0:width]
+    for item in plan.items:
+        mine = ids[..., 0] == item.object_index + 1
+        if item.light_list is None:
+            lengths[mine] = item.variant.num_lights
+            continue
+        grid = _grid(item)
+        lists = ClusterLists(grid, item.light_list)
+        (nx, ny, slices), (z0, scale), tile = grid.counts, grid.depths, grid.tile_size
+        tx, ty = np.minimum(cols // tile, nx - 1), np.minimum((height - 1 - rows) // tile, ny - 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.clip(np.floor(scale * np.log(np.maximum(depth, 1e-30) / z0)), 0, slices - 1).astype(int)
+        cluster = (s * ny + ty) * nx + tx
+        sizes = np.diff(lists.entries[:nx * ny * slices + 1])
+        lengths[mine] = sizes[cluster[mine]]
+    return lengths
+
+
+def eye_depth(scene, ids: np.ndarray) -> np.ndarray:
+    """Each covered pixel's eye-space depth (the oracle's surface point), 0 elsewhere."""
+    height, width = ids.shape[:2]
+    depth = np.zeros(height * width)
+    for samples in interpolate(scene, ids, space="eye"):
+        depth[samples.pixels] = -samples.points.position[2]
+    return depth.reshape(height, width)
+
+
+def oracle_rate(scene, renderer: Renderer, size: tuple[int, int]) -> tuple[float, float, int]:
+    """(pixel-lights per second counting the evaluated lights, mean lights evaluated per pixel,
+    covered pixels) of one ``reference_image`` run."""
+    ids = renderer.render(scene, size, "f4", ids=True).ids
+    assert ids is not None
+    evaluated = 0
+    for samples in interpolate(scene, ids, space="world"):
+        lights = _reaching(scene, scene.objects[samples.object], samples.points.position, np.eye(4))
+        evaluated += len(lights) * len(samples.pixels)
+    start = time.process_time()
+    reference_image(scene, ids)
+    seconds = time.process_time() - start
+    covered = int((ids[..., 0] > 0).sum())
+    return evaluated / seconds, evaluated / covered, covered
+
+
+def write_picture(path: Path, image: np.ndarray, lengths: np.ndarray) -> None:
+    """The render (RGBA8) beside the light-list length map (0 black to the largest white), labelled."""
+    from PIL import Image, ImageDraw
+
+    top = max(int(lengths.max()), 1)
+    heat = (np.clip(lengths / top, 0.0, 1.0) ** 0.5 * 255).astype(np.uint8)
+    heat_rgb = np.stack([heat, (heat * 0.8).astype(np.uint8), (255 - heat) * (heat > 0)], axis=-1).astype(np.uint8)
+    sheet = np.concatenate([image[..., :3], heat_rgb], axis=1)
+    picture = Image.fromarray(sheet)
+    draw = ImageDraw.Draw(picture)
+    width = image.shape[1]
+    draw.text((8, 8), "1024 point lamps, clustered light lists (per fragment)", fill=(255, 255, 255))
+    draw.text((width + 8, 8), f"lights in each pixel's list (black 0, white {top})", fill=(255, 255, 255))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    picture.save(path)
+
+
+def main() -> None:
+    args = parse_args()
+    scene = load_scene(SCENE)
+    ctx = create_context()
+    renderer = Renderer(ctx)
+    start = time.perf_counter()
+    plans = {"1024 lights, clustered": plan_render(scene, args.size)}
+    planned = time.perf_counter() - start
+    plans["8 strongest per object"] = plan_render(scene, args.size, strongest=8)
+
+    def batch(plan: RenderPlan):
+        def frames(count: int):
+            def frame() -> None:
+                renderer.execute(plan)
+                ctx.finish()
+            return time_frames(frame, count)
+        return frames
+
+    samples = interleave({name: batch(plan) for name, plan in plans.items()}, args.rounds, args.frames)
+    stats = {name: FrameStats.of(s) for name, s in samples.items()}
+    base = stats["8 strongest per object"].wall.median
+    print(f"{SCENE.name} at {args.size[0]}x{args.size[1]}, {args.rounds} rounds x {args.frames} frames, "
+          f"GL renderer {ctx.info['GL_RENDERER']}; planning the lists took {planned:.2f} s")
+    print("| case | median ms | min ms | cpu median ms | / 8 strongest |")
+    print("|---|---|---|---|---|")
+    for name, s in stats.items():
+        print(f"| {name} | {s.wall.median:.1f} | {s.wall.min:.1f} | {s.cpu.median:.1f} | {s.wall.median / base:.2f} |")
+
+    frame = renderer.render_plan(plan_render(scene, args.size, ids=True))
+    assert frame.ids is not None
+    lengths = list_lengths(plans["1024 lights, clustered"], frame.ids, eye_depth(scene, frame.ids))
+    covered = frame.ids[..., 0] > 0
+    print(f"lights in a covered pixel's list: mean {lengths[covered].mean():.2f}, "
+          f"99th percentile {np.percentile(lengths[covered], 99):.0f}, max {lengths.max()}")
+    rate, per_pixel, pixels = oracle_rate(scene, renderer, args.oracle_size)
+    print(f"oracle at {args.oracle_size[0]}x{args.oracle_size[1]}: {pixels} covered pixels, "
+          f"{per_pixel:.2f} lights evaluated a pixel, {rate / 1e6:.2f} M pixel-lights/s (one core)")
+    if args.picture:
+        image = renderer.render(scene, args.size, "f1").color
+        write_picture(args.picture, image, lengths)
+        print(f"wrote {args.picture}")
+    renderer.release()
+
+
+if __name__ == "__main__":
+    main()
