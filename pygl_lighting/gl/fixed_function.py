@@ -24,7 +24,16 @@ import numpy as np
 from ..errors import RenderError
 from ..float32 import gpu_float
 from ..geometry import Mesh, build_mesh
-from ..model import MATERIAL_TERMS, MAX_LIGHTS, MaterialTerm, MeshSource, Scene, SceneObject, TextureMap, specular_model_of
+from ..model import (
+    MATERIAL_TERMS,
+    MAX_LIGHTS,
+    MaterialTerm,
+    MeshSource,
+    Scene,
+    SceneObject,
+    TextureMap,
+    specular_model_of,
+)
 from ..scene_file import load_scene
 from ..textures import load_texture
 from ..transforms import model_matrix, projection_matrix, view_matrix
