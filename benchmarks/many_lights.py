@@ -4,11 +4,11 @@ Measured (run as ``.venv/bin/python benchmarks/many_lights.py [--size 1920x1080]
 [--picture docs/many_lights.png]``):
 
 1. ms per frame (``Renderer.execute`` of a plan + ``ctx.finish()``, f4 target, no readback) of
-   ``scenes/lights_1024.json`` as rendered (every light that can reach an object above the
-   epsilon: the ground reads the light texture through its clusters' lists), and of the same scene
-   keeping only the 8 strongest lights of each object (``plan_render(strongest=8)``, the light
-   block), interleaved round by round; the ratio of medians is the cost of rendering every light.
-   Planning (the lists) is timed once, apart.
+   ``scenes/lights_1024.json`` as rendered, per fragment and per vertex (every light that can
+   reach an object: past 8, the light texture through its clusters' or cells' lists), and of the
+   same scene keeping only the 8 strongest lights of each object (``plan_render(strongest=8)``,
+   the light block), the four cases interleaved round by round; the ratio of medians is the cost
+   of rendering every light. Planning (the lists) is timed once, apart.
 2. the lights the lists hold: per covered pixel of the ground, its cluster's list length.
 3. the float64 oracle (``reference_image``, single-threaded) on the covered pixels, as pixel-lights
    per second counting the lights it evaluates (those ``oracle._reaching`` keeps per batch).
@@ -25,6 +25,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -129,10 +130,13 @@ def main() -> None:
     scene = load_scene(SCENE)
     ctx = create_context()
     renderer = Renderer(ctx)
-    start = time.perf_counter()
-    plans = {"1024 lights, clustered": plan_render(scene, args.size)}
-    planned = time.perf_counter() - start
-    plans["8 strongest per object"] = plan_render(scene, args.size, strongest=8)
+    plans, planned = {}, {}
+    for shading in ("fragment", "vertex"):
+        shaded = replace(scene, shading=shading)
+        start = time.perf_counter()
+        plans[f"per {shading}, every light"] = plan_render(shaded, args.size)
+        planned[shading] = time.perf_counter() - start
+        plans[f"per {shading}, 8 strongest per object"] = plan_render(shaded, args.size, strongest=8)
 
     def batch(plan: RenderPlan):
         def frames(count: int):
@@ -144,17 +148,19 @@ def main() -> None:
 
     samples = interleave({name: batch(plan) for name, plan in plans.items()}, args.rounds, args.frames)
     stats = {name: FrameStats.of(s) for name, s in samples.items()}
-    base = stats["8 strongest per object"].wall.median
     print(f"{SCENE.name} at {args.size[0]}x{args.size[1]}, {args.rounds} rounds x {args.frames} frames, "
-          f"GL renderer {ctx.info['GL_RENDERER']}; planning the lists took {planned:.2f} s")
-    print("| case | median ms | min ms | cpu median ms | / 8 strongest |")
+          f"GL renderer {ctx.info['GL_RENDERER']}; planning the lists took "
+          + ", ".join(f"{seconds:.2f} s per {shading}" for shading, seconds in planned.items()))
+    print("| case | median ms | min ms | cpu median ms | / 8 strongest (wall, cpu) |")
     print("|---|---|---|---|---|")
     for name, s in stats.items():
-        print(f"| {name} | {s.wall.median:.1f} | {s.wall.min:.1f} | {s.cpu.median:.1f} | {s.wall.median / base:.2f} |")
+        base = stats[name.split(",")[0] + ", 8 strongest per object"]
+        print(f"| {name} | {s.wall.median:.1f} | {s.wall.min:.1f} | {s.cpu.median:.1f} | "
+              f"{s.wall.median / base.wall.median:.2f}, {s.cpu.median / base.cpu.median:.2f} |")
 
     frame = renderer.render_plan(plan_render(scene, args.size, ids=True))
     assert frame.ids is not None
-    lengths = list_lengths(plans["1024 lights, clustered"], frame.ids, eye_depth(scene, frame.ids))
+    lengths = list_lengths(plans["per fragment, every light"], frame.ids, eye_depth(scene, frame.ids))
     covered = frame.ids[..., 0] > 0
     print(f"lights in a covered pixel's list: mean {lengths[covered].mean():.2f}, "
           f"99th percentile {np.percentile(lengths[covered], 99):.0f}, max {lengths.max()}")

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,30 +29,46 @@ from .culling import (
     attenuation_maxima,
     attenuations,
     bounding_sphere,
+    box_corners,
     kept_lights,
     light_strengths,
     spot_maxima,
 )
-from .interface import ClusterGrid
+from .interface import CellGrid, ClusterGrid
 from .model import Camera, Light, Scene, SceneObject
+from .transforms import model_matrix, transform_points
 
 TILE_SIZE = 32  # pixels; a tile's side
 MAX_SLICES = 16  # depth slices over an object's depth range
+MAX_CELLS = 16  # cells a side of a per-vertex draw's grid
 _MARGIN = 1e-4  # relative widening of each cluster's box: far above float32's rounding of depth and pixel
 BLOCK = 4  # tiles a side of the blocks whose lights are chosen first (see cluster_lists)
 
 
 @dataclass(frozen=True)
 class ClusterLists:
-    """The clusters of one draw and their light lists: ``grid`` (the shader's uniforms) and
-    ``entries``, the R32I contents of ``u_light_list`` (offsets, then light indices)."""
+    """The clusters of one per-fragment draw and their light lists: ``grid`` (the shader's
+    uniforms) and ``entries``, the R32I contents of ``u_light_list`` (offsets, then light indices)."""
 
     grid: ClusterGrid
     entries: np.ndarray
 
     def cluster(self, index: int) -> np.ndarray:
         """The light indices of cluster ``index``."""
-        return self.entries[self.entries[index]:self.entries[index + 1]]
+        return list_of(self.entries, index)
+
+
+@dataclass(frozen=True)
+class CellLists:
+    """The cells of one per-vertex draw and their light lists (as ``ClusterLists``)."""
+
+    grid: CellGrid
+    entries: np.ndarray
+
+
+def list_of(entries: np.ndarray, index: int) -> np.ndarray:
+    """The light indices of list ``index`` of light list ``entries``."""
+    return entries[entries[index]:entries[index + 1]]
 
 
 def light_list_entries(lists: list[np.ndarray]) -> np.ndarray:
@@ -105,34 +122,79 @@ def cluster_boxes(camera: Camera, grid: ClusterGrid, size: tuple[int, int]) -> t
 
 def cluster_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
                   view: np.ndarray, size: tuple[int, int], epsilon: float) -> ClusterLists:
-    """The light lists of ``obj``'s clusters at ``size``: of ``lights`` (with their ``indices`` in
-    the light texture), each cluster leaves out lights whose bounds there are each at most
-    ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first (``epsilon`` 0 keeps every light
-    everywhere); a cluster whose box misses the object's bounding sphere holds none of its
-    fragments and gets an empty list.
-
-    Two steps, each with half the tail: a block of BLOCK x BLOCK tiles of one slice keeps the
-    lights that its whole box does not let skip, and each of its clusters skips from those. A light
-    skipped by the block is bounded at each of its clusters by its bound over the block, so each
-    cluster's skipped lights still sum to at most MANY_LIGHTS_TAIL."""
+    """The light lists of ``obj``'s clusters at ``size`` (per fragment): of ``lights`` (with their
+    ``indices`` in the light texture), as ``_lists`` chooses them, blocks of BLOCK x BLOCK tiles of
+    one slice first."""
     grid = cluster_grid(scene.camera, obj, view, size)
     lo, hi = cluster_boxes(scene.camera, grid, size)
-    bound = _Bound(scene, obj, lights, view)
     nx, ny, slices = grid.counts
+    blocks = (((s * ny + j) * nx + i).ravel()
+              for s, by, bx in itertools.product(range(slices), range(0, ny, BLOCK), range(0, nx, BLOCK))
+              for j, i in [np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)),
+                                       indexing="ij")])
+    return ClusterLists(grid, _lists(_Bound(scene, obj, lights, view), lo, hi, blocks, indices, epsilon))
+
+
+def cell_grid(obj: SceneObject, view: np.ndarray) -> CellGrid:
+    """The cells of ``obj``'s per-vertex draw: its eye-space bounding box (of its object-space box's
+    corners, widened by the margin) cut into up to MAX_CELLS cubes a side of equal edges."""
+    corners = transform_points(view @ model_matrix(obj.transform), box_corners(obj.mesh))
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    widen = _MARGIN * (np.abs(lo).max() + np.abs(hi).max()) + 1e-30
+    lo, hi = lo - widen, hi + widen
+    edge = (hi - lo).max() / MAX_CELLS
+    counts = np.clip(np.ceil((hi - lo) / edge), 1, MAX_CELLS).astype(int)
+    return CellGrid((int(counts[0]), int(counts[1]), int(counts[2])), tuple(float(v) for v in lo),  # type: ignore[arg-type]
+                    tuple(float(v) for v in counts / (hi - lo)))  # type: ignore[arg-type]
+
+
+def cell_boxes(grid: CellGrid) -> tuple[np.ndarray, np.ndarray]:
+    """The eye-space boxes (lo, hi), each (cells, 3), of ``grid``'s cells (widened by the margin),
+    in the shader's order: x fastest, then y, then z."""
+    counts, origin, scale = np.array(grid.counts), np.array(grid.origin), np.array(grid.scale)
+    z, y, x = (axis.ravel() for axis in np.meshgrid(*(np.arange(n) for n in counts[::-1]), indexing="ij"))
+    cell = np.stack([x, y, z], axis=1).astype(np.float64)
+    widen = _MARGIN * (np.abs(origin).max() + (counts / scale).max())
+    return origin + cell / scale - widen, origin + (cell + 1.0) / scale + widen
+
+
+def cell_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
+               view: np.ndarray, epsilon: float) -> CellLists:
+    """The light lists of ``obj``'s cells (per vertex): of ``lights`` (with their ``indices`` in
+    the light texture), as ``_lists`` chooses them, blocks of BLOCK^3 cells first."""
+    grid = cell_grid(obj, view)
+    lo, hi = cell_boxes(grid)
+    nx, ny, nz = grid.counts
+    blocks = (((k * ny + j) * nx + i).ravel()
+              for bz, by, bx in itertools.product(range(0, nz, BLOCK), range(0, ny, BLOCK), range(0, nx, BLOCK))
+              for k, j, i in [np.meshgrid(np.arange(bz, min(bz + BLOCK, nz)), np.arange(by, min(by + BLOCK, ny)),
+                                          np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")])
+    return CellLists(grid, _lists(_Bound(scene, obj, lights, view), lo, hi, blocks, indices, epsilon))
+
+
+def _lists(bound: _Bound, lo: np.ndarray, hi: np.ndarray, blocks: Iterable[np.ndarray], indices: np.ndarray,
+           epsilon: float) -> np.ndarray:
+    """The light list entries of the boxes (lo, hi): each leaves out lights whose bounds there are
+    each at most ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first (``epsilon`` 0
+    keeps every light everywhere); a box that misses the object's bounding sphere holds none of
+    its points and gets an empty list.
+
+    Two steps, each with half the tail: each of ``blocks`` (box indices) keeps the lights that the
+    box around it does not let skip, and each of its boxes skips from those. A light skipped by the
+    block is bounded at each of its boxes by its bound over the block, so each box's skipped lights
+    still sum to at most MANY_LIGHTS_TAIL."""
     lists: list[np.ndarray] = [_EMPTY] * len(lo)
     budget = MANY_LIGHTS_TAIL / 2.0 if epsilon > 0.0 else 0.0
-    for s, by, bx in itertools.product(range(slices), range(0, ny, BLOCK), range(0, nx, BLOCK)):
-        j, i = np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")
-        clusters = ((s * ny + j) * nx + i).ravel()
-        clusters = clusters[_box_distance(lo[clusters], hi[clusters], bound.centre[None])[:, 0] <= bound.radius]
-        if not len(clusters):
+    for block in blocks:
+        block = block[_box_distance(lo[block], hi[block], bound.centre[None])[:, 0] <= bound.radius]
+        if not len(block):
             continue
-        block_lo, block_hi = lo[clusters].min(axis=0), hi[clusters].max(axis=0)
+        block_lo, block_hi = lo[block].min(axis=0), hi[block].max(axis=0)
         candidates = np.flatnonzero(kept_lights(bound(block_lo[None], block_hi[None])[0], budget, epsilon))
-        kept = kept_lights(bound(lo[clusters], hi[clusters], candidates), budget, epsilon)
-        for c, keep in zip(clusters, kept):
-            lists[c] = indices[candidates[keep]]
-    return ClusterLists(grid, light_list_entries(lists))
+        kept = kept_lights(bound(lo[block], hi[block], candidates), budget, epsilon)
+        for box, keep in zip(block, kept):
+            lists[box] = indices[candidates[keep]]
+    return light_list_entries(lists)
 
 
 _EMPTY = np.zeros(0, np.int64)

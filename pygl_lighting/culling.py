@@ -191,7 +191,7 @@ def in_view(camera: Camera, aspect: float, obj: SceneObject, view: np.ndarray) -
 
 
 @lru_cache(maxsize=64)
-def _box_corners(source: MeshSource) -> np.ndarray:
+def box_corners(source: MeshSource) -> np.ndarray:
     """The 8 corners (8, 3) of the mesh's object-space bounding box."""
     positions = build_mesh(source).positions
     return np.array(list(itertools.product(*zip(positions.min(axis=0), positions.max(axis=0)))), np.float64)
@@ -207,5 +207,5 @@ def back_faces_hidden(obj: SceneObject, model_view: np.ndarray, near: float) -> 
         return False
     if np.linalg.det(model_view[:3, :3]) <= 0.0:
         return False
-    depth = -transform_points(model_view, _box_corners(obj.mesh))[:, 2]  # distance in front of the eye
+    depth = -transform_points(model_view, box_corners(obj.mesh))[:, 2]  # distance in front of the eye
     return bool(np.all(depth > near))

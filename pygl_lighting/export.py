@@ -22,7 +22,7 @@ import numpy as np
 from .errors import PglError
 from .geometry import build_mesh, require
 from .interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, LIGHT_DTYPE, LIGHT_ORDER, SAMPLERS, UniformValue, defines
-from .model import Attribute, Light, Scene, TextureMap
+from .model import MAX_LIGHTS, Attribute, Light, Scene, TextureMap
 from .plan import DrawItem, RenderPlan, plan_render
 from .shaders import (
     ES_DIR,
@@ -245,6 +245,9 @@ def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dic
     for item in plan.items:
         obj = scene.objects[item.object_index]
         where = f"{scene.source}: object {item.name!r}"
+        if item.variant.light_texture:  # the page and the example hosts feed the light block only
+            raise ExportError(f"{where}: {len(active_lights(scene, obj))} lights can light it; exported hosts "
+                              f"feed the light block, at most {MAX_LIGHTS} lights an object")
         objects.append({
             "name": item.name,
             "shaders": shader_files[item.variant],

@@ -147,6 +147,16 @@ class ClusterGrid:
 
 
 @dataclass(frozen=True)
+class CellGrid:
+    """The cells of a per-vertex light texture draw: an eye-space box cut into ``counts`` = (x, y, z)
+    cells; a point P is in cell floor((P - origin) * scale)."""
+
+    counts: tuple[int, int, int]
+    origin: tuple[float, float, float]
+    scale: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
 class DrawInputs:
     """What one draw's uniform values are computed from (matrices in float64, eye space)."""
 
@@ -157,11 +167,17 @@ class DrawInputs:
     global_ambient: Color
     object_id: int  # the object's index + 1 (0 is the background in the coverage output)
     clusters: ClusterGrid | None = None  # per fragment with the light texture
+    cells: CellGrid | None = None  # per vertex with the light texture
 
 
 def _clusters(d: DrawInputs) -> ClusterGrid:
     assert d.clusters is not None, "a per-fragment light texture draw has its cluster grid"
     return d.clusters
+
+
+def _cells(d: DrawInputs) -> CellGrid:
+    assert d.cells is not None, "a per-vertex light texture draw has its cell grid"
+    return d.cells
 
 
 def matrix_bytes(m: np.ndarray) -> bytes:
@@ -238,6 +254,10 @@ def _per_fragment_texture(variant: ShaderVariant) -> bool:
     return variant.light_texture and variant.shading == "fragment"
 
 
+def _per_vertex_texture(variant: ShaderVariant) -> bool:
+    return variant.light_texture and variant.shading == "vertex"
+
+
 UNIFORMS: tuple[Uniform, ...] = (
     _uniform("u_model_view", "mat4", "vertex", _always, lambda d: matrix_bytes(d.model_view), "always",
              "object -> eye space"),
@@ -260,6 +280,12 @@ UNIFORMS: tuple[Uniform, ...] = (
              "PGL_LIGHT_TEXTURE, per fragment", "a tile's side in pixels"),
     _uniform("u_light_depths", "vec2", "fragment", _per_fragment_texture, lambda d: _clusters(d).depths,
              "PGL_LIGHT_TEXTURE, per fragment", "(z0, s): eye-space depth z is in slice floor(s log(z / z0))"),
+    _uniform("u_light_cells", "ivec3", "vertex", _per_vertex_texture, lambda d: _cells(d).counts,
+             "PGL_LIGHT_TEXTURE, per vertex", "cells along x, y, z of the object's eye-space box"),
+    _uniform("u_light_cell_origin", "vec3", "vertex", _per_vertex_texture, lambda d: _cells(d).origin,
+             "PGL_LIGHT_TEXTURE, per vertex", "the box's low corner"),
+    _uniform("u_light_cell_scale", "vec3", "vertex", _per_vertex_texture, lambda d: _cells(d).scale,
+             "PGL_LIGHT_TEXTURE, per vertex", "cells per unit: eye-space P is in cell floor((P - origin) * scale)"),
     _uniform("u_object_id", "int", "fragment", lambda v: v.output_id, lambda d: d.object_id, "PGL_OUTPUT_ID",
              "object index + 1, written to o_id"),
 )

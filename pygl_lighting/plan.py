@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .clusters import cluster_lists, light_list_entries
+from .clusters import cell_lists, cluster_lists
 from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights, strongest_lights
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
@@ -22,6 +22,7 @@ from .interface import (
     LIGHT_TEXELS,
     SAMPLERS,
     UNIFORMS,
+    CellGrid,
     ClusterGrid,
     DrawInputs,
     Sampler,
@@ -131,19 +132,20 @@ def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
 
 
 def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
-                lights: tuple[Light, ...], view: np.ndarray, size: tuple[int, int],
-                light_epsilon: float) -> tuple[np.ndarray | None, ClusterGrid | None]:
+                view: np.ndarray, size: tuple[int, int], light_epsilon: float
+                ) -> tuple[np.ndarray | None, ClusterGrid | None, CellGrid | None]:
     """The light list entries of a draw that reads the light texture (light indices in the scene's
-    order) and, per fragment, its clusters: per vertex the object's one list of ``lights``, per
-    fragment each cluster's of ``candidates``."""
+    order, of ``candidates``) and its grid: per fragment each view cluster's list, per vertex each
+    cell's of the object's eye-space box (``clusters``)."""
     if not variant.light_texture:
-        return None, None
+        return None, None, None
     index = {id(light): i for i, light in enumerate(scene.lights)}
-    if variant.shading == "vertex":
-        return light_list_entries([np.array([index[id(l)] for l in lights], np.int64)]), None
     indices = np.array([index[id(l)] for l in candidates], np.int64)
-    lists = cluster_lists(scene, obj, candidates, indices, view, size, light_epsilon)
-    return lists.entries, lists.grid
+    if variant.shading == "vertex":
+        cells = cell_lists(scene, obj, candidates, indices, view, light_epsilon)
+        return cells.entries, None, cells.grid
+    clusters = cluster_lists(scene, obj, candidates, indices, view, size, light_epsilon)
+    return clusters.entries, clusters.grid, None
 
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
@@ -151,11 +153,11 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
           size: tuple[int, int], light_epsilon: float) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights)
-    light_list, clusters = _light_list(scene, obj, variant, candidates, lights, view, size, light_epsilon)
+    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
     inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
-                        clusters)
+                        clusters, cells)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]

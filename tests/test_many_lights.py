@@ -9,7 +9,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pygl_lighting.clusters import ClusterLists, cluster_boxes, cluster_lists, light_list_entries
+from pygl_lighting.clusters import (
+    ClusterLists,
+    cell_boxes,
+    cell_lists,
+    cluster_boxes,
+    cluster_lists,
+    light_list_entries,
+)
 from pygl_lighting.culling import (
     LIGHT_EPSILON,
     MANY_LIGHTS_TAIL,
@@ -19,11 +26,13 @@ from pygl_lighting.culling import (
     light_bounds,
     light_strengths,
 )
+from pygl_lighting.export import ExportError, web_scene
+from pygl_lighting.geometry import build_mesh
 from pygl_lighting.interface import LIGHT_ROW, LIGHT_TEXELS, LIST_ROW, ClusterGrid
 from pygl_lighting.oracle import interpolate, reference_image
 from pygl_lighting.plan import plan_render
 from pygl_lighting.shaders import SOURCE_DIR, shader_dir
-from pygl_lighting.transforms import view_matrix
+from pygl_lighting.transforms import model_matrix, transform_points, view_matrix
 from pygl_lighting.variant import active_lights
 from pygl_lighting.verify import check_scene
 
@@ -148,8 +157,8 @@ def test_the_light_texture_layout_is_the_shaders():
     text = (shader_dir() / SOURCE_DIR / "pgl_light_list.glsl").read_text()
     defined = dict(re.findall(r"^#define (PGL_\w+) (\d+)$", text, re.M))
     assert defined == {"PGL_LIGHT_TEXELS": str(LIGHT_TEXELS), "PGL_LIGHT_ROW": str(LIGHT_ROW),
-                       "PGL_LIST_ROW": str(LIST_ROW)}
-    assert LIGHT_ROW % LIGHT_TEXELS == 0
+                       "PGL_LIST_ROW": str(LIST_ROW), "PGL_LIGHTS_PER_ROW_LOG2": "6", "PGL_LIST_ROW_LOG2": "10"}
+    assert LIGHT_ROW == LIGHT_TEXELS * 2**6 and LIST_ROW == 2**10
 
 
 def test_the_object_bound_is_the_lights_bound_one_by_one():
@@ -157,3 +166,29 @@ def test_the_object_bound_is_the_lights_bound_one_by_one():
     ground = scene.objects[0]
     bounds = light_bounds(scene, ground, scene.lights)
     assert bounds == pytest.approx([light_bound(scene, ground, l) for l in scene.lights])
+
+
+def test_exported_hosts_keep_the_light_block_and_refuse_more_lights():
+    """The WebGL2 page and examples/hosts feed the light block: a scene with an object lit by more
+    than 8 lights is refused with one line naming the object."""
+    assert web_scene(lamp_grid_scene(8), SIZE)["objects"]
+    with pytest.raises(ExportError, match=r"object '\w+': 9 lights can light it; .* at most 8 lights an object"):
+        web_scene(lamp_grid_scene(9), SIZE)
+
+
+def test_every_vertex_lies_in_the_box_of_its_cell():
+    """Per vertex, the cell the vertex shader finds from the eye-space position holds it, and the
+    steep lamps leave most cells short lists."""
+    scene = lamp_grid_scene(64, quadratic=STEEP, shading="vertex")
+    ground = scene.objects[0]
+    view = view_matrix(scene.camera)
+    lights = active_lights(scene, ground)
+    cells = cell_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
+    positions = transform_points(view @ model_matrix(ground.transform), build_mesh(ground.mesh).positions)
+    counts, origin, scale = np.array(cells.grid.counts), np.array(cells.grid.origin), np.array(cells.grid.scale)
+    cell = np.clip(np.floor((positions - origin) * scale).astype(int), 0, counts - 1)
+    index = (cell[:, 2] * counts[1] + cell[:, 1]) * counts[0] + cell[:, 0]
+    lo, hi = cell_boxes(cells.grid)
+    assert np.all(lo[index] <= positions) and np.all(positions <= hi[index])
+    sizes = np.diff(cells.entries[:int(np.prod(counts)) + 1])[np.unique(index)]
+    assert sizes.max() > 0 and np.median(sizes) < len(lights) / 2

@@ -11,12 +11,14 @@
 //       texel j at texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
 //   isampler2D u_light_list     R32I, entry e at (e % PGL_LIST_ROW, e / PGL_LIST_ROW):
 //       entries 0..n are the offsets of n lists (list c holds the entries offset[c]..offset[c+1]),
-//       then the lists' light indices. Per vertex there is one list, the object's. Per fragment
-//       (PGL_LIGHT_CLUSTERS) there is one per cluster of the view: a screen tile of
-//       u_light_tile_size pixels square times a slice of eye-space depth; u_light_clusters holds
-//       the counts (tiles across, tiles up, depth slices) and u_light_depths = (z0, s) with slice
-//       floor(s * log(depth / z0)). The host leaves a light out of a list only where it proved
-//       that the light cannot change a point of that cluster (pygl_lighting.culling).
+//       then the lists' light indices. Per fragment (PGL_LIGHT_CLUSTERS) there is one per cluster
+//       of the view: a screen tile of u_light_tile_size pixels square times a slice of eye-space
+//       depth; u_light_clusters holds the counts (tiles across, tiles up, depth slices) and
+//       u_light_depths = (z0, s) with slice floor(s * log(depth / z0)). Per vertex there is one
+//       per cell of the object's eye-space box: u_light_cells cells along x, y, z, eye-space P in
+//       cell floor((P - u_light_cell_origin) * u_light_cell_scale). The host leaves a light out of
+//       a list only where it proved that the light cannot change a point of that cluster or cell
+//       by more than 1e-7, and all it leaves out by more than 4e-6 (pygl_lighting.clusters).
 
 #if PGL_LIGHT_TEXTURE
 #define PGL_LIGHT_TEXELS 6
@@ -29,19 +31,28 @@ uniform isampler2D u_light_list;
 uniform ivec3 u_light_clusters;
 uniform int u_light_tile_size;
 uniform vec2 u_light_depths;
+#else
+uniform ivec3 u_light_cells;
+uniform vec3 u_light_cell_origin;
+uniform vec3 u_light_cell_scale;
 #endif
+
+// Rows of powers of two, so that the texel coordinates are masks and shifts, not divisions.
+#define PGL_LIGHTS_PER_ROW (PGL_LIGHT_ROW / PGL_LIGHT_TEXELS)
+#define PGL_LIGHTS_PER_ROW_LOG2 6
+#define PGL_LIST_ROW_LOG2 10
 
 /// Entry ``e`` of the light lists.
 int pgl_list_entry(int e)
 {
-    return texelFetch(u_light_list, ivec2(e % PGL_LIST_ROW, e / PGL_LIST_ROW), 0).r;
+    return texelFetch(u_light_list, ivec2(e & (PGL_LIST_ROW - 1), e >> PGL_LIST_ROW_LOG2), 0).r;
 }
 
 /// Texel ``j`` of light ``index``.
 vec4 pgl_light_texel(int index, int j)
 {
-    int t = PGL_LIGHT_TEXELS * index + j;
-    return texelFetch(u_light_texture, ivec2(t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW), 0);
+    ivec2 at = ivec2(PGL_LIGHT_TEXELS * (index & (PGL_LIGHTS_PER_ROW - 1)) + j, index >> PGL_LIGHTS_PER_ROW_LOG2);
+    return texelFetch(u_light_texture, at, 0);
 }
 
 /// Light ``index`` of the light texture.
@@ -55,7 +66,7 @@ pgl_LightSourceParameters pgl_fetch_light(int index)
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
-/// its cluster's per fragment, the object's per vertex.
+/// its cluster's per fragment, its cell's per vertex.
 ivec2 pgl_light_range(vec3 P)
 {
 #if PGL_LIGHT_CLUSTERS
@@ -65,7 +76,9 @@ ivec2 pgl_light_range(vec3 P)
     int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
     return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
 #else
-    return ivec2(pgl_list_entry(0), pgl_list_entry(1));
+    ivec3 cell = clamp(ivec3(floor((P - u_light_cell_origin) * u_light_cell_scale)), ivec3(0), u_light_cells - 1);
+    int index = (cell.z * u_light_cells.y + cell.y) * u_light_cells.x + cell.x;
+    return ivec2(pgl_list_entry(index), pgl_list_entry(index + 1));
 #endif
 }
 #endif
