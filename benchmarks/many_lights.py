@@ -10,7 +10,10 @@ Measured (run as ``.venv/bin/python benchmarks/many_lights.py [--size 1920x1080]
    the light block), the four cases interleaved round by round; the ratio of medians is the cost
    of rendering every light. Planning (the lists) is timed once, apart.
 2. the lights the lists hold: per covered pixel of the ground, its cluster's list length.
-3. the float64 oracle (``reference_image``, single-threaded) on the covered pixels, as pixel-lights
+3. the light texture against the light block where the block holds every light: the shipped
+   8-light and 3-light bench scenes, per fragment and per vertex, as rendered (the block) and with
+   every lit object reading the texture (``plan_render(block_lights=0)``), interleaved.
+4. the float64 oracle (``reference_image``, single-threaded) on the covered pixels, as pixel-lights
    per second counting the lights it evaluates (those ``oracle._reaching`` keeps per batch).
 
 With ``--picture`` it writes the render beside a map of the light list length at each pixel.
@@ -125,6 +128,34 @@ def write_picture(path: Path, image: np.ndarray, lengths: np.ndarray) -> None:
     picture.save(path)
 
 
+def timed(renderer: Renderer, plans: dict[str, RenderPlan], args: argparse.Namespace) -> dict[str, FrameStats]:
+    """Frame statistics of ``plans``, interleaved round by round."""
+    def batch(plan: RenderPlan):
+        def frames(count: int):
+            def frame() -> None:
+                renderer.execute(plan)
+                renderer.ctx.finish()
+            return time_frames(frame, count)
+        return frames
+
+    samples = interleave({name: batch(plan) for name, plan in plans.items()}, args.rounds, args.frames)
+    return {name: FrameStats.of(s) for name, s in samples.items()}
+
+
+def block_against_texture(renderer: Renderer, args: argparse.Namespace) -> None:
+    """Section 3: the light texture against the block on the scenes the block holds."""
+    print("| scene (at most 8 lights) | block ms | texture ms | texture / block (wall, cpu) |")
+    print("|---|---|---|---|")
+    for name in ("many_lights_8_attenuated.json", "three_objects_3_point_lights.json"):
+        for shading in ("fragment", "vertex"):
+            scene = replace(load_scene(SCENE.parent / name), shading=shading)
+            plans = {"block": plan_render(scene, args.size), "texture": plan_render(scene, args.size, block_lights=0)}
+            s = timed(renderer, plans, args)
+            block, texture = s["block"], s["texture"]
+            print(f"| {name}, per {shading} | {block.wall.median:.1f} | {texture.wall.median:.1f} | "
+                  f"{texture.wall.median / block.wall.median:.2f}, {texture.cpu.median / block.cpu.median:.2f} |")
+
+
 def main() -> None:
     args = parse_args()
     scene = load_scene(SCENE)
@@ -138,16 +169,7 @@ def main() -> None:
         planned[shading] = time.perf_counter() - start
         plans[f"per {shading}, 8 strongest per object"] = plan_render(shaded, args.size, strongest=8)
 
-    def batch(plan: RenderPlan):
-        def frames(count: int):
-            def frame() -> None:
-                renderer.execute(plan)
-                ctx.finish()
-            return time_frames(frame, count)
-        return frames
-
-    samples = interleave({name: batch(plan) for name, plan in plans.items()}, args.rounds, args.frames)
-    stats = {name: FrameStats.of(s) for name, s in samples.items()}
+    stats = timed(renderer, plans, args)
     print(f"{SCENE.name} at {args.size[0]}x{args.size[1]}, {args.rounds} rounds x {args.frames} frames, "
           f"GL renderer {ctx.info['GL_RENDERER']}; planning the lists took "
           + ", ".join(f"{seconds:.2f} s per {shading}" for shading, seconds in planned.items()))
@@ -157,6 +179,8 @@ def main() -> None:
         base = stats[name.split(",")[0] + ", 8 strongest per object"]
         print(f"| {name} | {s.wall.median:.1f} | {s.wall.min:.1f} | {s.cpu.median:.1f} | "
               f"{s.wall.median / base.wall.median:.2f}, {s.cpu.median / base.cpu.median:.2f} |")
+
+    block_against_texture(renderer, args)
 
     frame = renderer.render_plan(plan_render(scene, args.size, ids=True))
     assert frame.ids is not None

@@ -1,6 +1,7 @@
 """What a render can skip with a proof: lights too weak to matter on an object, objects outside the
 view, and back faces hidden behind front ones. No OpenGL here; the render plan applies it, and the
-oracle keeps every light and object, so ``check`` verifies the bound on every render.
+oracle keeps every light and object (past MAX_LIGHTS lights, all but those provably below
+LIGHT_EPSILON that sum to at most MANY_LIGHTS_TAIL), so ``check`` verifies the bound on every render.
 
 A light's largest possible contribution to any point of an object, per channel, is bounded over
 the object's bounding sphere (centre c, radius r):

@@ -30,6 +30,7 @@ from .interface import (
     VertexAttribute,
 )
 from .model import (
+    MAX_LIGHTS,
     Color,
     Light,
     MeshSource,
@@ -150,9 +151,9 @@ def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidat
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
           candidates: tuple[Light, ...], lights: tuple[Light, ...], cull_back_faces: bool,
-          size: tuple[int, int], light_epsilon: float) -> DrawItem:
+          size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
-    variant = variant_for(scene, obj, output_id=ids, lights=lights)
+    variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
     light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
@@ -169,14 +170,17 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
                 light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True,
-                cull_back_faces: bool = True, strongest: int | None = None) -> RenderPlan:
+                cull_back_faces: bool = True, strongest: int | None = None,
+                block_lights: int = MAX_LIGHTS) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
     light), objects wholly outside the view are not drawn unless ``cull_outside_view`` is False, and
     back faces hidden behind front ones are culled unless ``cull_back_faces`` is False. With
     ``strongest`` an object keeps only that many of its lights, the strongest by culling's bound:
-    an approximation (``check`` fails it), the baseline the many-lights benchmark times against."""
+    an approximation (``check`` fails it), the baseline the many-lights benchmark times against.
+    An object lit by more than ``block_lights`` (at most MAX_LIGHTS) reads them from the light
+    texture; fewer (0: every lit object) only to measure the two against each other."""
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
@@ -193,7 +197,7 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
         items.append(_item(scene, index, view, projection, ids, candidates, lights, cull_back_faces, size,
-                           light_epsilon))
+                           light_epsilon, block_lights))
     texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,
                       tuple(skipped_objects))

@@ -195,11 +195,11 @@ def light_counts(lights: tuple[Light, ...]) -> tuple[int, int, int]:
 
 
 def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
-                lights: tuple[Light, ...] | None = None) -> ShaderVariant:
+                lights: tuple[Light, ...] | None = None, block_lights: int = MAX_LIGHTS) -> ShaderVariant:
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly, or under
     ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips): up to
-    MAX_LIGHTS from the light block with compile-time counts (the faster loops), more from the
-    light texture."""
+    ``block_lights`` (at most MAX_LIGHTS) from the light block with compile-time counts (the
+    faster loops), more from the light texture."""
     on = _terms(scene, obj)
     lights = active_lights(scene, obj) if lights is None else lights
     return normalized(
@@ -207,7 +207,7 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
-        light_texture=len(lights) > MAX_LIGHTS)
+        light_texture=len(lights) > min(block_lights, MAX_LIGHTS))
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:

@@ -192,3 +192,13 @@ def test_every_vertex_lies_in_the_box_of_its_cell():
     assert np.all(lo[index] <= positions) and np.all(positions <= hi[index])
     sizes = np.diff(cells.entries[:int(np.prod(counts)) + 1])[np.unique(index)]
     assert sizes.max() > 0 and np.median(sizes) < len(lights) / 2
+
+
+def test_the_light_texture_renders_what_the_block_does(renderer):
+    """Forced on a scene the block holds (block_lights=0), the texture path passes check's bound
+    against the block's render."""
+    scene = lamp_grid_scene(8)
+    block = renderer.render_plan(plan_render(scene, SIZE))
+    texture_plan = plan_render(scene, SIZE, block_lights=0)
+    assert all(item.variant.light_texture for item in texture_plan.items)
+    assert np.abs(renderer.render_plan(texture_plan).color - block.color).max() < 2e-5
