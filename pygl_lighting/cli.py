@@ -226,7 +226,8 @@ def _check(args: argparse.Namespace) -> int:
     assert renderer.last_plan is not None
     print(f"scene      {scene.source}")
     print(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
-    print(f"culling    {renderer.last_plan.culling_summary()} (the oracle keeps every light, past 8 all but those below 1e-7)")
+    print(f"culling    {renderer.last_plan.culling_summary()} "
+          "(the oracle keeps every light, past 8 all but those below 1e-7)")
     print(f"time       {seconds:.2f} s (render, oracle, comparison)")
     print(result.report.format())
     return 0 if result.report.passed else 1

@@ -30,6 +30,7 @@ import pytest
 from PIL import Image
 
 from pygl_lighting.cli import main
+from pygl_lighting.model import MAX_SCENE_LIGHTS
 from pygl_lighting.scene_file import load_scene
 
 PREFIX = "pygl-lighting: error: "
@@ -214,14 +215,14 @@ def scene_cases(rng: random.Random, count: int) -> Iterator[Case]:
         cut = rng.randrange(0, text.rindex(b"}"))
         yield Case(f"scene-truncated-{cut}", RENDER, {**files, "scene.json": text[:cut]})
     too_many = copy.deepcopy(base)
-    too_many["lights"] *= 5
+    too_many["lights"] *= MAX_SCENE_LIGHTS // len(base["lights"]) + 1
     duplicate = copy.deepcopy(base)
     duplicate["objects"][1]["name"] = "thing"
     empty = copy.deepcopy(base)
     empty["objects"] = []
     big_integer = text.replace(b'"fov_y_deg": 45', b'"fov_y_deg": ' + b"9" * 400)
     for name, content in [("not-utf8", text.replace(b"thing", b"th\xe9ng")), ("empty", b""), ("null", b"null"),
-                          ("array", b"[]"), ("nested", b"[" * 100_000 + b"]" * 100_000), ("nine-lights", scene_bytes(too_many)),
+                          ("array", b"[]"), ("nested", b"[" * 100_000 + b"]" * 100_000), ("too-many-lights", scene_bytes(too_many)),
                           ("duplicate-name", scene_bytes(duplicate)), ("no-objects", scene_bytes(empty)),
                           ("400-digit-integer", big_integer), ("binary", bytes(range(256)) * 4)]:
         yield Case(f"scene-{name}", RENDER, {**files, "scene.json": content})
