@@ -38,11 +38,11 @@ from .interface import CellGrid, ClusterGrid
 from .model import Camera, Light, Scene, SceneObject
 from .transforms import model_matrix, transform_points
 
-TILE_SIZE = 32  # pixels; a tile's side
-MAX_SLICES = 16  # depth slices over an object's depth range
+TILE_SIZE = 16  # pixels; a tile's side
+MAX_SLICES = 32  # depth slices over an object's depth range
 MAX_CELLS = 16  # cells a side of a per-vertex draw's grid
 _MARGIN = 1e-4  # relative widening of each cluster's box: far above float32's rounding of depth and pixel
-BLOCK = 4  # tiles a side of the blocks whose lights are chosen first (see cluster_lists)
+BLOCK = 8  # tiles a side of the blocks whose lights are chosen first (see cluster_lists)
 
 
 @dataclass(frozen=True)
