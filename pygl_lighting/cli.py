@@ -263,7 +263,8 @@ def _check(args: argparse.Namespace) -> int:
     result = check_scene(renderer, _budgeted(renderer, scene, args.size, budget), args.size)
     seconds = time.perf_counter() - start
     assert renderer.last_plan is not None
-    print(f"culling    {renderer.last_plan.culling_summary()} (the oracle keeps every light)")
+    print(f"culling    {renderer.last_plan.culling_summary()} "
+          "(the oracle keeps every light, past 8 all but those below 1e-7)")
     print(f"time       {seconds:.2f} s (render, oracle, comparison)")
     print(result.report.format())
     return 0 if result.report.passed else 1
@@ -277,7 +278,8 @@ def _check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], budge
     ideal = render_ideal(renderer, scene, size)
     result = check_budget(renderer, _budgeted(renderer, scene, size, budget, ideal), size, ideal, budget)
     assert renderer.last_plan is not None
-    print(f"culling    {renderer.last_plan.culling_summary()} (the ideal keeps every light)")
+    print(f"culling    {renderer.last_plan.culling_summary()} "
+          "(the ideal keeps every light, past 8 all but those below 1e-7)")
     print(f"time       {time.perf_counter() - start:.2f} s (ideal, choice, render, comparison)")
     print(result.format())
     return 0 if result.passed else 1

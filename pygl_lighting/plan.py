@@ -12,19 +12,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights
+from .clusters import cell_lists, cluster_lists
+from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights, strongest_lights
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
     ATTRIBUTES,
     LIGHT_DTYPE,
+    LIGHT_ROW,
+    LIGHT_TEXELS,
     SAMPLERS,
     UNIFORMS,
+    CellGrid,
+    ClusterGrid,
     DrawInputs,
     Sampler,
     UniformValue,
     VertexAttribute,
 )
 from .model import (
+    MAX_LIGHTS,
     Color,
     Light,
     MeshSource,
@@ -41,8 +47,9 @@ from .variant import ShaderVariant, active_lights, variant_for
 class DrawItem:
     """One object's draw: ``uniforms`` hold every uniform the variant's program declares (samplers
     with their units), ``lights`` the std140 bytes of its light block (empty without lights),
-    ``maps`` (unit, map) pairs; ``cull_back_faces`` where back faces are hidden behind front ones
-    (``culling.back_faces_hidden``)."""
+    ``light_list`` the entries of its light lists with the light texture (``clusters``; None
+    otherwise), ``maps`` (unit, map) pairs; ``cull_back_faces`` where back faces are hidden behind
+    front ones (``culling.back_faces_hidden``)."""
 
     object_index: int
     name: str
@@ -51,6 +58,7 @@ class DrawItem:
     attributes: tuple[VertexAttribute, ...]
     uniforms: tuple[tuple[str, UniformValue], ...]
     lights: bytes
+    light_list: np.ndarray | None
     maps: tuple[tuple[int, TextureMap], ...]
     cull_back_faces: bool
 
@@ -58,14 +66,16 @@ class DrawItem:
 @dataclass(frozen=True)
 class RenderPlan:
     """A whole render: the target (size, RGBA ``dtype``, coverage ``ids``), its clear colour, the
-    draws in order, and what culling skipped: light x object pairs (of ``lit_pairs``, the pairs
-    that could light something) and objects outside the view."""
+    draws in order, the light texture's texels (rows, LIGHT_ROW, 4) when a draw reads it (every
+    scene light, in the scene's order), and what culling skipped: light x object pairs (of
+    ``lit_pairs``, the pairs that could light something) and objects outside the view."""
 
     size: tuple[int, int]
     dtype: str
     ids: bool
     background: Color
     items: tuple[DrawItem, ...]
+    light_texels: np.ndarray | None = None
     lit_pairs: int = 0
     skipped_lights: int = 0
     skipped_objects: tuple[str, ...] = ()
@@ -112,30 +122,65 @@ def front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
     return sorted(range(len(scene.objects)), key=depth.__getitem__)
 
 
+def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
+    """The light texture's RGBA32F texels (rows, LIGHT_ROW, 4): ``lights`` in eye space, each the
+    LIGHT_TEXELS texels of its std140 block entry, rows filled up with zeros."""
+    per_row = LIGHT_ROW // LIGHT_TEXELS
+    texels = np.frombuffer(pack_lights(lights, view), np.float32).reshape(-1, 4)
+    rows = -(-len(lights) // per_row)
+    return np.concatenate([texels, np.zeros((rows * LIGHT_ROW - len(texels), 4), np.float32)]).reshape(rows,
+                                                                                                      LIGHT_ROW, 4)
+
+
+def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
+                view: np.ndarray, size: tuple[int, int], light_epsilon: float
+                ) -> tuple[np.ndarray | None, ClusterGrid | None, CellGrid | None]:
+    """The light list entries of a draw that reads the light texture (light indices in the scene's
+    order, of ``candidates``) and its grid: per fragment each view cluster's list, per vertex each
+    cell's of the object's eye-space box (``clusters``)."""
+    if not variant.light_texture:
+        return None, None, None
+    index = {id(light): i for i, light in enumerate(scene.lights)}
+    indices = np.array([index[id(l)] for l in candidates], np.int64)
+    if variant.shading == "vertex":
+        cells = cell_lists(scene, obj, candidates, indices, view, light_epsilon)
+        return cells.entries, None, cells.grid
+    clusters = cluster_lists(scene, obj, candidates, indices, view, size, light_epsilon)
+    return clusters.entries, clusters.grid, None
+
+
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
-          lights: tuple[Light, ...], cull_back_faces: bool) -> DrawItem:
+          candidates: tuple[Light, ...], lights: tuple[Light, ...], cull_back_faces: bool,
+          size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
-    variant = variant_for(scene, obj, output_id=ids, lights=lights)
+    variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
+    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
-    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1)
+    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
+                        clusters, cells)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
+    block = pack_lights(lights, view) if variant.num_lights else b""
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
-                    tuple(uniforms), pack_lights(lights, view) if lights else b"",
-                    tuple((sampler.unit, texture) for sampler, texture in maps),
+                    tuple(uniforms), block, light_list, tuple((sampler.unit, texture) for sampler, texture in maps),
                     cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))
 
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
                 light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True,
-                cull_back_faces: bool = True) -> RenderPlan:
+                cull_back_faces: bool = True, strongest: int | None = None,
+                block_lights: int = MAX_LIGHTS) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
     light), objects wholly outside the view are not drawn unless ``cull_outside_view`` is False, and
-    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False."""
+    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False. With
+    ``strongest`` an object keeps only that many of its lights, the strongest by culling's bound:
+    an approximation (``check`` fails it), the baseline the many-lights benchmark times against.
+    An object lit by more than ``block_lights`` (at most MAX_LIGHTS) reads them from the light
+    texture; fewer (0: every lit object) only to measure the two against each other."""
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
@@ -147,8 +192,12 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
             continue
         candidates = active_lights(scene, obj)
         lights = reaching_lights(scene, obj, candidates, light_epsilon)
+        if strongest is not None:
+            lights = strongest_lights(scene, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, lights, cull_back_faces))
-    return RenderPlan(size, dtype, ids, scene.background, tuple(items), lit_pairs, skipped_lights,
+        items.append(_item(scene, index, view, projection, ids, candidates, lights, cull_back_faces, size,
+                           light_epsilon, block_lights))
+    texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
+    return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,
                       tuple(skipped_objects))

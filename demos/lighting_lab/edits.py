@@ -77,10 +77,13 @@ def set_attenuation(scene: Scene, form: AttenuationForm) -> Scene:
 
 
 def set_shading(scene: Scene, shading: Shading) -> Scene:
-    """The scene-wide shading frequency (objects with their own keep it); gl21 has no hybrid."""
+    """The scene-wide shading frequency (objects with their own keep it); gl21 has no hybrid, nor
+    has a scene of more than MAX_LIGHTS lights."""
     if shading == "hybrid" and not PROFILES[scene.profile].hybrid:
         raise EditRefused(f"the {scene.profile} profile has no hybrid shading (OpenGL 2.1 lights per vertex or, "
                           "with a shader, per fragment); switch the profile to lecture first")
+    if shading == "hybrid" and len(scene.lights) > MAX_LIGHTS:
+        raise EditRefused(f"hybrid shading takes at most {MAX_LIGHTS} lights, not {len(scene.lights)}")
     return replace(scene, shading=shading)
 
 

@@ -15,7 +15,7 @@ from typing import Literal, get_args
 
 from ..culling import LIGHT_EPSILON
 from ..geometry import PRIMITIVE_PARAMS
-from ..model import MeshSource, PrimitiveMesh, Scene, Shading, with_shading
+from ..model import MAX_LIGHTS, MeshSource, PrimitiveMesh, Scene, Shading, with_shading
 from ..scene_file import MAX_DIVISIONS, PROFILES
 
 SHADINGS: tuple[Shading, ...] = get_args(Shading)  # every frequency the host has, read once here
@@ -87,8 +87,9 @@ def can_tessellate(scene: Scene) -> bool:
 
 
 def shadings_for(scene: Scene) -> tuple[Shading, ...]:
-    """The frequencies ``scene``'s profile allows (gl21: no hybrid)."""
-    return tuple(s for s in SHADINGS if s != "hybrid" or PROFILES[scene.profile].hybrid)
+    """The frequencies ``scene`` may take: no hybrid in the gl21 profile or past MAX_LIGHTS lights."""
+    hybrid = PROFILES[scene.profile].hybrid and len(scene.lights) <= MAX_LIGHTS
+    return tuple(s for s in SHADINGS if s != "hybrid" or hybrid)
 
 
 def sweep_variants(scene: Scene, quick: bool = False) -> list[Variant]:

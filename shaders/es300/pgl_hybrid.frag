@@ -3,6 +3,7 @@
 precision highp float;
 precision highp int;
 precision highp sampler2D;
+precision highp isampler2D;
 #ifdef PGL_OUTPUT_ID
 #if PGL_OUTPUT_ID
 flat in int v_primitive_id;
@@ -36,6 +37,9 @@ flat in int v_primitive_id;
 //   PGL_NUM_DIRECTIONAL_LIGHTS [1]   0..8 directional lights (position.w = 0)
 //   PGL_NUM_POINT_LIGHTS       [1]   0..8 point lights (positional, position.w = 1, no cone)
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
+//   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
+//                              looping over a list of them in u_light_list (pgl_light_list.glsl);
+//                              the PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -64,6 +68,9 @@ flat in int v_primitive_id;
 #endif
 #ifndef PGL_NUM_SPOT_LIGHTS
 #define PGL_NUM_SPOT_LIGHTS 0
+#endif
+#ifndef PGL_LIGHT_TEXTURE
+#define PGL_LIGHT_TEXTURE 0
 #endif
 #ifndef PGL_LOCAL_VIEWER
 #define PGL_LOCAL_VIEWER 1
@@ -129,6 +136,9 @@ flat in int v_primitive_id;
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
+#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
 #endif
@@ -138,7 +148,7 @@ flat in int v_primitive_id;
 
 // What the enabled terms need: the surface normal, and the surface position.
 #define PGL_NEEDS_NORMAL (PGL_USE_DIFFUSE || PGL_USE_SPECULAR)
-#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0)
+#define PGL_NEEDS_POSITION ((PGL_USE_SPECULAR && PGL_LOCAL_VIEWER) || PGL_NUM_POINT_LIGHTS > 0 || PGL_NUM_SPOT_LIGHTS > 0 || PGL_LIGHT_TEXTURE)
 // Where the enabled terms come from: the vertex colour, the vertex gloss, a map (texture coordinates).
 #define PGL_EMISSION_FROM(source) (PGL_USE_EMISSION && PGL_EMISSION_SOURCE == source)
 #define PGL_AMBIENT_FROM(source) (PGL_USE_AMBIENT && PGL_AMBIENT_SOURCE == source)
@@ -159,6 +169,9 @@ flat in int v_primitive_id;
 #define PGL_SPECULAR_NEEDS_COLOR PGL_SPECULAR_FROM(PGL_FROM_VERTEX)
 #define PGL_SPECULAR_NEEDS_TEXCOORD (PGL_SPECULAR_FROM(PGL_FROM_TEXTURE) || PGL_SHININESS_FROM(PGL_FROM_TEXTURE) || PGL_MODULATE_TEXTURE)
 // ---- end of pgl_config.glsl ----------------------------------------------------------------
+#if PGL_LIGHT_TEXTURE
+#error "pygl_lighting: the hybrid pair reads at most 8 lights, from the light block (no PGL_LIGHT_TEXTURE)"
+#endif
 #define PGL_STAGE_TERMS PGL_SPECULAR_TERMS
 // ---- pgl_parameters.glsl: the equation's uniforms, named as OpenGL's built-ins (pygl_lighting) ----
 //
@@ -235,7 +248,8 @@ layout(std140) uniform pgl_LightBlock {
 //   - a zero attenuation denominator (c0 = 0, light exactly at the point): f_att = 1 clamped,
 //     0 unclamped (instead of 1/0).
 //
-// The structs and uniforms it reads are declared in pgl_parameters.glsl.
+// The structs and uniforms it reads are declared in pgl_parameters.glsl, and with
+// PGL_LIGHT_TEXTURE the light lists in pgl_light_list.glsl.
 //
 // Which terms it sums is the including stage's choice, PGL_STAGE_TERMS (see pgl_config.glsl): all
 // of them, or those of one stage of the hybrid pair: the Gouraud terms (emission, ambient,
@@ -368,6 +382,19 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
     }
     for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
         pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
+    }
+#endif
+#if PGL_LIGHT_TEXTURE
+    // Lights of every type from the texture: a spotlight's cutoff is at most 90 degrees
+    // (cos >= 0), a point light's 180 (cos = -1).
+    ivec2 range = pgl_light_range(P);
+    for (int e = range.x; e < range.y; ++e) {
+        pgl_LightSourceParameters light = pgl_fetch_light(pgl_list_entry(e));
+        if (light.position.w == 0.0) {
+            pgl_add_light(sums, light, material, N, pgl_safe_normalize(light.position.xyz), V, 1.0);
+        } else {
+            pgl_add_positional_light(sums, light, material, P, N, V, light.spotCosCutoff >= 0.0);
+        }
     }
 #endif
     return sums;

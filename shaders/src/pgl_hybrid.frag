@@ -22,6 +22,9 @@
 //   layout(location = 1) out ivec2 o_id   (u_object_id, gl_PrimitiveID), only if PGL_OUTPUT_ID
 
 #include "pgl_config.glsl"
+#if PGL_LIGHT_TEXTURE
+#error "pygl_lighting: the hybrid pair reads at most 8 lights, from the light block (no PGL_LIGHT_TEXTURE)"
+#endif
 #define PGL_STAGE_TERMS PGL_SPECULAR_TERMS
 #include "pgl_parameters.glsl"
 #include "pgl_lighting.glsl"

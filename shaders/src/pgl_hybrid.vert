@@ -30,6 +30,9 @@
 //   float v_gloss          the vertex gloss (only if PGL_NEEDS_GLOSS)
 
 #include "pgl_config.glsl"
+#if PGL_LIGHT_TEXTURE
+#error "pygl_lighting: the hybrid pair reads at most 8 lights, from the light block (no PGL_LIGHT_TEXTURE)"
+#endif
 #define PGL_STAGE_TERMS PGL_GOURAUD_TERMS
 #include "pgl_parameters.glsl"
 #include "pgl_lighting.glsl"
