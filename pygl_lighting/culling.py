@@ -36,6 +36,7 @@ from .geometry import build_mesh
 from .model import (
     Camera,
     Light,
+    MeshPart,
     MeshSource,
     PrimitiveMesh,
     Scene,
@@ -150,8 +151,10 @@ def back_faces_hidden(obj: SceneObject, model_view: np.ndarray, near: float) -> 
     back faces leaves the image as it is: the mesh is a closed primitive, ``model_view`` keeps its
     winding (a mirroring transform turns front faces clockwise), and its whole bounding box lies
     beyond the near plane, so that the eye is outside it and no front face is clipped away to
-    open a view of the inside. File meshes are never culled (they may be open)."""
-    if not (isinstance(obj.mesh, PrimitiveMesh) and obj.mesh.kind in CLOSED_PRIMITIVES):
+    open a view of the inside. File meshes are never culled (they may be open). A part of a mesh
+    counts as its base: the error budget draws every part of it, so the front faces are all there."""
+    base = obj.mesh.mesh if isinstance(obj.mesh, MeshPart) else obj.mesh
+    if not (isinstance(base, PrimitiveMesh) and base.kind in CLOSED_PRIMITIVES):
         return False
     if np.linalg.det(model_view[:3, :3]) <= 0.0:
         return False

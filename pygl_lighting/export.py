@@ -22,7 +22,7 @@ import numpy as np
 from .errors import PglError
 from .geometry import build_mesh, require
 from .interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, LIGHT_DTYPE, LIGHT_ORDER, SAMPLERS, UniformValue, defines
-from .model import Attribute, Light, Scene, TextureMap
+from .model import Attribute, Light, MeshPart, Scene, TextureMap
 from .plan import DrawItem, RenderPlan, plan_render
 from .shaders import (
     ES_DIR,
@@ -232,7 +232,12 @@ def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
 def host_plan(scene: Scene, size: tuple[int, int], ids: bool = False) -> RenderPlan:
     """The plan another host draws from: no light or object culled (its camera may move, and it
     knows nothing of our culling), so every object is there with every light that can light it;
-    back faces are culled where they are hidden from the scene's camera, as ``render`` does."""
+    back faces are culled where they are hidden from the scene's camera, as ``render`` does.
+    ExportError for an object drawn from a part of a mesh (the error budget's split: not a scene's)."""
+    for n, obj in enumerate(scene.objects):
+        if isinstance(obj.mesh, MeshPart):
+            raise ExportError(f"objects[{n}] {obj.name!r}: its mesh is a part of another (the error budget's "
+                              "split); export the scene as written, not the budget's render of it")
     return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from .errors import MeshError
 from .files import check_regular_file
 from .mesh_files import check_mesh_file
-from .model import Attribute, FileMesh, MeshSource, PrimitiveMesh
+from .model import Attribute, FileMesh, MeshPart, MeshSource, PrimitiveMesh
 
 if TYPE_CHECKING:
     import trimesh
@@ -73,7 +73,9 @@ _ATTRIBUTE_NAMES: dict[Attribute, tuple[str, str]] = {
 
 
 def describe(source: MeshSource) -> str:
-    """How messages name a mesh: "the mesh file PATH" or "the sphere primitive"."""
+    """How messages name a mesh: "the mesh file PATH", "the sphere primitive", or a part of either."""
+    if isinstance(source, MeshPart):
+        return f"a part of {describe(source.mesh)}"
     return f"the mesh file {source.path}" if isinstance(source, FileMesh) else f"the {source.kind} primitive"
 
 
@@ -374,8 +376,11 @@ def build_mesh(source: MeshSource) -> Mesh:
     Raises MeshError, naming the mesh and what is wrong, for a primitive over MAX_MESH_BYTES (before
     building it); a mesh file that is missing, not a regular file, over MAX_MESH_FILE_BYTES or
     malformed (an index beyond its vertices, a coordinate beyond MAX_POSITION, ...); a mesh whose
-    triangles all have zero area; and a vertex normal shorter than MIN_NORMAL.
+    triangles all have zero area; and a vertex normal shorter than MIN_NORMAL. A part is its base's
+    built mesh with the part's triangles (see ``part_of``).
     """
+    if isinstance(source, MeshPart):
+        return part_of(build_mesh(source.mesh), source)
     if isinstance(source, FileMesh):
         mesh = _load_file(source.path)
     else:
@@ -389,6 +394,15 @@ def build_mesh(source: MeshSource) -> Mesh:
         mesh = replace(mesh, indices=mesh.indices[~flat], dropped_triangles=int(flat.sum()))
     _check_normals(source, mesh)
     return mesh
+
+
+def part_of(base: Mesh, part: MeshPart) -> Mesh:
+    """``base`` with only ``part``'s triangles, in its order; every vertex is kept, so each triangle
+    is drawn from the same vertex values as in ``base``. MeshError for an index beyond its triangles."""
+    triangles = np.frombuffer(part.triangles, np.int32)
+    if not len(triangles) or triangles.min() < 0 or triangles.max() >= len(base.indices):
+        raise MeshError(f"{describe(part)}: its triangles must be 1 or more of the base's {len(base.indices)}")
+    return replace(base, indices=base.indices[triangles], dropped_triangles=0)
 
 
 def _check_normals(source: MeshSource, mesh: Mesh) -> None:

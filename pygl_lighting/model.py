@@ -183,7 +183,19 @@ class FileMesh:
     path: Path
 
 
-MeshSource = PrimitiveMesh | FileMesh
+@dataclass(frozen=True)
+class MeshPart:
+    """Some of another mesh's triangles: ``triangles``, int32 indices into the triangles of
+    ``build_mesh(mesh)``, in the order the part draws them; the part keeps every vertex of its base,
+    so each of its triangles is rasterised and lit as in the base. Internal (the error budget splits
+    an object by shading frequency with it): a scene file cannot hold one. ``triangles`` is bytes so
+    that a part is hashable cheaply (bytes caches its hash) as the renderer's mesh caches key it."""
+
+    mesh: PrimitiveMesh | FileMesh
+    triangles: bytes
+
+
+MeshSource = PrimitiveMesh | FileMesh | MeshPart
 
 
 @dataclass(frozen=True)

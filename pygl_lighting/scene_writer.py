@@ -25,6 +25,7 @@ from .model import (
     Light,
     Material,
     MaterialSources,
+    MeshPart,
     MeshSource,
     Scene,
     SceneObject,
@@ -54,7 +55,7 @@ def scene_data(scene: Scene, base_dir: Path) -> dict[str, Any]:
         "background": list(scene.background),
         **({"budget": str(scene.budget)} if scene.budget is not None else {}),
         "lights": [_light(light) for light in scene.lights],
-        "objects": [_object(obj, base_dir) for obj in scene.objects],
+        "objects": [_object(obj, base_dir, f"objects[{n}]") for n, obj in enumerate(scene.objects)],
     }
 
 
@@ -105,10 +106,10 @@ def _light(light: Light) -> dict[str, Any]:
     return data
 
 
-def _object(obj: SceneObject, base_dir: Path) -> dict[str, Any]:
+def _object(obj: SceneObject, base_dir: Path, where: str) -> dict[str, Any]:
     data: dict[str, Any] = {
         "name": obj.name,
-        "mesh": _mesh(obj.mesh, base_dir),
+        "mesh": _mesh(obj.mesh, base_dir, f"{where}.mesh"),
         "transform": _record(obj.transform, Transform),
         "material": _material(obj.material, obj.sources, base_dir),
     }
@@ -123,7 +124,10 @@ def _object(obj: SceneObject, base_dir: Path) -> dict[str, Any]:
     return data
 
 
-def _mesh(mesh: MeshSource, base_dir: Path) -> dict[str, Any]:
+def _mesh(mesh: MeshSource, base_dir: Path, where: str) -> dict[str, Any]:
+    if isinstance(mesh, MeshPart):
+        raise SceneError(where, "a part of a mesh (the error budget's split of an object) has no scene-file "
+                                "form; write the scene before choosing within a budget")
     if isinstance(mesh, FileMesh):
         return {"file": _relative(mesh.path, base_dir)}
     params = PRIMITIVE_PARAMS[mesh.kind]

@@ -1,6 +1,7 @@
-"""The error budget: the render it picks is within the budget against the ideal, the choice follows
-the error as the size changes, the measurement is cached and the cache follows the scene and the
-files it reads, and bad budgets are one-line errors. Small sizes, on the session's GL context."""
+"""The error budget: the render it picks is within the budget against the ideal, triangle by
+triangle, the choice follows the error as the size changes, a mesh split into parts renders as the
+whole, the measurement is cached and the cache follows the scene and the files it reads, and bad
+budgets are one-line errors. Small sizes, on the session's GL context."""
 
 from __future__ import annotations
 
@@ -9,16 +10,35 @@ import json
 import typing
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pygl_lighting.cli import main
-from pygl_lighting.errors import SceneError
-from pygl_lighting.model import ErrorBudget, Shading
+from pygl_lighting.errors import MeshError, SceneError
+from pygl_lighting.export import ExportError, host_plan
+from pygl_lighting.geometry import build_mesh
+from pygl_lighting.model import ErrorBudget, MeshPart, Scene, Shading
 from pygl_lighting.scene_file import load_scene, parse_scene
 from pygl_lighting.scene_writer import scene_json
-from pygl_lighting.tradeoff.budget import COST_ORDER, budget_scene, check_budget, choose, choose_for, measure
-from pygl_lighting.tradeoff.cache import CandidateError, Measurement, measurement_key
+from pygl_lighting.tradeoff.budget import (
+    COST_ORDER,
+    budget_scene,
+    check_budget,
+    choose,
+    choose_for,
+    measure,
+    unsplit_ids,
+    within,
+)
+from pygl_lighting.tradeoff.cache import (
+    CandidateError,
+    Measurement,
+    load_measurement,
+    measurement_key,
+    store_measurement,
+)
 from pygl_lighting.tradeoff.sweep import render_ideal
+from pygl_lighting.verify import check_scene
 
 from .test_cli import assert_one_error_line, write_scene
 
@@ -39,6 +59,19 @@ def sphere(segments: int) -> dict:
     }
 
 
+def shiny(data: dict) -> dict:
+    """``data`` with a white highlight of shininess 60 on its first object."""
+    data["lights"][0]["specular"] = [1, 1, 1]
+    data["objects"][0]["material"]["shininess"] = 60
+    return data
+
+
+def candidate(shading: Shading, errors: list[list[float]], lsb: list[list[int]]) -> CandidateError:
+    """A measured candidate from per-object lists of per-triangle errors."""
+    return CandidateError(shading, tuple(np.array(e, np.float64) for e in errors),
+                          tuple(np.array(e, np.int16) for e in lsb))
+
+
 @pytest.fixture
 def cache(tmp_path, monkeypatch) -> Path:
     folder = tmp_path / "cache"
@@ -52,7 +85,8 @@ def test_every_frequency_has_a_place_in_the_cost_order():
 
 
 @pytest.mark.parametrize("budget", [ONE_LSB, ABS_2E3])
-@pytest.mark.parametrize(("segments", "expected"), [(16, "fragment"), (64, "fragment"), (192, "vertex")])
+@pytest.mark.parametrize(("segments", "expected"), [(16, {"vertex", "fragment"}), (64, {"vertex", "fragment"}),
+                                                     (192, {"vertex"})])
 def test_the_budget_render_is_within_the_budget(renderer, cache, budget, segments, expected):
     scene = parse_scene(sphere(segments))
     size = (64, 64)
@@ -61,10 +95,11 @@ def test_the_budget_render_is_within_the_budget(renderer, cache, budget, segment
     assert source == "measured now"
     result = check_budget(renderer, budget_scene(scene, choice), size, ideal, budget)
     assert result.passed, result.format()
+    assert result.float32.coverage_differs == 0  # the parts cover the pixels the whole covers
     if budget == ONE_LSB:
-        assert choice.per_object == (expected,), choice.reasons
-    if choice.per_object == ("fragment",):  # the cheaper frequencies were measured over the budget
-        assert "over: vertex" in choice.reasons[0], choice.reasons
+        assert set(choice.objects[0].counts) == expected, choice.reasons
+    if choice.per_object == (None,):  # the object as a whole was measured over the budget per vertex
+        assert "per triangle (vertex " in choice.reasons[0] and "as one object: vertex" in choice.reasons[0]
 
 
 def test_a_render_over_the_budget_fails_the_check(renderer):
@@ -78,8 +113,9 @@ def test_a_render_over_the_budget_fails_the_check(renderer):
 @pytest.mark.parametrize("budget", [ONE_LSB, ABS_2E3])
 def test_the_choice_follows_the_error_as_the_size_grows(renderer, cache, budget):
     scene = parse_scene(sphere(128))
-    small, large = (choose_for(renderer, scene, (side, side), budget)[0].per_object for side in (16, 64))
-    assert (small, large) == (("vertex",), ("fragment",))
+    small, large = (choose_for(renderer, scene, (side, side), budget)[0].objects[0].counts for side in (16, 64))
+    assert set(small) == {"vertex"}
+    assert set(large) == {"vertex", "fragment"} and large["fragment"] < large["vertex"]
 
 
 def test_exact_is_per_fragment_without_measuring(renderer, cache):
@@ -88,16 +124,21 @@ def test_exact_is_per_fragment_without_measuring(renderer, cache):
     assert not cache.exists()
 
 
-def test_each_object_gets_its_own_cheapest_frequency():
-    measurement = Measurement((8, 8), ("matte", "shiny"), (
-        CandidateError("vertex", (1e-3, 0.2), (0, 40)),
-        CandidateError("fragment", (1e-5, 1e-5), (0, 1)),
+def test_each_triangle_gets_its_own_cheapest_frequency():
+    measurement = Measurement((8, 8), ("matte", "shiny", "glossy"), (
+        candidate("vertex", [[1e-3, 5e-4], [0.2, 1e-3, 0.0], [0.2]], [[0, 0], [40, 1, 0], [40]]),
+        candidate("fragment", [[1e-5, 1e-5], [1e-5, 1e-5, 1e-5], [1e-5]], [[0, 0], [1, 0, 0], [1]]),
     ))
     choice = choose(measurement, ONE_LSB)
-    assert choice.per_object == ("vertex", "fragment")
+    assert choice.per_object == ("vertex", None, "fragment")
+    assert [obj.counts for obj in choice.objects] == [{"vertex": 2}, {"vertex": 2, "fragment": 1}, {"fragment": 1}]
+    assert choice.objects[1].parts[0][1].tolist() == [1, 2]  # the triangles per vertex, in order
     assert choice.reasons[0].startswith("matte: vertex 0 LSB (RGBA8)")
-    assert choice.reasons[1].endswith("within 1lsb; over: vertex 40 LSB (RGBA8), 0.2 (float32)")
-    assert choose(measurement, ErrorBudget("abs", 0.5)).per_object == ("vertex", "vertex")
+    assert choice.reasons[1].startswith("shiny: per triangle (vertex 2, fragment 1 triangles)")
+    assert choice.reasons[1].endswith("as one object: vertex 40 LSB (RGBA8), 0.2 (float32); "
+                                      "fragment 1 LSB (RGBA8), 1e-05 (float32)")
+    assert choice.reasons[2].endswith("within 1lsb; over: vertex 40 LSB (RGBA8), 0.2 (float32)")
+    assert choose(measurement, ErrorBudget("abs", 0.5)).per_object == ("vertex", "vertex", "vertex")
 
 
 def test_a_mixed_choice_renders_each_object_as_chosen_within_the_budget(renderer, cache):
@@ -116,7 +157,8 @@ def test_a_mixed_choice_renders_each_object_as_chosen_within_the_budget(renderer
     choice, _ = choose_for(renderer, scene, size, ONE_LSB, ideal)
     assert choice.per_object[0] == "vertex" and choice.per_object[1] != "vertex", choice.reasons
     rendered = budget_scene(scene, choice)
-    assert tuple(obj.shading for obj in rendered.objects) == choice.per_object
+    assert [(o.name, o.shading) for o in rendered.objects] == [("ball", "vertex"), *(
+        ("shiny", shading) for shading in choice.objects[1].counts)]
     result = check_budget(renderer, rendered, size, ideal, ONE_LSB)
     assert result.passed, result.format()
 
@@ -128,8 +170,8 @@ def test_gl21_never_chooses_hybrid(renderer):
 
 
 def test_nothing_within_the_budget_falls_back_to_per_fragment():
-    measurement = Measurement((8, 8), ("a",), (CandidateError("vertex", (0.1,), (30,)),
-                                               CandidateError("fragment", (0.01,), (3,))))
+    measurement = Measurement((8, 8), ("a",), (candidate("vertex", [[0.1]], [[30]]),
+                                               candidate("fragment", [[0.01]], [[3]])))
     choice = choose(measurement, ONE_LSB)
     assert choice.per_object == ("fragment",)
     assert choice.reasons[-1].startswith("a: none within 1lsb (vertex 30 LSB")
@@ -141,7 +183,7 @@ def test_the_second_run_uses_the_cache(tmp_path, cache, capsys):
     argv = ["render", str(scene), "--size", "16x16", "--budget", "1lsb", "-o", str(tmp_path / "out.png")]
     assert main(argv) == 0
     assert "budget     1lsb at 16x16: vertex for every object (measured now)" in capsys.readouterr().out
-    assert len(list(cache.iterdir())) == 1
+    assert sorted(file.suffix for file in cache.iterdir()) == [".json", ".npz"]
     assert main(argv) == 0
     assert "vertex for every object (from the cache)" in capsys.readouterr().out
 
@@ -155,8 +197,9 @@ def test_a_changed_scene_is_measured_again(tmp_path, cache, capsys):
     write_scene(scene, data)
     assert main(argv) == 0
     out = capsys.readouterr().out
-    assert "hybrid for every object (measured now)" in out, out  # the highlight needs the per-fragment specular
-    assert len(list(cache.iterdir())) == 2
+    # the highlight's triangles need the per-fragment specular, the others not
+    assert "1lsb at 16x16: per triangle (vertex " in out and " hybrid " in out and "(measured now)" in out, out
+    assert len(list(cache.glob("*.npz"))) == 2
 
 
 def test_the_cache_key_follows_a_mesh_file_and_the_size(tmp_path):
@@ -173,13 +216,32 @@ def test_the_cache_key_follows_a_mesh_file_and_the_size(tmp_path):
     assert measurement_key(scene, (16, 16), "llvmpipe", 1e-7) != key
 
 
-def test_a_corrupt_cache_file_is_measured_again(renderer, cache):
+@pytest.mark.parametrize(("suffix", "damage"), [(".json", "{not json"), (".npz", "not a zip"), (".npz", None)])
+def test_a_corrupt_or_missing_cache_file_is_measured_again(renderer, cache, suffix, damage):
     scene = parse_scene(sphere(16))
     choose_for(renderer, scene, (16, 16), ONE_LSB)
-    (file,) = cache.iterdir()
-    file.write_text("{not json")
+    (file,) = cache.glob(f"*{suffix}")
+    if damage is None:
+        file.unlink()
+    else:
+        file.write_text(damage)
     assert choose_for(renderer, scene, (16, 16), ONE_LSB)[1] == "measured now"
-    assert json.loads(file.read_text())["format"] == "pygl_lighting/budget-measurement"
+    assert choose_for(renderer, scene, (16, 16), ONE_LSB)[1] == "from the cache"
+
+
+def test_the_cache_round_trips_the_per_triangle_errors(cache):
+    measurement = Measurement((8, 4), ("a", "b"), (
+        candidate("vertex", [[0.5, np.inf], [1e-9]], [[255, 3], [0]]),
+        candidate("fragment", [[0.0, 1e-3], [2e-7]], [[0, 1], [1]]),
+    ))
+    path = store_measurement("k", measurement)
+    assert json.loads(path.read_text())["triangles"] == [2, 1]
+    loaded = load_measurement("k")
+    assert loaded is not None and (loaded.size, loaded.objects) == ((8, 4), ("a", "b"))
+    for got, kept in zip(loaded.candidates, measurement.candidates):
+        assert got.shading == kept.shading
+        for values, expected in [*zip(got.triangle_abs, kept.triangle_abs), *zip(got.triangle_lsb, kept.triangle_lsb)]:
+            assert values.dtype == expected.dtype and values.tolist() == expected.tolist()
 
 
 def test_check_budget_exit_status(tmp_path, cache, capsys):
@@ -233,3 +295,51 @@ def test_measure_covers_every_frequency(renderer):
 def test_a_scene_with_a_budget_is_written_back_exactly(tmp_path):
     scene = parse_scene(sphere(16) | {"budget": "2lsb"}, base_dir=tmp_path)
     assert parse_scene(json.loads(scene_json(scene, tmp_path)), base_dir=tmp_path).budget == ErrorBudget("lsb", 2.0)
+
+
+def split(scene: Scene, every: int) -> Scene:
+    """``scene`` with its first object drawn as ``every`` parts (triangle i in part i % every), per fragment."""
+    obj = scene.objects[0]
+    count = len(build_mesh(obj.mesh).indices)
+    parts = tuple(dataclasses.replace(obj, mesh=MeshPart(obj.mesh, np.arange(k, count, every, dtype=np.int32).tobytes()))
+                  for k in range(every))
+    return dataclasses.replace(scene, objects=parts + scene.objects[1:])
+
+
+def test_a_mesh_split_into_parts_renders_as_the_whole(renderer):
+    scene = parse_scene(shiny(sphere(24)))
+    parts = split(scene, 3)
+    whole, pieces = (renderer.render(s, (48, 48), "f4", ids=True) for s in (scene, parts))
+    assert np.array_equal(whole.color, pieces.color)
+    assert pieces.ids is not None and np.array_equal(unsplit_ids(parts, pieces.ids), whole.ids)
+    assert check_scene(renderer, parts, (48, 48)).report.passed
+
+
+def test_per_triangle_mixes_frequencies_and_shades_fewer_triangles_per_fragment(renderer, cache):
+    scene = parse_scene(shiny(sphere(64)))
+    size = (64, 64)
+    ideal = render_ideal(renderer, scene, size)
+    measurement = measure(renderer, scene, size, ideal)
+    choice = choose(measurement, ONE_LSB)
+    counts = choice.objects[0].counts
+    assert set(counts) == set(COST_ORDER), choice.reasons
+    # as one object, some triangles' highlight is over the budget per vertex and per hybrid
+    per_object = next(c.shading for c in measurement.candidates if within(ONE_LSB, c.max_abs[0], c.max_lsb[0]))
+    assert per_object == "fragment"
+    assert counts["fragment"] < sum(counts.values()) // 100
+    result = check_budget(renderer, budget_scene(scene, choice), size, ideal, ONE_LSB)
+    assert result.passed and result.float32.coverage_differs == 0, result.format()
+
+
+def test_a_part_of_a_mesh_is_refused_where_a_scene_is_written(tmp_path):
+    parts = split(parse_scene(sphere(16)), 2)
+    with pytest.raises(SceneError, match=r"objects\[0\]\.mesh: a part of a mesh"):
+        scene_json(parts, tmp_path)
+    with pytest.raises(ExportError, match=r"objects\[0\] 'ball': its mesh is a part of another"):
+        host_plan(parts, (16, 16))
+
+
+def test_a_part_beyond_its_base_is_a_mesh_error():
+    base = parse_scene(sphere(16)).objects[0].mesh
+    with pytest.raises(MeshError, match="a part of the sphere primitive: its triangles must be 1 or more of the base's"):
+        build_mesh(MeshPart(base, np.array([0, 10_000], np.int32).tobytes()))

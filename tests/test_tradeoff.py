@@ -16,7 +16,7 @@ from pygl_lighting.culling import LIGHT_EPSILON
 from pygl_lighting.geometry import build_mesh
 from pygl_lighting.model import FileMesh, PrimitiveMesh, Shading
 from pygl_lighting.scene_file import load_scene, parse_scene
-from pygl_lighting.tradeoff.error import Ideal, error_stats, object_maxima, signed_error
+from pygl_lighting.tradeoff.error import Ideal, error_stats, lsb_error, signed_error, triangle_maxima
 from pygl_lighting.tradeoff.pareto import pareto_front
 from pygl_lighting.tradeoff.report import FORMAT, VERSION
 from pygl_lighting.tradeoff.sweep import measure_variant, render_ideal
@@ -65,7 +65,9 @@ def test_a_pixel_covered_in_the_render_only_counts():
     image[0, 1, 0] = 0.25
     stats = error_stats(image, ideal, ids)
     assert (stats.covered, stats.coverage_differs, stats.max_abs) == (2, 1, 0.25)
-    assert object_maxima(image, ideal, ids, 2) == [(0.25, 64), (0.0, 0)]
+    ids[0, 1, 1] = 2  # the render's triangle 2 of object 1
+    lsb = triangle_maxima(lsb_error(image, ideal), ideal, ids, (3, 1))
+    assert [m.tolist() for m in lsb] == [[0, 0, 64], [0]]
 
 
 def test_nan_is_an_infinite_error():

@@ -9,6 +9,7 @@ farthest from the ideal (RGBA).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,13 +106,13 @@ def error_stats(image: np.ndarray, ideal: Ideal, ids: np.ndarray) -> ErrorStats:
     )
 
 
-def object_maxima(image: np.ndarray, ideal: Ideal, ids: np.ndarray, objects: int) -> list[tuple[float, int]]:
-    """Per object (index order): the largest abs error and 8-bit difference over the pixels it
-    covers in the ideal's coverage or in ``ids``; (0.0, 0) for an object covering none."""
-    error = np.abs(signed_error(image, ideal))
-    lsb = lsb_error(image, ideal)
-    maxima = []
-    for number in range(1, objects + 1):
-        mine = (ideal.ids[..., 0] == number) | (ids[..., 0] == number)
-        maxima.append((float(error[mine].max(initial=0.0)), int(lsb[mine].max(initial=0))))
+def triangle_maxima(error: np.ndarray, ideal: Ideal, ids: np.ndarray, triangles: Sequence[int]) -> list[np.ndarray]:
+    """Per object (index order), the largest of the per-pixel ``error`` (H, W) over each of its
+    ``triangles[n]`` triangles' pixels, in the ideal's coverage or in ``ids``: (triangles[n],)
+    arrays of ``error``'s dtype, 0 for a triangle covering no pixel."""
+    maxima = [np.zeros(count, error.dtype) for count in triangles]
+    for coverage in (ideal.ids, ids):
+        for number, per_triangle in enumerate(maxima, start=1):
+            mine = coverage[..., 0] == number
+            np.maximum.at(per_triangle, coverage[..., 1][mine], error[mine])
     return maxima
