@@ -1,9 +1,10 @@
 """What an error budget buys on the bench scenes: the render ``--budget`` chooses against per fragment.
 
 For each scene of the bench set (or the files given) at its size, the budget's choice (measured, or
-from the cache; per object, how many triangles each frequency shades), then the chosen render and the per-fragment render timed interleaved round by round
-(draw + glFinish, readback excluded, as the bench does), and the chosen render held to the budget
-against the ideal (``check --budget``). Prints a markdown table; docs/tradeoff.md holds the measured one.
+from the cache; per object, how many triangles each frequency shades), then the chosen render and
+the per-fragment render timed interleaved round by round (draw + glFinish, readback excluded, as the
+bench does), and the chosen render held to the budget against the ideal (``check --budget``). Prints
+a markdown table; docs/tradeoff.md holds the measured one.
 
     .venv/bin/python benchmarks/budget_speedup.py [--budget 1lsb] [--frames 5] [--rounds 5] [SCENE ...]
 """

@@ -212,8 +212,11 @@ def test_the_cache_key_follows_a_mesh_file_and_the_size(tmp_path):
     assert measurement_key(scene, (16, 16), "llvmpipe", 1e-7) == key
     assert measurement_key(scene, (32, 16), "llvmpipe", 1e-7) != key
     assert measurement_key(scene, (16, 16), "another GL", 1e-7) != key
+    parts = split(scene, 2)  # a part of the file reads it too
+    part_key = measurement_key(parts, (16, 16), "llvmpipe", 1e-7)
     mesh.write_text(mesh.read_text().replace("v 1 1 0", "v 1 1.5 0"))
     assert measurement_key(scene, (16, 16), "llvmpipe", 1e-7) != key
+    assert measurement_key(parts, (16, 16), "llvmpipe", 1e-7) != part_key
 
 
 @pytest.mark.parametrize(("suffix", "damage"), [(".json", "{not json"), (".npz", "not a zip"), (".npz", None)])

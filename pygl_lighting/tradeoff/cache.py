@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import PglError
-from ..model import FileMesh, Scene, Shading, TextureMap
+from ..model import FileMesh, MeshPart, Scene, Shading, TextureMap
 from ..writing import write_all_atomically
 
 FORMAT, VERSION = "pygl_lighting/budget-measurement", 2
@@ -78,8 +78,9 @@ def _files(scene: Scene) -> list[Path]:
     """The mesh files and maps ``scene`` reads, each once, in the order it names them."""
     paths: list[Path] = []
     for obj in scene.objects:
-        if isinstance(obj.mesh, FileMesh):
-            paths.append(obj.mesh.path)
+        mesh = obj.mesh.mesh if isinstance(obj.mesh, MeshPart) else obj.mesh
+        if isinstance(mesh, FileMesh):
+            paths.append(mesh.path)
         maps = [obj.texture, *(getattr(obj.sources, f.name) for f in dataclasses.fields(obj.sources))]
         paths += [source.path for source in maps if isinstance(source, TextureMap)]
     return list(dict.fromkeys(paths))
