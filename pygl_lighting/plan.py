@@ -81,8 +81,8 @@ class RenderPlan:
     skipped_objects: tuple[str, ...] = ()
 
     def culling_summary(self) -> str:
-        """One line: what culling skipped."""
-        return (f"culling skipped {self.skipped_lights} of {self.lit_pairs} light x object pairs and "
+        """One line: what culling skipped ("skipped N of M light x object pairs and ...")."""
+        return (f"skipped {self.skipped_lights} of {self.lit_pairs} light x object pairs and "
                 f"{len(self.skipped_objects)} object(s) outside the view")
 
 

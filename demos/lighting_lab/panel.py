@@ -349,7 +349,7 @@ class Panel:
     def _variants(self, plan: RenderPlan | None) -> None:
         if plan is None:
             return
-        imgui.text_wrapped(plan.culling_summary())
+        imgui.text_wrapped(f"culling {plan.culling_summary()}")
         for item in plan.items:
             if imgui.tree_node(f"{item.name}##variant{item.object_index}"):
                 for name, value in defines(item.variant).items():
