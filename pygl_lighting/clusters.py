@@ -30,6 +30,7 @@ from .culling import (
     attenuations,
     bounding_sphere,
     box_corners,
+    cone_maxima,
     kept_lights,
     light_strengths,
     spot_maxima,
@@ -209,23 +210,28 @@ def _box_distance(lo: np.ndarray, hi: np.ndarray, points: np.ndarray) -> np.ndar
 
 class _Bound:
     """culling's bound of each light over eye-space boxes intersected with ``obj``'s bounding sphere:
-    at the farther of the nearest distances to the box and to the sphere."""
+    at the farther of the nearest distances to the box and to the sphere, and with a spotlight's
+    cone over the smaller of the box's bounding sphere and the object's."""
 
     def __init__(self, scene: Scene, obj: SceneObject, lights: tuple[Light, ...], view: np.ndarray) -> None:
-        self.scene, self.attenuations = scene, attenuations(lights)
+        self.scene, self.lights, self.view, self.attenuations = scene, lights, view, attenuations(lights)
         self.positional = np.array([l.type == "positional" for l in lights], bool)
         self.eye = np.array([view[:3, :3] @ np.asarray(l.vector, np.float64) + view[:3, 3]
                              for l in lights]).reshape(-1, 3)
         centre, self.radius = bounding_sphere(obj)
         self.centre = view[:3, :3] @ centre + view[:3, 3]
         self.object_distance = np.maximum(np.linalg.norm(self.eye - self.centre, axis=1) - self.radius, 0.0)
-        self.strength = light_strengths(scene, obj, lights) * spot_maxima(obj, lights)
+        self.strength = light_strengths(scene, obj, lights)
+        self.object_cones = spot_maxima(obj, lights)
 
     def __call__(self, lo: np.ndarray, hi: np.ndarray, which: np.ndarray | None = None) -> np.ndarray:
         """The bounds (boxes, lights) of the lights ``which`` (default: all) over the boxes."""
         which = np.arange(len(self.strength)) if which is None else which
         distance = np.maximum(_box_distance(lo, hi, self.eye[which]), self.object_distance[which])
         attenuation = attenuation_maxima(self.scene, self.attenuations[which], distance)
-        strength = self.strength[which]
+        # A spotlight's cone over the box's bounding sphere, and over the object's: the smaller holds.
+        cones = cone_maxima(tuple(self.lights[i] for i in which), self.view, (lo + hi) / 2.0,
+                            np.linalg.norm(hi - lo, axis=1) / 2.0)
+        strength = self.strength[which] * np.minimum(self.object_cones[which], cones)
         with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
             return np.where(strength > 0.0, strength * np.where(self.positional[which], attenuation, 1.0), 0.0)

@@ -104,6 +104,32 @@ def _spot_max(light: Light, to_centre: np.ndarray, distance: float, radius: floa
     return max(math.cos(theta_min), 0.0) ** light.spot_exponent if light.spot_exponent else 1.0
 
 
+def cone_maxima(lights: tuple[Light, ...], space: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Per sphere (``centres`` (b, 3), ``radii`` (b,), in the space ``space`` (4, 4), a rigid motion,
+    maps world space to) and light, the spot factor's largest value over the sphere (b, lights):
+    ``_spot_max`` for many spheres at once (1 without a cone, 0 where the sphere lies outside it)."""
+    maxima = np.ones((len(centres), len(lights)))
+    spots = [i for i, light in enumerate(lights) if light.is_spot]
+    if not spots:
+        return maxima
+    rotation = space[:3, :3]
+    at = np.array([lights[i].vector for i in spots], np.float64) @ rotation.T + space[:3, 3]
+    axes = np.array([lights[i].spot_direction for i in spots], np.float64) @ rotation.T
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    to_centre = centres[:, None, :] - at[None]
+    distance = np.linalg.norm(to_centre, axis=2)
+    inside = distance <= radii[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):  # inside: the factor is 1 whatever this gives
+        cosine = np.einsum("bsk,sk->bs", to_centre, axes) / distance
+        spread = np.arcsin(np.clip(radii[:, None] / distance, 0.0, 1.0))
+    theta_min = np.maximum(0.0, np.arccos(np.clip(cosine, -1.0, 1.0)) - spread - _CONE_MARGIN_RAD)
+    cutoff = np.radians([lights[i].spot_cutoff_deg for i in spots])
+    exponent = np.array([lights[i].spot_exponent for i in spots])
+    factor = np.where(exponent > 0.0, np.maximum(np.cos(theta_min), 0.0) ** exponent, 1.0)
+    maxima[:, spots] = np.where(inside, 1.0, np.where(theta_min > cutoff, 0.0, factor))
+    return maxima
+
+
 def light_strengths(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
     """Per light, the largest channel of I_a k_a + I_d k_d + I_s k_s, each k the largest over
     ``obj``'s materials: what the light gives at most where f_att = spot = 1."""

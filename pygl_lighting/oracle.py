@@ -27,7 +27,7 @@ from typing import Literal
 
 import numpy as np
 
-from .culling import MANY_LIGHTS_TAIL, attenuation_maxima, attenuations, kept_lights, light_strengths
+from .culling import MANY_LIGHTS_TAIL, attenuation_maxima, attenuations, cone_maxima, kept_lights, light_strengths
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
@@ -520,7 +520,8 @@ def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: n
     a rigid motion): every light of a scene of at most MAX_LIGHTS; of more, all but the weakest
     whose largest contributions to one channel at any of the points are each at most ORACLE_SKIP
     and sum to at most ``culling.MANY_LIGHTS_TAIL`` (``culling``'s bound at the nearest distance to
-    the points' bounding box, widened by a millionth of its size for ``float32_reach``'s nudges)."""
+    the points' bounding box, widened by a millionth of its size for ``float32_reach``'s nudges, and
+    a spotlight's cone over the box's bounding sphere)."""
     lights = scene.lights
     if not len(positions.T) or len(lights) <= MAX_LIGHTS:
         return lights
@@ -529,7 +530,8 @@ def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: n
     at = np.array([light_vector(to_space, l) for l in lights])
     gap = np.maximum(np.maximum(lo - margin - at, at - hi - margin), 0.0)
     positional = np.array([l.type == "positional" for l in lights])
-    strength = light_strengths(scene, obj, lights)
+    centre, radius = (lo + hi) / 2.0, float(np.linalg.norm(hi - lo)) / 2.0 + 2.0 * margin
+    strength = light_strengths(scene, obj, lights) * cone_maxima(lights, to_space, centre[None], np.array([radius]))[0]
     with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
         bounds = np.where(strength > 0.0, strength * np.where(
             positional, attenuation_maxima(scene, attenuations(lights), np.linalg.norm(gap, axis=1)), 1.0), 0.0)

@@ -226,3 +226,39 @@ def test_hybrid_shading_takes_at_most_eight_lights(tmp_path):
     with pytest.raises(ValueError, match="at most 8 lights"):
         normalized("hybrid", (0, 0, 0), {"specular": "object"}, "phong", True, True, False, False, False, False,
                    light_texture=True)
+
+
+def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
+    """culling.cone_maxima (clusters, the oracle) gives _spot_max's value sphere by sphere."""
+    from pygl_lighting.culling import _spot_max, cone_maxima
+    from pygl_lighting.model import Light
+
+    rng = np.random.default_rng(7)
+    lights = tuple(Light(type="positional", vector=tuple(rng.uniform(-2, 2, 3)),
+                         spot_direction=tuple(rng.normal(size=3)), spot_cutoff_deg=float(rng.choice([10.0, 45.0, 90.0])),
+                         spot_exponent=float(rng.choice([0.0, 8.0]))) for _ in range(6))
+    lights += (Light(type="positional", vector=(0.0, 1.0, 0.0)),)  # no cone: 1 everywhere
+    centres, radii = rng.uniform(-3, 3, (40, 3)), rng.uniform(0.01, 1.5, 40)
+    got = cone_maxima(lights, np.eye(4), centres, radii)
+    expected = [[_spot_max(l, c - np.asarray(l.vector), float(np.linalg.norm(c - np.asarray(l.vector))), r)
+                 for l in lights] for c, r in zip(centres, radii)]
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15)
+    assert (got == 0.0).any() and (got == 1.0).any()
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+def test_spotlights_pass_check_and_their_cones_cut_the_lists(renderer, shading):
+    """Narrow spotlights over the ground: the lists keep only the cones that reach each cluster or
+    cell, far fewer than every light everywhere, and the render is the oracle's."""
+    from pygl_lighting.model import Light
+
+    spots = tuple(Light(type="positional", vector=(x, 1.0, z), spot_direction=(0.0, -1.0, 0.0),
+                        spot_cutoff_deg=20.0, spot_exponent=2.0, attenuation=(1.0, 0.0, 0.3))
+                  for x in np.linspace(-3, 3, 6) for z in np.linspace(-3, 3, 6))
+    scene = replace(lamp_grid_scene(9), lights=spots, shading=shading)
+    check = check_scene(renderer, scene, SIZE)
+    assert check.report.passed, check.report
+    with_cones = next(item for item in renderer.last_plan.items if item.name == "ground").light_list
+    points = replace(scene, lights=tuple(replace(l, spot_cutoff_deg=180.0) for l in spots))
+    without = next(item for item in plan_render(points, SIZE).items if item.name == "ground").light_list
+    assert with_cones is not None and without is not None and len(with_cones) < 0.25 * len(without)
