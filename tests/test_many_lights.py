@@ -262,3 +262,12 @@ def test_spotlights_pass_check_and_their_cones_cut_the_lists(renderer, shading):
     points = replace(scene, lights=tuple(replace(l, spot_cutoff_deg=180.0) for l in spots))
     without = next(item for item in plan_render(points, SIZE).items if item.name == "ground").light_list
     assert with_cones is not None and without is not None and len(with_cones) < 0.25 * len(without)
+
+
+def test_light_lists_past_the_largest_texture_are_a_clear_error(renderer):
+    """1024 lamps reaching every cluster at 640x360: about 30 M list entries, more rows than the
+    driver's largest texture: an error naming what, not a render that reads nothing."""
+    from pygl_lighting.errors import RenderError
+
+    with pytest.raises(RenderError, match="light lists need a 1024x.* texture, more than this GL's"):
+        renderer.render(lamp_grid_scene(1024, quadratic=GENTLE), (640, 360))

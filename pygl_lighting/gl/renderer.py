@@ -283,6 +283,12 @@ class Renderer:
             texture.release()
         texels = data if data.ndim == 3 else _rows(data)
         rows, width, components = texels.shape
+        largest = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
+        if max(rows, width) > largest:  # the driver would not say so: the draw would read nothing
+            what = "the light texture" if key is None else f"object {key}'s light lists"
+            raise RenderError(f"{what} need a {width}x{rows} texture, more than this GL's "
+                              f"{largest} (GL_MAX_TEXTURE_SIZE): too many lights reach too many clusters "
+                              "(fewer or weaker lights, narrower spotlights or a smaller size)")
         try:
             texture = self.ctx.texture((width, rows), components, np.ascontiguousarray(texels), dtype=dtype)
         except moderngl.Error as exc:
