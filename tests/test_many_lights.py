@@ -269,5 +269,5 @@ def test_light_lists_past_the_largest_texture_are_a_clear_error(renderer):
     driver's largest texture: an error naming what, not a render that reads nothing."""
     from pygl_lighting.errors import RenderError
 
-    with pytest.raises(RenderError, match="light lists need a 1024x.* texture, more than this GL's"):
+    with pytest.raises(RenderError, match=r"light lists need a 1024x.* texture, more than this GL's"):
         renderer.render(lamp_grid_scene(1024, quadratic=GENTLE), (640, 360))
