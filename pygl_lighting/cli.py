@@ -34,7 +34,7 @@ DESCRIPTION = ("The historical OpenGL lighting equation: render a scene, check a
 # The memory budget of a command's images, refused from --size before anything is allocated. Peak
 # bytes per pixel, measured on the default scene (llvmpipe), rounded up: render 48 (RGBA8, then
 # float32 for --float), check 260 (the oracle's float64 images and maps); the gallery keeps 4 a
-# panel and 4 a panel for its contact sheet.
+# panel and 4 a panel for its contact sheet, and computes one heatmap's ideal at a time (as check does).
 MAX_IMAGE_BYTES = 4 * 2**30
 RENDER_BYTES_PER_PIXEL = 64
 CHECK_BYTES_PER_PIXEL = 320
@@ -308,16 +308,15 @@ def _diff(args: argparse.Namespace) -> int:
 
 def _gallery(args: argparse.Namespace) -> int:
 
-    from .gallery import PANEL_SIZE, attenuation_plot, contact_sheet, lecture_panels
+    from .gallery import PANEL_SIZE, attenuation_plot, contact_sheet, frequency_panels, lecture_panels, rendered_panels
     from .gl import Renderer, create_context
 
     if args.output.exists() and not args.output.is_dir():
         raise UsageError(f"-o: {args.output}: is not a folder")
     size = args.size or PANEL_SIZE
-    scenes = lecture_panels()
-    _check_memory(size, RENDER_BYTES_PER_PIXEL + 8 * len(scenes))
+    _check_memory(size, CHECK_BYTES_PER_PIXEL + 8 * (len(lecture_panels()) + len(frequency_panels())))
     renderer = Renderer(create_context(args.backend))
-    panels = [(label, renderer.render(scene, size, "f1").color) for label, scene in scenes]
+    panels = rendered_panels(lambda scene: renderer.render(scene, size, "f1", ids=True))
     files: list[tuple[Path, str, Save]] = []
     for i, (label, image) in enumerate(panels):
         name = f"{i:02d}_" + "".join(ch if ch.isalnum() else "_" for ch in label).strip("_") + ".png"

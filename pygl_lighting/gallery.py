@@ -1,18 +1,23 @@
 """The lecture's figures as scenes, a labelled contact sheet of their renders, and a plot of the
 attenuation curves. No OpenGL here: the caller renders the scenes (``pygl-lighting gallery`` does).
 
-Each panel is an ordinary Scene, so it can also be checked against the oracle (the tests do).
+Each panel is an ordinary Scene, so it can also be checked against the oracle (the tests do). The
+coarse sphere is shown at each shading frequency, each render followed by its signed error heatmap
+against the ideal (the float64 per-fragment oracle).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .image_diff import diff_heatmap
 from .model import (
     Camera,
     FileMesh,
@@ -22,14 +27,25 @@ from .model import (
     PrimitiveMesh,
     Scene,
     SceneObject,
+    Shading,
     TextureMap,
     Transform,
 )
+from .tradeoff.error import error_stats, ideal_of
+from .verdict import to_rgba8
+
+if TYPE_CHECKING:
+    from .gl import Frame
 
 BLACK = (0.0, 0.0, 0.0, 1.0)
 WHITE = (1.0, 1.0, 1.0, 1.0)
 PANEL_SIZE = (200, 150)
 _LABEL_HEIGHT = 18
+# The shading frequencies, coarsest first, as the gallery labels them.
+FREQUENCY_LABELS: dict[Shading, str] = {"vertex": "per vertex", "hybrid": "hybrid", "fragment": "per fragment"}
+# An error heatmap is at full brightness from this many LSB: a per-vertex highlight's error still
+# shows its shape, while a 1 LSB rounding is dim.
+HEATMAP_FULL_SCALE_LSB = 16
 
 _SPHERE = PrimitiveMesh("sphere", (("rings", 48.0), ("segments", 96.0)))
 _COARSE_SPHERE = PrimitiveMesh("sphere", (("rings", 8.0), ("segments", 12.0)))
@@ -75,7 +91,12 @@ def _tile(theta_deg: float) -> Scene:
 
 
 def lecture_panels() -> list[tuple[str, Scene]]:
-    """(label, scene) for each figure of the lecture that the renderer supports today."""
+    """(label, scene) for each figure of the lecture that the renderer supports today, the shading
+    frequencies (``frequency_panels``) last."""
+    return _figures() + frequency_panels()
+
+
+def _figures() -> list[tuple[str, Scene]]:
     ambient_light = replace(_KEY, ambient=(0.25, 0.25, 0.25, 1.0))
     lamp = Light("positional", (0.9, 0.6, 1.6), ambient=BLACK, diffuse=WHITE, specular=WHITE,
                  attenuation=(0.2, 0.3, 0.4))
@@ -101,10 +122,37 @@ def lecture_panels() -> list[tuple[str, Scene]]:
         ("material per texel", _textured(sources=MaterialSources(diffuse=_CHECKER))),
         ("texture: single colour", _textured(texture=_CHECKER)),
         ("texture: separate specular", _textured(texture=_CHECKER, separate_specular=True)),
-        ("per vertex, coarse", _coarse(shading="vertex")),
-        ("per fragment, coarse", _coarse(shading="fragment")),
     ]
     return panels
+
+
+def frequency_panels() -> list[tuple[str, Scene]]:
+    """(label, scene) of the coarse sphere lit at each shading frequency, coarsest first."""
+    return [(f"{label}, coarse", _coarse(shading)) for shading, label in FREQUENCY_LABELS.items()]
+
+
+def rendered_panels(render: Callable[[Scene], Frame]) -> list[tuple[str, np.ndarray]]:
+    """(label, RGBA8 image) of every lecture panel rendered by ``render`` (an RGBA8 render with its
+    coverage ids, e.g. ``Renderer.render(scene, size, "f1", ids=True)``), each shading frequency's
+    followed by its error heatmap (``error_panel``)."""
+    panels = [(label, render(scene).color) for label, scene in _figures()]
+    for label, scene in frequency_panels():
+        frame = render(scene)
+        if frame.ids is None:
+            raise ValueError(f"gallery panel {label!r}: the render has no coverage ids (render with ids=True)")
+        panels += [(label, frame.color), error_panel(scene, frame.color, frame.ids)]
+    return panels
+
+
+def error_panel(scene: Scene, image: np.ndarray, ids: np.ndarray) -> tuple[str, np.ndarray]:
+    """The signed error heatmap (``image_diff.diff_heatmap``: red too bright, blue too dark) of
+    ``image``, an RGBA8 render of ``scene`` with coverage ``ids``, against the 8-bit codes of its
+    ideal, labelled with its shading frequency and the largest error in LSB over the covered pixels."""
+    ideal = ideal_of(scene, ids)
+    heatmap = diff_heatmap(image, to_rgba8(ideal.image), full_scale=HEATMAP_FULL_SCALE_LSB / 255)
+    opaque = np.full((*heatmap.shape[:2], 1), 255, np.uint8)
+    label = f"{FREQUENCY_LABELS[scene.shading]} error: max {error_stats(image, ideal, ids).max_lsb} LSB"
+    return label, np.concatenate((heatmap, opaque), axis=-1)
 
 
 _WHITE_SHINY = replace(_SHINY, ambient=(0.3, 0.3, 0.3, 1.0), diffuse=WHITE)

@@ -4,13 +4,22 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import typing
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
-from pygl_lighting.gallery import attenuation_plot, contact_sheet, lecture_panels
+from pygl_lighting.gallery import (
+    FREQUENCY_LABELS,
+    attenuation_plot,
+    contact_sheet,
+    frequency_panels,
+    lecture_panels,
+    rendered_panels,
+)
+from pygl_lighting.model import Shading
 from pygl_lighting.verify import check_scene
 
 GOLDENS = Path(__file__).resolve().parent / "goldens"
@@ -46,9 +55,33 @@ def test_the_figures_differ_where_the_lecture_says_they_do(renderer):
     assert (separate[..., 1] - single[..., 1]).max() > 0.3  # on the red cells it is white instead of red
 
 
+def _rendered(renderer) -> list[tuple[str, np.ndarray]]:
+    return rendered_panels(lambda scene: renderer.render(scene, SMALL, "f1", ids=True))
+
+
+def test_every_shading_frequency_has_a_panel_and_an_error_heatmap_beside_it(renderer):
+    assert set(FREQUENCY_LABELS) == set(typing.get_args(Shading))
+    panels = _rendered(renderer)
+    labels = [label for label, _ in panels]
+    heatmaps = {}
+    for label, _ in frequency_panels():
+        at = labels.index(label)
+        heatmap_label, heatmap = panels[at + 1]
+        assert at % 2 == 0 and heatmap_label.endswith(" LSB"), labels  # in the same row of 4, right of it
+        heatmaps[heatmap_label.split(" error")[0]] = (heatmap_label, heatmap)
+    fragment_label, fragment = heatmaps["per fragment"]
+    assert fragment_label == "per fragment error: max 0 LSB" and fragment[..., :3].max() == 0
+    vertex_label, vertex = heatmaps["per vertex"]
+    assert int(vertex_label.split("max ")[1].split()[0]) > 16
+    assert (vertex[..., :3].max(axis=-1) == 255).sum() > 0.05 * SMALL[0] * SMALL[1]  # saturated, not a speck
+    assert (vertex[..., 0] > 0).any() and (vertex[..., 2] > 0).any()  # too bright and too dark both show
+
+
 def test_contact_sheet_matches_its_golden(renderer, pgl_golden):
-    sheet = contact_sheet([(label, renderer.render(scene, SMALL, "f1").color) for label, scene in PANELS])
-    rows = -(-len(PANELS) // 4)
+    panels = _rendered(renderer)
+    assert len(panels) == len(PANELS) + len(frequency_panels())
+    sheet = contact_sheet(panels)
+    rows = -(-len(panels) // 4)
     assert sheet.shape == (rows * (SMALL[1] + 18), 4 * SMALL[0], 4)
     pgl_golden.check("gallery", sheet, directory=GOLDENS)
 
@@ -76,7 +109,7 @@ def test_gallery_command_writes_every_panel_the_sheet_and_the_plot(tmp_path):
     result = subprocess.run([sys.executable, "-m", "pygl_lighting", "gallery", "-o", str(tmp_path / "out"),
                              "--size", "64x48"], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert len(list((tmp_path / "out" / "panels").glob("*.png"))) == len(PANELS)
+    assert len(list((tmp_path / "out" / "panels").glob("*.png"))) == len(PANELS) + len(frequency_panels())
     assert (tmp_path / "out" / "gallery.png").is_file() and (tmp_path / "out" / "attenuation.png").is_file()
 
 
@@ -85,3 +118,8 @@ def test_gallery_output_must_be_a_folder(tmp_path):
     result = subprocess.run([sys.executable, "-m", "pygl_lighting", "gallery", "-o", str(tmp_path / "file")],
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 2 and "is not a folder" in result.stderr
+
+
+def test_rendered_panels_need_the_coverage_ids(renderer):
+    with pytest.raises(ValueError, match="per vertex, coarse.*no coverage ids"):
+        rendered_panels(lambda scene: renderer.render(scene, SMALL, "f1"))
