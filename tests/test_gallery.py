@@ -13,6 +13,7 @@ from PIL import Image
 
 from pygl_lighting.gallery import (
     FREQUENCY_LABELS,
+    HEATMAP_FULL_SCALE_LSB,
     attenuation_plot,
     contact_sheet,
     frequency_panels,
@@ -69,10 +70,11 @@ def test_every_shading_frequency_has_a_panel_and_an_error_heatmap_beside_it(rend
         heatmap_label, heatmap = panels[at + 1]
         assert at % 2 == 0 and heatmap_label.endswith(" LSB"), labels  # in the same row of 4, right of it
         heatmaps[heatmap_label.split(" error")[0]] = (heatmap_label, heatmap)
-    fragment_label, fragment = heatmaps["per fragment"]
-    assert fragment_label == "per fragment error: max 0 LSB" and fragment[..., :3].max() == 0
-    vertex_label, vertex = heatmaps["per vertex"]
-    assert int(vertex_label.split("max ")[1].split()[0]) > 16
+    max_lsb = {frequency: int(label.split("max ")[1].split()[0]) for frequency, (label, _) in heatmaps.items()}
+    assert max_lsb["per fragment"] <= 1  # the ideal is the per-fragment equation: rounding at most
+    assert heatmaps["per fragment"][1][..., :3].max() <= round(255 / HEATMAP_FULL_SCALE_LSB)  # 1 LSB is dim
+    assert max_lsb["per vertex"] > max_lsb["hybrid"] > HEATMAP_FULL_SCALE_LSB  # the highlight, then the diffuse
+    vertex = heatmaps["per vertex"][1]
     assert (vertex[..., :3].max(axis=-1) == 255).sum() > 0.05 * SMALL[0] * SMALL[1]  # saturated, not a speck
     assert (vertex[..., 0] > 0).any() and (vertex[..., 2] > 0).any()  # too bright and too dark both show
 
@@ -121,5 +123,5 @@ def test_gallery_output_must_be_a_folder(tmp_path):
 
 
 def test_rendered_panels_need_the_coverage_ids(renderer):
-    with pytest.raises(ValueError, match="per vertex, coarse.*no coverage ids"):
+    with pytest.raises(ValueError, match=r"per vertex, coarse.*no coverage ids"):
         rendered_panels(lambda scene: renderer.render(scene, SMALL, "f1"))
