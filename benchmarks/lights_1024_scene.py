@@ -14,11 +14,11 @@ its reach: the picture is of bright pools under the lamps, nearest the camera th
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
+from lamp_scenes import ball, write
 
 from pygl_lighting.culling import LIGHT_EPSILON
 
@@ -66,10 +66,7 @@ def scene() -> dict:
         radius = float(rng.uniform(0.003, 0.006))
         angle = rng.uniform(0.0, 2.0 * np.pi)
         x, z = coords[i] + 0.012 * np.cos(angle), coords[j] + 0.012 * np.sin(angle)
-        balls.append({"name": f"ball_{k:02d}", "mesh": {"primitive": "sphere", "radius": round(radius, 4),
-                                                        "segments": 48, "rings": 24},
-                      "transform": {"translate": [round(float(x), 4), round(radius, 4), round(float(z), 4)]},
-                      "material": BALL})
+        balls.append(ball(k, radius, x, z, BALL))
     return {
         "format": "pygl_lighting/scene",
         "version": 1,
@@ -103,9 +100,7 @@ def main() -> None:
     most = most_lamps_reaching(data)
     if most > 8:
         sys.exit(f"{most} lamps reach a point of the ground above {LIGHT_EPSILON}: at most 8 wanted")
-    text = json.dumps(data, indent=None, separators=(", ", ": "))
-    OUT.write_text(text.replace(', {"type"', ',\n  {"type"').replace(', {"name"', ',\n  {"name"') + "\n",
-                   encoding="utf-8")
+    write(data, OUT)
     print(f"wrote {OUT}: {len(data['lights'])} lamps, {len(data['objects'])} objects, "
           f"at most {most} lamps reach a ground point above {LIGHT_EPSILON:g}")
 

@@ -12,10 +12,10 @@ lights a visible pool of its own and each cluster's list holds the few cones tha
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
+from lamp_scenes import ball, write
 
 GRID = 32  # lamps a side
 SPACING = 1.0
@@ -44,10 +44,7 @@ def scene() -> dict:
         i, j = rng.integers(0, GRID - 1, 2)
         radius = float(rng.uniform(0.15, 0.3))
         x, z = coords[i], coords[j]  # under a lamp
-        balls.append({"name": f"ball_{k:02d}", "mesh": {"primitive": "sphere", "radius": round(radius, 4),
-                                                        "segments": 48, "rings": 24},
-                      "transform": {"translate": [round(float(x), 4), round(radius, 4), round(float(z), 4)]},
-                      "material": BALL})
+        balls.append(ball(k, radius, x, z, BALL))
     return {
         "format": "pygl_lighting/scene",
         "version": 1,
@@ -63,9 +60,7 @@ def scene() -> dict:
 
 def main() -> None:
     data = scene()
-    text = json.dumps(data, indent=None, separators=(", ", ": "))
-    OUT.write_text(text.replace(', {"type"', ',\n  {"type"').replace(', {"name"', ',\n  {"name"') + "\n",
-                   encoding="utf-8")
+    write(data, OUT)
     print(f"wrote {OUT}: {len(data['lights'])} spotlights, {len(data['objects'])} objects")
 
 
