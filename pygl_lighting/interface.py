@@ -245,8 +245,20 @@ def _material_uniforms(name: str, side: str, two_sided: bool) -> tuple[Uniform, 
 LIGHT_TEXTURE_UNIT = len(MATERIAL_TERMS) + 1
 LIGHT_LIST_UNIT = LIGHT_TEXTURE_UNIT + 1
 # The light texture's layout (pgl_light_list.glsl's PGL_LIGHT_TEXELS, PGL_LIGHT_ROW, PGL_LIST_ROW):
-LIGHT_TEXELS = 6  # RGBA32F texels a light: LIGHT_DTYPE's 96 bytes
-LIGHT_ROW = 384  # texels a row of the light texture: 64 lights
+LIGHT_TEXELS = 5  # RGBA32F texels a light: LIGHT_TEXTURE_LAYOUT
+LIGHT_ROW = 320  # texels a row of the light texture: 64 lights
+# The LIGHT_DTYPE field (or component) in each slot of a light's texels. Not the block's order:
+# a point light's fields fill texels 0-3 (the colours' unused alphas hold the attenuation), so the
+# shader fetches texel 4 only for a spotlight. Texel 0's w holds spotCosCutoff for a positional
+# light and DIRECTIONAL_MARK for a directional one (no cutoff's cosine exceeds 1).
+LIGHT_TEXTURE_LAYOUT: tuple[tuple[str, str, str, str], ...] = (
+    ("position.x", "position.y", "position.z", "spotCosCutoff"),
+    ("ambient.x", "ambient.y", "ambient.z", "constantAttenuation"),
+    ("diffuse.x", "diffuse.y", "diffuse.z", "linearAttenuation"),
+    ("specular.x", "specular.y", "specular.z", "quadraticAttenuation"),
+    ("spotDirection.x", "spotDirection.y", "spotDirection.z", "spotExponent"),
+)
+DIRECTIONAL_MARK = 2.0  # texel 0's w of a directional light (pgl_light_list.glsl's PGL_DIRECTIONAL_MARK)
 LIST_ROW = 1024  # entries a row of the light lists (GL 3.3 guarantees 1024-texel rows)
 
 
@@ -434,15 +446,8 @@ def markdown_tables() -> dict[str, str]:
 
 
 def _light_texels() -> list[tuple[object, ...]]:
-    """Which LIGHT_DTYPE fields each RGBA32F texel of a light holds (the same bytes as the block's)."""
-    names, fields = LIGHT_DTYPE.names, LIGHT_DTYPE.fields
-    assert names is not None and fields is not None  # a structured dtype has both
-    slots = []
-    for name in names:
-        shape = fields[name][0].shape
-        slots += [f"`{name}.{'xyzw'[k]}`" for k in range(shape[0])] if shape else [f"`{name}`"]
-    assert len(slots) == 4 * LIGHT_TEXELS
-    return [(j, *slots[4 * j:4 * j + 4]) for j in range(LIGHT_TEXELS)]
+    """Which LIGHT_DTYPE field each slot of a light's RGBA32F texels holds (LIGHT_TEXTURE_LAYOUT)."""
+    return [(j, *(f"`{slot}`" for slot in texel)) for j, texel in enumerate(LIGHT_TEXTURE_LAYOUT)]
 
 
 README = Path(__file__).resolve().parent.parent / "shaders" / "README.md"

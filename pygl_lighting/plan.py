@@ -17,9 +17,11 @@ from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights,
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
     ATTRIBUTES,
+    DIRECTIONAL_MARK,
     LIGHT_DTYPE,
     LIGHT_ROW,
     LIGHT_TEXELS,
+    LIGHT_TEXTURE_LAYOUT,
     SAMPLERS,
     UNIFORMS,
     CellGrid,
@@ -124,12 +126,17 @@ def front_to_back(scene: Scene, view: np.ndarray) -> list[int]:
 
 def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
     """The light texture's RGBA32F texels (rows, LIGHT_ROW, 4): ``lights`` in eye space, each the
-    LIGHT_TEXELS texels of its std140 block entry, rows filled up with zeros."""
+    LIGHT_TEXELS texels of LIGHT_TEXTURE_LAYOUT (the block entry's fields), rows filled up with zeros."""
+    block = np.frombuffer(pack_lights(lights, view), LIGHT_DTYPE)
     per_row = LIGHT_ROW // LIGHT_TEXELS
-    texels = np.frombuffer(pack_lights(lights, view), np.float32).reshape(-1, 4)
     rows = -(-len(lights) // per_row)
-    return np.concatenate([texels, np.zeros((rows * LIGHT_ROW - len(texels), 4), np.float32)]).reshape(rows,
-                                                                                                      LIGHT_ROW, 4)
+    texels = np.zeros((rows * per_row, LIGHT_TEXELS, 4), np.float32)
+    for j, texel in enumerate(LIGHT_TEXTURE_LAYOUT):
+        for k, slot in enumerate(texel):
+            name, _, component = slot.partition(".")
+            texels[:len(lights), j, k] = block[name][:, "xyzw".index(component)] if component else block[name]
+    texels[:len(lights), 0, 3][block["position"][:, 3] == 0.0] = DIRECTIONAL_MARK
+    return texels.reshape(rows, LIGHT_ROW, 4)
 
 
 def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],

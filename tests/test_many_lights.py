@@ -28,7 +28,8 @@ from pygl_lighting.culling import (
 )
 from pygl_lighting.export import ExportError, web_scene
 from pygl_lighting.geometry import build_mesh
-from pygl_lighting.interface import LIGHT_ROW, LIGHT_TEXELS, LIST_ROW, ClusterGrid
+from pygl_lighting.interface import DIRECTIONAL_MARK, LIGHT_ROW, LIGHT_TEXELS, LIGHT_TEXTURE_LAYOUT, LIST_ROW, ClusterGrid
+from pygl_lighting.model import Light
 from pygl_lighting.oracle import interpolate, reference_image
 from pygl_lighting.plan import plan_render
 from pygl_lighting.shaders import SOURCE_DIR, shader_dir
@@ -159,6 +160,8 @@ def test_the_light_texture_layout_is_the_shaders():
     assert defined == {"PGL_LIGHT_TEXELS": str(LIGHT_TEXELS), "PGL_LIGHT_ROW": str(LIGHT_ROW),
                        "PGL_LIST_ROW": str(LIST_ROW), "PGL_LIGHTS_PER_ROW_LOG2": "6", "PGL_LIST_ROW_LOG2": "10"}
     assert LIGHT_ROW == LIGHT_TEXELS * 2**6 and LIST_ROW == 2**10
+    assert len(LIGHT_TEXTURE_LAYOUT) == LIGHT_TEXELS
+    assert re.search(r"^#define PGL_DIRECTIONAL_MARK (\S+)$", text, re.M).group(1) == str(DIRECTIONAL_MARK)
 
 
 def test_the_object_bound_is_the_lights_bound_one_by_one():
@@ -195,9 +198,13 @@ def test_every_vertex_lies_in_the_box_of_its_cell():
 
 
 def test_the_light_texture_renders_what_the_block_does(renderer):
-    """Forced on a scene the block holds (block_lights=0), the texture path passes check's bound
-    against the block's render."""
-    scene = lamp_grid_scene(8)
+    """Forced on a scene the block holds (block_lights=0), with lights of every type, the texture
+    path passes check's bound against the block's render."""
+    lamps = lamp_grid_scene(8)
+    lights = (Light(type="directional", vector=(0.3, 1.0, 0.2), attenuation=(1.0, 0.0, 0.0)),
+              replace(lamps.lights[1], spot_direction=(0.0, -1.0, 0.0), spot_cutoff_deg=40.0, spot_exponent=2.0),
+              *lamps.lights[2:])
+    scene = replace(lamps, lights=lights)
     block = renderer.render_plan(plan_render(scene, SIZE))
     texture_plan = plan_render(scene, SIZE, block_lights=0)
     assert all(item.variant.light_texture for item in texture_plan.items)
@@ -231,7 +238,6 @@ def test_hybrid_shading_takes_at_most_eight_lights(tmp_path):
 def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
     """culling.cone_maxima (clusters, the oracle) gives _spot_max's value sphere by sphere."""
     from pygl_lighting.culling import _spot_max, cone_maxima
-    from pygl_lighting.model import Light
 
     rng = np.random.default_rng(7)
     lights = tuple(Light(type="positional", vector=tuple(rng.uniform(-2, 2, 3)),
@@ -250,7 +256,6 @@ def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
 def test_spotlights_pass_check_and_their_cones_cut_the_lists(renderer, shading):
     """Narrow spotlights over the ground: the lists keep only the cones that reach each cluster or
     cell, far fewer than every light everywhere, and the render is the oracle's."""
-    from pygl_lighting.model import Light
 
     spots = tuple(Light(type="positional", vector=(x, 1.0, z), spot_direction=(0.0, -1.0, 0.0),
                         spot_cutoff_deg=20.0, spot_exponent=2.0, attenuation=(1.0, 0.0, 0.3))

@@ -230,9 +230,11 @@ layout(std140) uniform pgl_LightBlock {
 // and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
 //
 // Uniforms
-//   sampler2D u_light_texture   RGBA32F, PGL_LIGHT_TEXELS texels a light, the fields of
-//       pgl_LightSourceParameters in their order (the same 96 bytes as a block entry); light i's
-//       texel j at texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
+//   sampler2D u_light_texture   RGBA32F, PGL_LIGHT_TEXELS texels a light: (position.xyz,
+//       spotCosCutoff, or PGL_DIRECTIONAL_MARK for a directional light), (ambient.rgb, c0),
+//       (diffuse.rgb, c1), (specular.rgb, c2), (spotDirection, spotExponent), so that a point
+//       light needs only the first four (interface.LIGHT_TEXTURE_LAYOUT); light i's texel j at
+//       texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
 //   isampler2D u_light_list     R32I, entry e at (e % PGL_LIST_ROW, e / PGL_LIST_ROW):
 //       entries 0..n are the offsets of n lists (list c holds the entries offset[c]..offset[c+1]),
 //       then the lists' light indices. Per fragment (PGL_LIGHT_CLUSTERS) there is one per cluster
@@ -245,8 +247,9 @@ layout(std140) uniform pgl_LightBlock {
 //       by more than 1e-7, and all it leaves out by more than 4e-6 (pygl_lighting.clusters).
 
 #if PGL_LIGHT_TEXTURE
-#define PGL_LIGHT_TEXELS 6
-#define PGL_LIGHT_ROW 384
+#define PGL_LIGHT_TEXELS 5
+#define PGL_LIGHT_ROW 320
+#define PGL_DIRECTIONAL_MARK 2.0
 #define PGL_LIST_ROW 1024
 
 uniform sampler2D u_light_texture;
@@ -279,14 +282,22 @@ vec4 pgl_light_texel(int index, int j)
     return texelFetch(u_light_texture, at, 0);
 }
 
-/// Light ``index`` of the light texture.
+/// Light ``index`` of the light texture; its spotDirection and spotExponent are read (from the
+/// fifth texel) only for a spotlight, and left 0 otherwise.
 pgl_LightSourceParameters pgl_fetch_light(int index)
 {
-    vec4 spot = pgl_light_texel(index, 4);
-    vec4 attenuation = pgl_light_texel(index, 5);
-    return pgl_LightSourceParameters(pgl_light_texel(index, 0), pgl_light_texel(index, 1), pgl_light_texel(index, 2),
-                                     pgl_light_texel(index, 3), spot.xyz, spot.w,
-                                     attenuation.x, attenuation.y, attenuation.z, attenuation.w);
+    vec4 position = pgl_light_texel(index, 0);
+    vec4 ambient = pgl_light_texel(index, 1);
+    vec4 diffuse = pgl_light_texel(index, 2);
+    vec4 specular = pgl_light_texel(index, 3);
+    bool directional = position.w > 1.0;
+    vec4 spot = vec4(0.0);
+    if (!directional && position.w >= 0.0) {
+        spot = pgl_light_texel(index, 4);
+    }
+    return pgl_LightSourceParameters(vec4(ambient.rgb, 1.0), vec4(diffuse.rgb, 1.0), vec4(specular.rgb, 1.0),
+                                     vec4(position.xyz, directional ? 0.0 : 1.0), spot.xyz, spot.w,
+                                     position.w, ambient.w, diffuse.w, specular.w);
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
