@@ -28,7 +28,14 @@ from pygl_lighting.culling import (
 )
 from pygl_lighting.export import ExportError, web_scene
 from pygl_lighting.geometry import build_mesh
-from pygl_lighting.interface import DIRECTIONAL_MARK, LIGHT_ROW, LIGHT_TEXELS, LIGHT_TEXTURE_LAYOUT, LIST_ROW, ClusterGrid
+from pygl_lighting.interface import (
+    DIRECTIONAL_MARK,
+    LIGHT_ROW,
+    LIGHT_TEXELS,
+    LIGHT_TEXTURE_LAYOUT,
+    LIST_ROW,
+    ClusterGrid,
+)
 from pygl_lighting.model import Light
 from pygl_lighting.oracle import interpolate, reference_image
 from pygl_lighting.plan import plan_render
