@@ -14,17 +14,13 @@ from __future__ import annotations
 import argparse
 from functools import partial
 
+from pygl_lighting.arguments import whole_number
+from pygl_lighting.bench.engines import OursEngine
 from pygl_lighting.bench.scenes import from_files, load_set
 from pygl_lighting.bench.timing import FrameStats, interleave, time_frames
-from pygl_lighting.gl import Renderer, create_context
 from pygl_lighting.model import ErrorBudget, Scene, with_shading
 from pygl_lighting.tradeoff.budget import Choice, budget_scene, check_budget, choose_for
 from pygl_lighting.tradeoff.sweep import render_ideal
-
-
-def _frame(renderer: Renderer, scene: Scene, size: tuple[int, int]) -> None:
-    renderer.draw(scene, size, "f1")
-    renderer.ctx.finish()
 
 
 def _chosen(scene: Scene, choice: Choice) -> str:
@@ -38,10 +34,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenes", nargs="*", help="scene files (default: the bench set)")
     parser.add_argument("--budget", type=ErrorBudget.parse, default=ErrorBudget("lsb", 1.0))
-    parser.add_argument("--frames", type=int, default=5)
-    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--frames", type=whole_number(1), default=5)
+    parser.add_argument("--rounds", type=whole_number(1), default=5)
     args = parser.parse_args()
-    renderer = Renderer(create_context())
+    engine = OursEngine()  # the bench's own frame: draw + glFinish, RGBA8
+    renderer = engine.renderer
     print(f"renderer: {renderer.ctx.info['GL_RENDERER']}; budget {args.budget}; "
           f"medians of {args.rounds} interleaved rounds x {args.frames} frames")
     print("| scene | size | chosen, per object (triangles) | per fragment ms (wall / CPU) | budget ms (wall / CPU) "
@@ -52,7 +49,7 @@ def main() -> None:
         choice, _ = choose_for(renderer, bench.scene, bench.size, args.budget, ideal)
         chosen = budget_scene(bench.scene, choice)
         cases = {"fragment": with_shading(bench.scene, "fragment"), "budget": chosen}
-        samples = interleave({name: partial(time_frames, partial(_frame, renderer, scene, bench.size))
+        samples = interleave({name: partial(time_frames, partial(engine.frame, scene, bench.size))
                               for name, scene in cases.items()}, args.rounds, args.frames)
         fragment, budget = (FrameStats.of(samples[name]) for name in cases)
         verdict = check_budget(renderer, chosen, bench.size, ideal, args.budget)

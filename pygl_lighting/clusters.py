@@ -31,6 +31,7 @@ from .culling import (
     bounding_sphere,
     box_corners,
     cone_maxima,
+    contribution_bounds,
     kept_lights,
     light_strengths,
     spot_maxima,
@@ -216,6 +217,7 @@ class _Bound:
     def __init__(self, scene: Scene, obj: SceneObject, lights: tuple[Light, ...], view: np.ndarray) -> None:
         self.scene, self.lights, self.view, self.attenuations = scene, lights, view, attenuations(lights)
         self.positional = np.array([l.type == "positional" for l in lights], bool)
+        self.spots = np.array([l.is_spot for l in lights], bool)
         self.eye = np.array([view[:3, :3] @ np.asarray(l.vector, np.float64) + view[:3, 3]
                              for l in lights]).reshape(-1, 3)
         centre, self.radius = bounding_sphere(obj)
@@ -230,8 +232,9 @@ class _Bound:
         distance = np.maximum(_box_distance(lo, hi, self.eye[which]), self.object_distance[which])
         attenuation = attenuation_maxima(self.scene, self.attenuations[which], distance)
         # A spotlight's cone over the box's bounding sphere, and over the object's: the smaller holds.
-        cones = cone_maxima(tuple(self.lights[i] for i in which), self.view, (lo + hi) / 2.0,
-                            np.linalg.norm(hi - lo, axis=1) / 2.0)
-        strength = self.strength[which] * np.minimum(self.object_cones[which], cones)
-        with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
-            return np.where(strength > 0.0, strength * np.where(self.positional[which], attenuation, 1.0), 0.0)
+        strength = self.strength[which] * self.object_cones[which]
+        if self.spots[which].any():
+            cones = cone_maxima(tuple(self.lights[i] for i in which), self.view, (lo + hi) / 2.0,
+                                np.linalg.norm(hi - lo, axis=1) / 2.0)
+            strength = self.strength[which] * np.minimum(self.object_cones[which], cones)
+        return contribution_bounds(strength, self.positional[which], attenuation)

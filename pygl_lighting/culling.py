@@ -37,11 +37,11 @@ from .geometry import build_mesh
 from .model import (
     Camera,
     Light,
-    MeshPart,
     MeshSource,
     PrimitiveMesh,
     Scene,
     SceneObject,
+    base_mesh,
     lit_materials,
 )
 from .transforms import model_matrix, transform_points
@@ -128,6 +128,15 @@ def cone_maxima(lights: tuple[Light, ...], space: np.ndarray, centres: np.ndarra
     factor = np.where(exponent > 0.0, np.maximum(np.cos(theta_min), 0.0) ** exponent, 1.0)
     maxima[:, spots] = np.where(inside, 1.0, np.where(theta_min > cutoff, 0.0, factor))
     return maxima
+
+
+def contribution_bounds(strength: np.ndarray, positional: np.ndarray, attenuation: np.ndarray) -> np.ndarray:
+    """The bound of each light's contribution (``light_strengths`` times the cone's bound), as
+    ``strength`` times ``attenuation`` where ``positional`` (directional lights are never
+    attenuated); a black light bounds nothing, even with an unbounded attenuation."""
+    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
+        bounds: np.ndarray = np.where(strength > 0.0, strength * np.where(positional, attenuation, 1.0), 0.0)
+    return bounds
 
 
 def light_strengths(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
@@ -232,7 +241,7 @@ def back_faces_hidden(obj: SceneObject, model_view: np.ndarray, near: float) -> 
     beyond the near plane, so that the eye is outside it and no front face is clipped away to
     open a view of the inside. File meshes are never culled (they may be open). A part of a mesh
     counts as its base: the error budget draws every part of it, so the front faces are all there."""
-    base = obj.mesh.mesh if isinstance(obj.mesh, MeshPart) else obj.mesh
+    base = base_mesh(obj.mesh)
     if not (isinstance(base, PrimitiveMesh) and base.kind in CLOSED_PRIMITIVES):
         return False
     if np.linalg.det(model_view[:3, :3]) <= 0.0:

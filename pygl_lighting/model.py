@@ -6,6 +6,7 @@ the result's alpha). Positions and directions are in world space.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
@@ -199,6 +200,11 @@ class MeshPart:
 MeshSource = PrimitiveMesh | FileMesh | MeshPart
 
 
+def base_mesh(source: MeshSource) -> PrimitiveMesh | FileMesh:
+    """The mesh ``source`` draws triangles of: a part's base, else ``source`` itself."""
+    return source.mesh if isinstance(source, MeshPart) else source
+
+
 @dataclass(frozen=True)
 class SceneObject:
     """One drawn object: a mesh placed by a transform, with a material (and, for two-sided
@@ -266,3 +272,9 @@ def shading_of(scene: Scene, obj: SceneObject) -> Shading:
 def with_shading(scene: Scene, shading: Shading) -> Scene:
     """``scene`` with every object shaded with ``shading`` (the objects' own frequencies cleared)."""
     return replace(scene, shading=shading, objects=tuple(replace(o, shading=None) for o in scene.objects))
+
+
+def map_materials(obj: SceneObject, change: Callable[[Material], Material]) -> SceneObject:
+    """``obj`` with ``change`` applied to its material and back material."""
+    back = None if obj.back_material is None else change(obj.back_material)
+    return replace(obj, material=change(obj.material), back_material=back)

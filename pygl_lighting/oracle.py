@@ -27,7 +27,15 @@ from typing import Literal
 
 import numpy as np
 
-from .culling import MANY_LIGHTS_TAIL, attenuation_maxima, attenuations, cone_maxima, kept_lights, light_strengths
+from .culling import (
+    MANY_LIGHTS_TAIL,
+    attenuation_maxima,
+    attenuations,
+    cone_maxima,
+    contribution_bounds,
+    kept_lights,
+    light_strengths,
+)
 from .geometry import build_mesh, require
 from .lighting import Edges, Lighting, SpaceLight, Switches, edges
 from .lighting import shade as lighting_equation
@@ -40,6 +48,7 @@ from .model import (
     SceneObject,
     Shading,
     lit_materials,
+    map_materials,
     shading_of,
     specular_model_of,
 )
@@ -532,9 +541,8 @@ def _reaching(scene: Scene, obj: SceneObject, positions: np.ndarray, to_space: n
     positional = np.array([l.type == "positional" for l in lights])
     centre, radius = (lo + hi) / 2.0, float(np.linalg.norm(hi - lo)) / 2.0 + 2.0 * margin
     strength = light_strengths(scene, obj, lights) * cone_maxima(lights, to_space, centre[None], np.array([radius]))[0]
-    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
-        bounds = np.where(strength > 0.0, strength * np.where(
-            positional, attenuation_maxima(scene, attenuations(lights), np.linalg.norm(gap, axis=1)), 1.0), 0.0)
+    bounds = contribution_bounds(strength, positional,
+                                 attenuation_maxima(scene, attenuations(lights), np.linalg.norm(gap, axis=1)))
     return tuple(l for l, keep in zip(lights, kept_lights(bounds, MANY_LIGHTS_TAIL, ORACLE_SKIP)) if keep)
 
 
@@ -926,13 +934,8 @@ def _channel_bound(delta: np.ndarray) -> np.ndarray:
 
 def _matte(scene: Scene) -> Scene:
     """``scene`` with every material's specular colour black."""
-    def matte(m: Material) -> Material:
-        return replace(m, specular=(0.0, 0.0, 0.0, 1.0))
-
-    return replace(scene, objects=tuple(
-        replace(o, material=matte(o.material),
-                back_material=None if o.back_material is None else matte(o.back_material))
-        for o in scene.objects))
+    black = (0.0, 0.0, 0.0, 1.0)
+    return replace(scene, objects=tuple(map_materials(o, lambda m: replace(m, specular=black)) for o in scene.objects))
 
 
 def _without(scene: Scene, light: int) -> Scene:
@@ -943,14 +946,9 @@ def _without(scene: Scene, light: int) -> Scene:
 def _specular_alone(scene: Scene) -> Scene:
     """``scene`` with every material's emission, ambient and diffuse colour black (alpha too)."""
     black = (0.0, 0.0, 0.0, 0.0)
-
-    def specular(m: Material) -> Material:
-        return replace(m, emission=black, ambient=black, diffuse=black)
-
-    return replace(scene, objects=tuple(
-        replace(o, material=specular(o.material),
-                back_material=None if o.back_material is None else specular(o.back_material))
-        for o in scene.objects))
+    return replace(scene, objects=tuple(map_materials(o, lambda m: replace(m, emission=black, ambient=black,
+                                                                           diffuse=black))
+                                        for o in scene.objects))
 
 
 def _with_shading(scene: Scene, index: int, shading: Shading) -> Scene:
@@ -958,6 +956,12 @@ def _with_shading(scene: Scene, index: int, shading: Shading) -> Scene:
     objects = list(scene.objects)
     objects[index] = replace(objects[index], shading=shading)
     return replace(scene, objects=tuple(objects))
+
+
+def _hybrid_parts(scene: Scene, index: int) -> tuple[Scene, Scene]:
+    """The scenes a hybrid object ``index``'s parts are lit with: its Gouraud terms per vertex
+    (specular black), and its specular term per fragment (the other terms black)."""
+    return (_with_shading(_matte(scene), index, "vertex"), _with_shading(_specular_alone(scene), index, "fragment"))
 
 
 def _reads_maps(obj: SceneObject) -> bool:
@@ -973,9 +977,8 @@ def _allowance(scene: Scene, ids: np.ndarray, samples: SurfaceSamples) -> np.nda
     A hybrid's is the sum of its parts': the Gouraud terms per vertex, the specular term per
     fragment, each alone (the texture environment and its clamp add no more than its parts' changes)."""
     if samples.fragment is not None:
-        gouraud, specular = samples.parts()
-        return (_allowance(_with_shading(_matte(scene), samples.object, "vertex"), ids, gouraud)
-                + _allowance(_with_shading(_specular_alone(scene), samples.object, "fragment"), ids, specular))
+        (gouraud, specular), (gouraud_scene, specular_scene) = samples.parts(), _hybrid_parts(scene, samples.object)
+        return _allowance(gouraud_scene, ids, gouraud) + _allowance(specular_scene, ids, specular)
     smooth = np.maximum(_smooth_allowance(scene, ids, samples, EXACT),
                         _smooth_allowance(scene, ids, samples, Variation(state=-1)))
     if not _reads_maps(scene.objects[samples.object]):
@@ -997,11 +1000,9 @@ def _snapped_planes(scene: Scene, ids: np.ndarray, samples: SurfaceSamples, rast
     if snap == 0.0:
         return np.zeros(len(samples.pixels)), samples
     if samples.fragment is not None:  # a hybrid: the sum of its parts' terms, as for _allowance
-        gouraud, specular = samples.parts()
-        gouraud_term, _ = _snapped_planes(_with_shading(_matte(scene), samples.object, "vertex"), ids, gouraud,
-                                          rasterizer)
-        specular_term, specular = _snapped_planes(_with_shading(_specular_alone(scene), samples.object, "fragment"),
-                                                  ids, specular, rasterizer)
+        (gouraud, specular), (gouraud_scene, specular_scene) = samples.parts(), _hybrid_parts(scene, samples.object)
+        gouraud_term, _ = _snapped_planes(gouraud_scene, ids, gouraud, rasterizer)
+        specular_term, specular = _snapped_planes(specular_scene, ids, specular, rasterizer)
         return gouraud_term + specular_term, replace(samples, fragment=specular)
     centre = shade(samples, scene)
     held = replace(EXACT, decide_at=samples.points)

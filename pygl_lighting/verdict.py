@@ -18,7 +18,7 @@ import numpy as np
 
 LSB8 = 1.0 / 255.0  # one step at 8 bits
 _DEFAULT_MAX_ABS = 2e-5  # a float32 render's error where shading is smooth (the README's accuracy table)
-_LABEL_WIDTH = 24  # report values start in this column
+LABEL_WIDTH = 24  # report values start in this column
 
 
 def to_rgba8(image: np.ndarray) -> np.ndarray:
@@ -108,7 +108,7 @@ class Report(ABC):
         rows = self.rows()
         if self.tolerance.reason:
             rows.append(("tolerance reason", self.tolerance.reason))
-        lines = [f"{label:<{_LABEL_WIDTH}}{value}" for label, value in rows]
+        lines = [f"{label:<{LABEL_WIDTH}}{value}" for label, value in rows]
         lines.append("PASS" if self.passed else "FAIL")
         return "\n".join(lines)
 

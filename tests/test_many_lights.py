@@ -22,8 +22,6 @@ from pygl_lighting.culling import (
     MANY_LIGHTS_TAIL,
     attenuation_maxima,
     attenuations,
-    light_bound,
-    light_bounds,
     light_strengths,
 )
 from pygl_lighting.export import ExportError, web_scene
@@ -171,13 +169,6 @@ def test_the_light_texture_layout_is_the_shaders():
     assert re.search(r"^#define PGL_DIRECTIONAL_MARK (\S+)$", text, re.M).group(1) == str(DIRECTIONAL_MARK)
 
 
-def test_the_object_bound_is_the_lights_bound_one_by_one():
-    scene = lamp_grid_scene(64, quadratic=STEEP)
-    ground = scene.objects[0]
-    bounds = light_bounds(scene, ground, scene.lights)
-    assert bounds == pytest.approx([light_bound(scene, ground, l) for l in scene.lights])
-
-
 def test_exported_hosts_keep_the_light_block_and_refuse_more_lights():
     """The WebGL2 page and examples/hosts feed the light block: a scene with an object lit by more
     than 8 lights is refused with one line naming the object."""
@@ -256,7 +247,7 @@ def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
     expected = [[_spot_max(l, c - np.asarray(l.vector), float(np.linalg.norm(c - np.asarray(l.vector))), r)
                  for l in lights] for c, r in zip(centres, radii)]
     np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15)
-    assert (got == 0.0).any() and (got == 1.0).any()
+    assert (got == 0.0).any() and (got[:, :-1] == 1.0).any()  # the last light has no cone
 
 
 @pytest.mark.parametrize("shading", ["fragment", "vertex"])

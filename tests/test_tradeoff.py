@@ -114,7 +114,6 @@ def test_per_fragment_into_float32_is_the_ideal_and_per_vertex_is_not(renderer):
     assert vertex.error.max_abs > 1 / 255
     coarse = measure_variant(renderer, scene, (48, 48), Variant("fragment", tessellation=0.25, target="f4"), ideal)
     assert coarse.error.coverage_differs > 0  # a 4-segment sphere has another silhouette
-    assert renderer.light_epsilon == LIGHT_EPSILON
 
 
 def test_tradeoff_quick_writes_valid_files(tmp_path, capsys):
@@ -130,7 +129,9 @@ def test_tradeoff_quick_writes_valid_files(tmp_path, capsys):
         assert variant["label"] in printed
         assert len(variant["frames_ms"]) == 1
         assert 0 < variant["error"]["covered"] <= 48 * 32
-    assert data["front"] and set(data["front"]) <= set(labels)
+    points = [(v["wall_ms"]["median"], v["error"]["max_abs"]) for v in data["variants"]]
+    assert data["front"] and data["front"] == [labels[n] for n in pareto_front(points)]
+    assert {v["label"] for v in data["variants"] if v["on_front"]} == set(data["front"])
     table = (out / "tradeoff.md").read_text()
     assert all(f"| {label} |" in table for label in labels)
     with Image.open(out / "tradeoff.png") as plot:
@@ -176,3 +177,4 @@ def test_coarse_light_culling_skips_a_faint_light_within_its_epsilon(renderer):
                                     ideal) for e in (0.0, 1 / 512))
     assert (kept.skipped_lights, culled.skipped_lights, culled.lit_pairs) == (0, 1, 2)
     assert kept.error.max_abs < 1e-4 < culled.error.max_abs <= 1 / 512
+    assert renderer.light_epsilon == LIGHT_EPSILON  # each variant's epsilon is given back

@@ -10,7 +10,6 @@ allows. A value outside is clamped; an edit that the rules forbid outright raise
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import replace
 from typing import Literal
 
@@ -22,13 +21,13 @@ from pygl_lighting.model import (
     Camera,
     Color,
     Light,
-    Material,
     ProfileName,
     Scene,
     SceneObject,
     Shading,
     SpecularModel,
     Vec3,
+    map_materials,
 )
 from pygl_lighting.scene_file import MAX_MAGNITUDE, MIN_MAGNITUDE, PROFILES
 
@@ -217,12 +216,6 @@ def set_object_specular_model(scene: Scene, index: int, model: SpecularModel | N
 
 def _with_object(scene: Scene, index: int, obj: SceneObject) -> Scene:
     return replace(scene, objects=scene.objects[:index] + (obj,) + scene.objects[index + 1:])
-
-
-def map_materials(obj: SceneObject, change: Callable[[Material], Material]) -> SceneObject:
-    """``obj`` with ``change`` applied to its material and back material."""
-    back = None if obj.back_material is None else change(obj.back_material)
-    return replace(obj, material=change(obj.material), back_material=back)
 
 
 # ---- camera ----------------------------------------------------------------------------------

@@ -12,9 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Literal
 
-from pygl_lighting.model import Color, Light, Scene, SceneObject
-
-from .edits import map_materials
+from pygl_lighting.model import Color, Light, Scene, SceneObject, map_materials
 
 Term = Literal["emission", "ambient", "diffuse", "specular"]
 TERMS: tuple[Term, ...] = ("emission", "ambient", "diffuse", "specular")

@@ -192,8 +192,16 @@ class Renderer:
                 self._lights.bind_to_uniform_block(LIGHT_BLOCK_BINDING, offset=light_range[0], size=light_range[1])
             vao.render(moderngl.TRIANGLES)
         ctx.disable(moderngl.CULL_FACE)
+        self._release_light_data({item.object_index for item in plan.items if item.light_list is not None}
+                                 | ({None} if plan.light_texels is not None else set()))
         self._trim()
         return target.draw
+
+    def _release_light_data(self, keep: set[int | None]) -> None:
+        """Release the light texture and light lists this plan no longer draws with (they can be
+        large: a list of millions of entries)."""
+        for key in [key for key in self._light_data if key not in keep]:
+            self._light_data.pop(key)[1].release()
 
     def _trim(self) -> None:
         """Release the least recently used programs, meshes and maps beyond their bounds (after a

@@ -27,8 +27,10 @@ import numpy as np
 from ..geometry import build_mesh
 from ..gl import Renderer
 from ..model import ErrorBudget, MeshPart, Scene, SceneObject, Shading, with_shading
+from ..oracle_report import abs_error
+from ..verdict import LABEL_WIDTH
 from .cache import CandidateError, Measurement, load_measurement, measurement_key, store_measurement
-from .error import ErrorStats, Ideal, error_stats, lsb_error, signed_error, triangle_maxima
+from .error import ErrorStats, Ideal, error_stats, lsb_error, triangle_maxima
 from .sweep import render_ideal
 from .variants import shadings_for
 
@@ -105,7 +107,7 @@ def measure(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Idea
         (f4, f4_ids), (f1, f1_ids) = _renders(renderer, with_shading(scene, shading), size)
         measured.append(CandidateError(
             shading,
-            tuple(triangle_maxima(np.abs(signed_error(f4, ideal)), ideal, f4_ids, triangles)),
+            tuple(triangle_maxima(abs_error(f4, ideal.image), ideal, f4_ids, triangles)),
             tuple(triangle_maxima(lsb_error(f1, ideal), ideal, f1_ids, triangles))))
     return Measurement(size, tuple(obj.name for obj in scene.objects), tuple(measured))
 
@@ -245,7 +247,8 @@ class BudgetCheck:
                 ("float32: max abs", f"{f.max_abs:.3g} (p99.9 {f.p999:.3g}, mean {f.mean:.3g})"),
                 ("RGBA8: max off", f"{b.max_lsb} LSB; {b.over_1_lsb} pixels over 1 LSB"),
                 ("coverage", f"{f.coverage_differs} pixels covered otherwise than in the ideal")]
-        return "\n".join([*(f"{label:<24}{value}" for label, value in rows), "PASS" if self.passed else "FAIL"])
+        lines = [f"{label:<{LABEL_WIDTH}}{value}" for label, value in rows]
+        return "\n".join([*lines, "PASS" if self.passed else "FAIL"])
 
 
 def check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Ideal,

@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import PglError
-from ..model import FileMesh, MeshPart, Scene, Shading, TextureMap
+from ..model import FileMesh, Scene, Shading, TextureMap, base_mesh
 from ..writing import write_all_atomically
 
 FORMAT, VERSION = "pygl_lighting/budget-measurement", 2
@@ -78,7 +78,7 @@ def _files(scene: Scene) -> list[Path]:
     """The mesh files and maps ``scene`` reads, each once, in the order it names them."""
     paths: list[Path] = []
     for obj in scene.objects:
-        mesh = obj.mesh.mesh if isinstance(obj.mesh, MeshPart) else obj.mesh
+        mesh = base_mesh(obj.mesh)
         if isinstance(mesh, FileMesh):
             paths.append(mesh.path)
         maps = [obj.texture, *(getattr(obj.sources, f.name) for f in dataclasses.fields(obj.sources))]

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from ..errors import PglError
 from ..model import Scene, with_shading
 from ..oracle import reference_image
+from ..oracle_report import abs_error
 from ..verdict import to_rgba8
 
 PERCENTILE = 99.9
@@ -28,6 +30,11 @@ class Ideal:
 
     image: np.ndarray
     ids: np.ndarray
+
+    @cached_property
+    def codes(self) -> np.ndarray:
+        """The ideal's 8-bit codes (H, W, 4) as int16, rounded as GL's unorm conversion does."""
+        return to_rgba8(self.image).astype(np.int16)
 
 
 def ideal_scene(scene: Scene) -> Scene:
@@ -82,7 +89,7 @@ def covered_pixels(ideal: Ideal, ids: np.ndarray) -> np.ndarray:
 
 def lsb_error(image: np.ndarray, ideal: Ideal) -> np.ndarray:
     """(H, W) int: the largest difference of a channel's 8-bit code from the ideal's."""
-    return np.abs(_codes(image) - to_rgba8(ideal.image).astype(np.int16)).max(axis=-1)
+    return np.abs(_codes(image) - ideal.codes).max(axis=-1)
 
 
 def error_stats(image: np.ndarray, ideal: Ideal, ids: np.ndarray) -> ErrorStats:
@@ -91,7 +98,7 @@ def error_stats(image: np.ndarray, ideal: Ideal, ids: np.ndarray) -> ErrorStats:
     covered = covered_pixels(ideal, ids)
     if not covered.any():
         raise PglError("no object covers any pixel at this size: there is no error to measure")
-    error = np.abs(signed_error(image, ideal))[covered]
+    error = abs_error(_values(image), ideal.image)[covered]
     lsb = lsb_error(image, ideal)[covered]
     with np.errstate(invalid="ignore"):  # a NaN pixel's infinite error: the percentile interpolates inf - inf
         p999 = float(np.percentile(error, PERCENTILE))
