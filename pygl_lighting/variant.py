@@ -69,6 +69,12 @@ class ShaderVariant:
     output_id: bool = False
     modulate: bool = False  # an object texture multiplies the lit colour (GL_MODULATE)
     separate_specular: bool = False  # True only where it changes the result
+    # What the lights themselves need read (None where nothing reads it): an ambient colour (some
+    # light's is not 0), attenuation (some positional light's is not (1, 0, 0)), and whether each
+    # light's specular colour is its diffuse colour (one colour a light).
+    light_ambient: bool | None = True
+    light_attenuation: bool | None = True
+    light_one_color: bool | None = False
 
     def source(self, term: MaterialTerm) -> SourceKind | None:
         """Where ``term`` comes from; None when the variant leaves the term out."""
@@ -126,15 +132,22 @@ class ShaderVariant:
 
 def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
-               modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False) -> ShaderVariant:
+               modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False,
+               light_ambient: bool = True, light_attenuation: bool = True, light_one_color: bool = False
+               ) -> ShaderVariant:
     """The variant for these settings with everything that cannot change the result left out:
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
     lights; separate sums differ from one sum only where something comes between the sum and its
     clamp (the texture's modulation, or per-vertex clamping followed by interpolation); hybrid
-    shading without a specular term is per-vertex shading.
+    shading without a specular term is per-vertex shading; what the lights need read exists only
+    where a term reads it (the lights' ambient colours with the ambient term, attenuation with
+    positional lights, one colour a light with the specular term).
     ``lights`` = (directional, point, spot) counts, all 0 with ``light_texture`` (any number of
-    lights of any type, from the light texture); ``sources`` a term's source or None (off)."""
+    lights of any type, from the light texture); ``sources`` a term's source or None (off).
+    ``light_ambient``, ``light_attenuation``: whether some light has an ambient colour, some
+    positional light attenuation; ``light_one_color``: whether every light's specular colour is its
+    diffuse colour."""
     on = dict(sources)
     if light_texture:
         if shading == "hybrid":
@@ -150,6 +163,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     if shading == "hybrid" and not specular:
         shading = "vertex"
     nd, np_, ns = lights
+    lit = bool(sum(lights) or light_texture)
+    positional = bool(np_ + ns or light_texture)
     return ShaderVariant(
         shading=shading, num_directional=nd, num_point=np_, num_spot=ns, light_texture=light_texture,
         **{f"{term}_source": on[term] for term in MATERIAL_TERMS},
@@ -158,6 +173,9 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
         local_viewer=local_viewer if specular else None,
         two_sided=two_sided, output_id=output_id, modulate=modulate,
         separate_specular=separate_specular and specular and (modulate or shading == "vertex"),
+        light_ambient=light_ambient if lit and on["ambient"] else None,
+        light_attenuation=light_attenuation if positional else None,
+        light_one_color=light_one_color if lit and specular else None,
     )
 
 
@@ -213,7 +231,18 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
-        light_texture=len(lights) > min(block_lights, MAX_LIGHTS))
+        light_texture=len(lights) > min(block_lights, MAX_LIGHTS), **light_needs(lights))
+
+
+def light_needs(lights: tuple[Light, ...]) -> dict[str, bool]:
+    """What ``lights`` need a shader to read (``normalized``'s light_ambient, light_attenuation and
+    light_one_color): the ambient colours where some light has one, attenuation where some
+    positional light's is not (1, 0, 0), one colour a light where each light's specular colour is
+    its diffuse colour. Leaving out what is 0, 1 or equal changes no result."""
+    return {"light_ambient": any(_nonzero(l.ambient) for l in lights),
+            "light_attenuation": any(l.type == "positional" and tuple(l.attenuation) != (1.0, 0.0, 0.0)
+                                     for l in lights),
+            "light_one_color": all(tuple(l.specular[:3]) == tuple(l.diffuse[:3]) for l in lights)}
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
@@ -225,28 +254,37 @@ _HYBRID_LIGHT_COUNTS: tuple[tuple[int, int, int], ...] = (
     (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (2, 3, 3), (8, 0, 0), (0, 8, 0), (0, 0, 8))
 
 
-def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int] | None]
-                ) -> Iterator[ShaderVariant]:
+# What the lights need read (light_ambient, light_attenuation, light_one_color): all of it, and
+# OpenGL's default lights (no ambient colour, no attenuation, specular = diffuse).
+_GENERAL_LIGHTS = (True, True, False)
+_DEFAULT_LIGHTS = (False, False, True)
+
+
+def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int] | None],
+                light_needs: Iterable[tuple[bool, bool, bool]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
     """Every light structure with these light ``counts`` (None: the light texture), with every
     material term from the object: specular models, viewers, attenuation forms and term subsets,
-    per shading, sidedness and coverage output."""
+    per shading, sidedness and coverage output, and each of ``light_needs`` (light_ambient,
+    light_attenuation, light_one_color)."""
     models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
     return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
                        clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
-                       light_texture=lights is None)
-            for shading, two_sided, lights, output_id in itertools.product(shadings, (False, True), counts,
-                                                                            (False, True))
+                       light_texture=lights is None,
+                       **dict(zip(("light_ambient", "light_attenuation", "light_one_color"), needs)))
+            for shading, two_sided, lights, output_id, needs in itertools.product(
+                shadings, (False, True), counts, (False, True), light_needs)
             for terms in itertools.product((None, "object"), repeat=4)
             for model, local, clamp in itertools.product(models, (True, False), (True, False)))
 
 
 def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, int], ...]) -> Iterator[ShaderVariant]:
     """Every combination of material sources and texture environment with these light sets, per
-    shading, sidedness and coverage output."""
+    shading, sidedness and coverage output, with general and with OpenGL's default lights."""
     return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
-                       "blinn-phong", True, True, two_sided, modulate, separate, output_id)
-            for shading, two_sided, output_id, lights in itertools.product(shadings, (False, True), (False, True),
-                                                                            light_sets)
+                       "blinn-phong", True, True, two_sided, modulate, separate, output_id,
+                       **dict(zip(("light_ambient", "light_attenuation", "light_one_color"), needs)))
+            for shading, two_sided, output_id, lights, needs in itertools.product(
+                shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _DEFAULT_LIGHTS))
             for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
             for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True)))
 
@@ -285,10 +323,25 @@ def hybrid_variants() -> tuple[ShaderVariant, ...]:
                                                 _materials(("hybrid",), ((1, 1, 1),))) if v not in others)
 
 
+@cache
+def light_need_variants() -> tuple[ShaderVariant, ...]:
+    """What the lights need read (each of the 8 combinations of light_ambient, light_attenuation
+    and light_one_color) that the other families lack, over the light structures of one light of
+    each type, a mix of all three and the light texture, in each shading. These knobs change only the
+    lines of one light's term, the same in every loop, so a spread covers them."""
+    others = set(light_structure_variants()) | set(material_variants()) | set(hybrid_variants())
+    needs = tuple(itertools.product((False, True), repeat=3))
+    counts = ((1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 3, 3))
+    spread = itertools.chain(_structures(("fragment", "vertex"), (*counts, None), needs),
+                             _structures(("hybrid",), counts, needs))
+    return _distinct(v for v in spread if v not in others)
+
+
 def all_variants() -> Iterator[ShaderVariant]:
     """The variants the shader validation test compiles: every light structure and every material
-    configuration per fragment and per vertex, and the hybrid family (see ``light_structure_variants``,
-    ``material_variants`` and ``hybrid_variants``)."""
+    configuration per fragment and per vertex, the hybrid family and what the lights need read (see
+    ``light_structure_variants``, ``material_variants``, ``hybrid_variants`` and ``light_need_variants``)."""
     yield from light_structure_variants()
     yield from material_variants()
     yield from hybrid_variants()
+    yield from light_need_variants()

@@ -38,6 +38,10 @@
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
+//   PGL_LIGHT_ATTENUATION [1]  0: every positional light has c = (1, 0, 0) (f_att = 1): not read
+//   PGL_LIGHT_AMBIENT [1]      0: every light's ambient colour is 0: the lights' ambient term is left out
+//   PGL_LIGHT_ONE_COLOR [0]    1: every light's specular colour equals its diffuse colour (OpenGL's
+//                              defaults): one colour a light is read, for both terms
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
 //   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
@@ -81,6 +85,15 @@
 #endif
 #ifndef PGL_ATTENUATION_CLAMP
 #define PGL_ATTENUATION_CLAMP 1
+#endif
+#ifndef PGL_LIGHT_ATTENUATION
+#define PGL_LIGHT_ATTENUATION 1
+#endif
+#ifndef PGL_LIGHT_AMBIENT
+#define PGL_LIGHT_AMBIENT 1
+#endif
+#ifndef PGL_LIGHT_ONE_COLOR
+#define PGL_LIGHT_ONE_COLOR 0
 #endif
 #ifndef PGL_USE_EMISSION
 #define PGL_USE_EMISSION 1

@@ -38,6 +38,10 @@
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
+//   PGL_LIGHT_ATTENUATION [1]  0: every positional light has c = (1, 0, 0) (f_att = 1): not read
+//   PGL_LIGHT_AMBIENT [1]      0: every light's ambient colour is 0: the lights' ambient term is left out
+//   PGL_LIGHT_ONE_COLOR [0]    1: every light's specular colour equals its diffuse colour (OpenGL's
+//                              defaults): one colour a light is read, for both terms
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
 //   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
@@ -81,6 +85,15 @@
 #endif
 #ifndef PGL_ATTENUATION_CLAMP
 #define PGL_ATTENUATION_CLAMP 1
+#endif
+#ifndef PGL_LIGHT_ATTENUATION
+#define PGL_LIGHT_ATTENUATION 1
+#endif
+#ifndef PGL_LIGHT_AMBIENT
+#define PGL_LIGHT_AMBIENT 1
+#endif
+#ifndef PGL_LIGHT_ONE_COLOR
+#define PGL_LIGHT_ONE_COLOR 0
 #endif
 #ifndef PGL_USE_EMISSION
 #define PGL_USE_EMISSION 1
@@ -367,8 +380,10 @@ float pgl_power(float base, float exponent)
 /// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
 /// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
 /// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
+/// Without PGL_LIGHT_ATTENUATION every light has c = (1, 0, 0), so f_att = 1 in both forms.
 float pgl_attenuation(pgl_LightSourceParameters light, float d)
 {
+#if PGL_LIGHT_ATTENUATION
     float denominator = light.constantAttenuation
                       + light.linearAttenuation * d
                       + light.quadraticAttenuation * d * d;
@@ -376,6 +391,9 @@ float pgl_attenuation(pgl_LightSourceParameters light, float d)
     return denominator > 1.0 ? 1.0 / denominator : 1.0;
 #else
     return denominator > 0.0 ? 1.0 / denominator : 0.0;
+#endif
+#else
+    return 1.0;
 #endif
 }
 
@@ -400,46 +418,52 @@ float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
     return pgl_power(cosine, shininess);
 }
 
-/// The sums of the equation at one point: ``primary`` holds every term but, with
-/// PGL_SEPARATE_SPECULAR, the specular ones, which go to ``secondary`` (0 otherwise).
-struct pgl_LightSums {
-    vec3 primary;
-    vec3 secondary;
+/// The lights' sums at one point with the material left out of each light's term:
+///   ambient = sum f_att I_a,   diffuse = sum f_att I_d max(N.L, 0),   specular = sum [N.L > 0] f_att I_s S.
+/// The material multiplies each sum once (pgl_lighting), not each light's term: in llvmpipe every
+/// distinct uniform a fragment reads costs more than the arithmetic, and so it reads k once.
+struct pgl_LightTotals {
+    vec3 ambient;
+    vec3 diffuse;
+    vec3 specular;
 };
 
-/// Adds one light's term f_att * (I_a k_a + I_d k_d max(N.L, 0) + [N.L > 0] I_s k_s S) to ``sums``.
-void pgl_add_light(inout pgl_LightSums sums, pgl_LightSourceParameters light, pgl_MaterialParameters material,
+/// Light ``light``'s specular colour I_s: its diffuse colour where PGL_LIGHT_ONE_COLOR says every
+/// light's are equal, so that a fragment reads one colour a light.
+vec3 pgl_light_specular(pgl_LightSourceParameters light)
+{
+#if PGL_LIGHT_ONE_COLOR
+    return light.diffuse.rgb;
+#else
+    return light.specular.rgb;
+#endif
+}
+
+/// Adds one light's f_att * (I_a, I_d max(N.L, 0), [N.L > 0] I_s S) to ``totals``.
+void pgl_add_light(inout pgl_LightTotals totals, pgl_LightSourceParameters light, float shininess,
                    vec3 N, vec3 L, vec3 V, float att)
 {
-    vec3 term = vec3(0.0);
-#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
-    term += light.ambient.rgb * material.ambient.rgb;
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD && PGL_LIGHT_AMBIENT
+    totals.ambient += att * light.ambient.rgb;
 #endif
 #if PGL_NEEDS_NORMAL
     float NdotL = dot(N, L);
 #endif
 #if PGL_USE_DIFFUSE && PGL_SUM_GOURAUD
-    term += light.diffuse.rgb * material.diffuse.rgb * max(NdotL, 0.0);
+    totals.diffuse += (att * max(NdotL, 0.0)) * light.diffuse.rgb;
 #endif
-    sums.primary += att * term;
 #if PGL_SUM_SPECULAR
     // The gate [N.L > 0] is a factor, not an if: llvmpipe reads uniforms inside a branch one lane
     // at a time, and evaluates both sides anyway.
     float gated_att = NdotL > 0.0 ? att : 0.0;
-    vec3 specular = gated_att * light.specular.rgb * material.specular.rgb
-                  * pgl_specular_factor(N, L, V, material.shininess);
-#if PGL_SPECULAR_APART
-    sums.secondary += specular;
-#else
-    sums.primary += specular;
-#endif
+    totals.specular += (gated_att * pgl_specular_factor(N, L, V, shininess)) * pgl_light_specular(light);
 #endif
 }
 
 /// Adds a positional light's term at P: L and d from its position, times f_att (and the spot
 /// factor for a spotlight).
-void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameters light,
-                              pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V, bool spot)
+void pgl_add_positional_light(inout pgl_LightTotals totals, pgl_LightSourceParameters light, float shininess,
+                              vec3 P, vec3 N, vec3 V, bool spot)
 {
     vec3 to_light = light.position.xyz - P;
     float d = length(to_light);
@@ -448,29 +472,31 @@ void pgl_add_positional_light(inout pgl_LightSums sums, pgl_LightSourceParameter
     if (spot) {
         factor *= pgl_spot_factor(light, L);
     }
-    pgl_add_light(sums, light, material, N, L, V, factor);
+    pgl_add_light(totals, light, shininess, N, L, V, factor);
 }
+
+/// The sums of the equation at one point: ``primary`` holds every term but, with
+/// PGL_SEPARATE_SPECULAR, the specular ones, which go to ``secondary`` (0 otherwise).
+struct pgl_LightSums {
+    vec3 primary;
+    vec3 secondary;
+};
 
 /// The whole equation at one surface point: eye-space position P, unit normal N, unit view V.
 pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3 V)
 {
-    pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
-#if PGL_USE_EMISSION && PGL_SUM_GOURAUD
-    sums.primary += material.emission.rgb;
-#endif
-#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
-    sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;
-#endif
+    pgl_LightTotals totals = pgl_LightTotals(vec3(0.0), vec3(0.0), vec3(0.0));
+    float shininess = material.shininess;
 #if PGL_NUM_LIGHTS > 0
     for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i) {
         vec3 L = pgl_safe_normalize(u_light[i].position.xyz);
-        pgl_add_light(sums, u_light[i], material, N, L, V, 1.0);
+        pgl_add_light(totals, u_light[i], shininess, N, L, V, 1.0);
     }
     for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i) {
-        pgl_add_positional_light(sums, u_light[i], material, P, N, V, false);
+        pgl_add_positional_light(totals, u_light[i], shininess, P, N, V, false);
     }
     for (int i = PGL_FIRST_SPOT_LIGHT; i < PGL_NUM_LIGHTS; ++i) {
-        pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);
+        pgl_add_positional_light(totals, u_light[i], shininess, P, N, V, true);
     }
 #endif
 #if PGL_LIGHT_TEXTURE
@@ -480,11 +506,26 @@ pgl_LightSums pgl_lighting(pgl_MaterialParameters material, vec3 P, vec3 N, vec3
     for (int e = range.x; e < range.y; ++e) {
         pgl_LightSourceParameters light = pgl_fetch_light(pgl_list_entry(e));
         if (light.position.w == 0.0) {
-            pgl_add_light(sums, light, material, N, pgl_safe_normalize(light.position.xyz), V, 1.0);
+            pgl_add_light(totals, light, shininess, N, pgl_safe_normalize(light.position.xyz), V, 1.0);
         } else {
-            pgl_add_positional_light(sums, light, material, P, N, V, light.spotCosCutoff >= 0.0);
+            pgl_add_positional_light(totals, light, shininess, P, N, V, light.spotCosCutoff >= 0.0);
         }
     }
+#endif
+    pgl_LightSums sums = pgl_LightSums(vec3(0.0), vec3(0.0));
+#if PGL_USE_EMISSION && PGL_SUM_GOURAUD
+    sums.primary += material.emission.rgb;
+#endif
+#if PGL_USE_AMBIENT && PGL_SUM_GOURAUD
+    sums.primary += (u_light_model_ambient.rgb + totals.ambient) * material.ambient.rgb;
+#endif
+#if PGL_USE_DIFFUSE && PGL_SUM_GOURAUD
+    sums.primary += totals.diffuse * material.diffuse.rgb;
+#endif
+#if PGL_SUM_SPECULAR && PGL_SPECULAR_APART
+    sums.secondary = totals.specular * material.specular.rgb;
+#elif PGL_SUM_SPECULAR
+    sums.primary += totals.specular * material.specular.rgb;
 #endif
     return sums;
 }
