@@ -423,8 +423,10 @@ float pgl_specular_factor(vec3 N, vec3 L, vec3 V, float shininess)
     vec3 R = 2.0 * dot(L, N) * N - L;
     float cosine = max(dot(R, V), 0.0);
 #else
-    vec3 H = pgl_safe_normalize(L + V);
-    float cosine = max(dot(N, H), 0.0);
+    // N.H = N.(L + V) / |L + V|: one inversesqrt, not normalize's length and three divisions
+    vec3 H = L + V;
+    float length2 = dot(H, H);
+    float cosine = length2 > 0.0 ? max(dot(N, H), 0.0) * inversesqrt(length2) : 0.0;
 #endif
     return pgl_power(cosine, shininess);
 }
@@ -477,8 +479,11 @@ void pgl_add_positional_light(inout pgl_LightTotals totals, pgl_LightSourceParam
                               vec3 P, vec3 N, vec3 V, bool spot)
 {
     vec3 to_light = light.position.xyz - P;
-    float d = length(to_light);
-    vec3 L = d > 0.0 ? to_light / d : vec3(0.0);
+    // d and L = to_light / d from one inversesqrt (0 and the zero vector where d = 0)
+    float d2 = dot(to_light, to_light);
+    float inverse_d = d2 > 0.0 ? inversesqrt(d2) : 0.0;
+    float d = d2 * inverse_d;
+    vec3 L = to_light * inverse_d;
     float factor = pgl_attenuation(light, d);
     if (spot) {
         factor *= pgl_spot_factor(light, L);
