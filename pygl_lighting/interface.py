@@ -85,6 +85,9 @@ KNOBS: tuple[Knob, ...] = (
          "0: every light's ambient colour is 0: the lights' ambient term is left out (`u_light_model_ambient` stays)"),
     Knob("PGL_LIGHT_ONE_COLOR", 0, lambda v: int(bool(v.light_one_color)),
          "1: every light's specular colour equals its diffuse colour (OpenGL's defaults): one colour a light is read"),
+    Knob("PGL_LIGHT_PRODUCTS", 0, lambda v: int(bool(v.light_products)),
+         "1: the block's colours are light × material products (`gl_FrontLightProduct`) and `u_light_model_ambient` "
+         "is (a_global + the directional lights' I_a) × k_a; one-sided, light block only"),
     *(_use_knob(term) for term in COLOR_TERMS),
     Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided),
          "1: back faces (`!gl_FrontFacing`) use `u_back_material` and the reversed normal"),
@@ -170,7 +173,7 @@ class DrawInputs:
     projection: np.ndarray
     material: Material
     back_material: Material
-    global_ambient: Color
+    global_ambient: Color  # u_light_model_ambient's value (plan.model_ambient)
     object_id: int  # the object's index + 1 (0 is the background in the coverage output)
     clusters: ClusterGrid | None = None  # per fragment with the light texture
     cells: CellGrid | None = None  # per vertex with the light texture
@@ -219,9 +222,11 @@ def _uniform(name: str, glsl_type: str, stage: Stage, needed: Predicate, value: 
 # The members of pgl_MaterialParameters: (field, GLSL type, when the shader reads it).
 _MATERIAL_FIELDS: tuple[tuple[str, str, Predicate, str], ...] = (
     ("emission", "vec4", lambda v: v.uses("emission"), "when PGL_USE_EMISSION"),
-    ("ambient", "vec4", lambda v: v.uses("ambient"), "when PGL_USE_AMBIENT"),
+    ("ambient", "vec4", lambda v: v.uses("ambient") and not v.light_products,
+     "when PGL_USE_AMBIENT, without PGL_LIGHT_PRODUCTS"),
     ("diffuse", "vec4", _always, "always (its alpha is the result's alpha)"),
-    ("specular", "vec4", lambda v: v.uses("specular"), "when PGL_USE_SPECULAR"),
+    ("specular", "vec4", lambda v: v.uses("specular") and not v.light_products,
+     "when PGL_USE_SPECULAR, without PGL_LIGHT_PRODUCTS"),
     ("shininess", "float", lambda v: v.uses("specular"), "when PGL_USE_SPECULAR"),
 )
 
@@ -287,7 +292,8 @@ UNIFORMS: tuple[Uniform, ...] = (
     *_material_uniforms("u_material", "material", two_sided=False),
     *_material_uniforms("u_back_material", "back_material", two_sided=True),
     _uniform("u_light_model_ambient", "vec4", "lighting", lambda v: v.uses("ambient"),
-             lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT", "a_global (GL_LIGHT_MODEL_AMBIENT)"),
+             lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT",
+             "a_global (GL_LIGHT_MODEL_AMBIENT); with PGL_LIGHT_PRODUCTS (a_global + the directional lights' I_a) × k_a"),
     _uniform("u_light_texture", "sampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_TEXTURE_UNIT,
              "PGL_LIGHT_TEXTURE", "the unit of the light texture ([layout](#light-texture-layout))"),
     _uniform("u_light_list", "isampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_LIST_UNIT,
@@ -366,9 +372,9 @@ LIGHT_DTYPE = np.dtype(
 
 
 LIGHT_FIELD_DOCS: dict[str, str] = {
-    "ambient": "I_a, the light's ambient colour (alpha unused)",
-    "diffuse": "I_d, the light's diffuse colour",
-    "specular": "I_s, the light's specular colour",
+    "ambient": "I_a, the light's ambient colour (alpha unused); with PGL_LIGHT_PRODUCTS I_a × k_a (0 for a directional light)",
+    "diffuse": "I_d, the light's diffuse colour; with PGL_LIGHT_PRODUCTS I_d × k_d",
+    "specular": "I_s, the light's specular colour; with PGL_LIGHT_PRODUCTS I_s × k_s",
     "position": "eye space; w = 0: `xyz` points towards a directional light; w = 1: a positional light's position",
     "spotDirection": "D, the cone's axis from the light, eye space, unit length (spotlights)",
     "spotExponent": "e (spotlights)",

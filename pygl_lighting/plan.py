@@ -35,6 +35,7 @@ from .model import (
     MAX_LIGHTS,
     Color,
     Light,
+    Material,
     MeshSource,
     Scene,
     SceneObject,
@@ -88,8 +89,15 @@ class RenderPlan:
                 f"{len(self.skipped_objects)} object(s) outside the view")
 
 
-def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
-    """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix."""
+def _times(light: Color, material: Color) -> Color:
+    """A light x material product, per channel (alpha unused), in float64."""
+    return (light[0] * material[0], light[1] * material[1], light[2] * material[2], 1.0)
+
+
+def pack_lights(lights: tuple[Light, ...], view: np.ndarray, products: Material | None = None) -> bytes:
+    """The std140 bytes of ``u_light[]``: lights moved to eye space by the view matrix. With
+    ``products`` (PGL_LIGHT_PRODUCTS) each colour is the light's times that material's constant, and
+    a directional light's ambient is 0: it is part of ``model_ambient``."""
     block = np.zeros(len(lights), LIGHT_DTYPE)
     for i, light in enumerate(lights):
         vector = light_vector(view, light)
@@ -100,10 +108,27 @@ def pack_lights(lights: tuple[Light, ...], view: np.ndarray) -> bytes:
         block[i]["spotDirection"] = unit_vector(spot)
         block[i]["spotExponent"] = gpu_float(light.spot_exponent)
         block[i]["spotCosCutoff"] = spot_cos_cutoff(light.spot_cutoff_deg)
-        block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
+        if products is None:
+            block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
+        else:
+            ambient = (0.0, 0.0, 0.0, 1.0) if light.type == "directional" else _times(light.ambient, products.ambient)
+            block[i]["ambient"] = ambient
+            block[i]["diffuse"] = _times(light.diffuse, products.diffuse)
+            block[i]["specular"] = _times(light.specular, products.specular)
         c0, c1, c2 = light.attenuation
         block[i]["constantAttenuation"], block[i]["linearAttenuation"], block[i]["quadraticAttenuation"] = c0, c1, c2
     return block.tobytes()
+
+
+def model_ambient(scene: Scene, lights: tuple[Light, ...], material: Material, products: bool) -> Color:
+    """``u_light_model_ambient``: a_global, or with ``products`` (a_global + the directional
+    ``lights``' I_a) x k_a, in float64 (a directional light's f_att is 1, so its ambient term is
+    constant)."""
+    if not products:
+        return scene.global_ambient
+    total = np.add.reduce([np.asarray(scene.global_ambient[:3], np.float64),
+                           *(np.asarray(l.ambient[:3], np.float64) for l in lights if l.type == "directional")])
+    return _times((*total.tolist(), 1.0), material.ambient)
 
 
 def _maps(obj: SceneObject, variant: ShaderVariant) -> list[tuple[Sampler, TextureMap]]:
@@ -164,12 +189,13 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
-    inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
-                        clusters, cells)
+    products = materials[0] if variant.light_products else None
+    inputs = DrawInputs(model_view, projection, materials[0], materials[-1],
+                        model_ambient(scene, lights, materials[0], products is not None), index + 1, clusters, cells)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
-    block = pack_lights(lights, view) if variant.num_lights else b""
+    block = pack_lights(lights, view, products) if variant.num_lights else b""
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), block, light_list, tuple((sampler.unit, texture) for sampler, texture in maps),
                     cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))

@@ -75,6 +75,9 @@ class ShaderVariant:
     light_ambient: bool | None = True
     light_attenuation: bool | None = True
     light_one_color: bool | None = False
+    # The block's colours are light x material products (OpenGL's gl_FrontLightProduct), the
+    # directional lights' ambient ones in u_light_model_ambient: one-sided, from the block only.
+    light_products: bool | None = False
 
     def source(self, term: MaterialTerm) -> SourceKind | None:
         """Where ``term`` comes from; None when the variant leaves the term out."""
@@ -133,8 +136,8 @@ class ShaderVariant:
 def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
                modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False,
-               light_ambient: bool = True, light_attenuation: bool = True, light_one_color: bool = False
-               ) -> ShaderVariant:
+               light_ambient: bool = True, light_attenuation: bool = True, light_one_color: bool = False,
+               light_products: bool = False) -> ShaderVariant:
     """The variant for these settings with everything that cannot change the result left out:
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
@@ -147,7 +150,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     lights of any type, from the light texture); ``sources`` a term's source or None (off).
     ``light_ambient``, ``light_attenuation``: whether some light has an ambient colour, some
     positional light attenuation; ``light_one_color``: whether every light's specular colour is its
-    diffuse colour."""
+    diffuse colour; ``light_products``: whether the block holds light x material products (not with
+    two-sided lighting or the light texture; the one colour a light then means nothing)."""
     on = dict(sources)
     if light_texture:
         if shading == "hybrid":
@@ -165,6 +169,7 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     nd, np_, ns = lights
     lit = bool(sum(lights) or light_texture)
     positional = bool(np_ + ns or light_texture)
+    products = light_products and not (two_sided or light_texture) if lit else None
     return ShaderVariant(
         shading=shading, num_directional=nd, num_point=np_, num_spot=ns, light_texture=light_texture,
         **{f"{term}_source": on[term] for term in MATERIAL_TERMS},
@@ -175,7 +180,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
         separate_specular=separate_specular and specular and (modulate or shading == "vertex"),
         light_ambient=light_ambient if lit and on["ambient"] else None,
         light_attenuation=light_attenuation if positional else None,
-        light_one_color=light_one_color if lit and specular else None,
+        light_one_color=light_one_color if lit and specular and not products else None,
+        light_products=products,
     )
 
 
@@ -226,23 +232,44 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     faster loops), more from the light texture."""
     on = _terms(scene, obj)
     lights = active_lights(scene, obj) if lights is None else lights
+    light_texture = len(lights) > min(block_lights, MAX_LIGHTS)
+    products = not (scene.two_sided or light_texture) and prefers_products(on, lights)
     return normalized(
         shading_of(scene, obj), light_counts(lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
-        light_texture=len(lights) > min(block_lights, MAX_LIGHTS), **light_needs(lights))
+        light_texture=light_texture, **light_needs(lights, products),
+        light_products=products)
 
 
-def light_needs(lights: tuple[Light, ...]) -> dict[str, bool]:
+def light_needs(lights: tuple[Light, ...], products: bool = False) -> dict[str, bool]:
     """What ``lights`` need a shader to read (``normalized``'s light_ambient, light_attenuation and
-    light_one_color): the ambient colours where some light has one, attenuation where some
-    positional light's is not (1, 0, 0), one colour a light where each light's specular colour is
-    its diffuse colour. Leaving out what is 0, 1 or equal changes no result."""
-    return {"light_ambient": any(_nonzero(l.ambient) for l in lights),
+    light_one_color): the ambient colours where some light has one (with products, some positional
+    light: the directional ones' are in u_light_model_ambient), attenuation where some positional
+    light's is not (1, 0, 0), one colour a light where each light's specular colour is its diffuse
+    colour. Leaving out what is 0, 1 or equal changes no result."""
+    ambient = (l for l in lights if not (products and l.type == "directional"))
+    return {"light_ambient": any(_nonzero(l.ambient) for l in ambient),
             "light_attenuation": any(l.type == "positional" and tuple(l.attenuation) != (1.0, 0.0, 0.0)
                                      for l in lights),
             "light_one_color": all(tuple(l.specular[:3]) == tuple(l.diffuse[:3]) for l in lights)}
+
+
+def prefers_products(on: dict[MaterialTerm, bool], lights: tuple[Light, ...]) -> bool:
+    """Whether light x material products make a fragment read fewer uniform components than the
+    lights' own colours with the material's constants, for the terms ``on`` and these ``lights``:
+    in llvmpipe each distinct uniform component a fragment reads costs about as much as a light's
+    arithmetic. Products read no constants (k_a, k_d, k_s) but two colours a light where one
+    colour can serve both terms; so they pay for few lights, or lights whose colours differ."""
+    n = len(lights)
+    own, shared = light_needs(lights), light_needs(lights, products=True)
+    reads_own = (3 * sum(on[t] for t in ("ambient", "diffuse", "specular"))
+                 + 3 * n * (on["ambient"] and own["light_ambient"])
+                 + 3 * n * (on["diffuse"] or (on["specular"] and own["light_one_color"]))
+                 + 3 * n * (on["specular"] and not own["light_one_color"]))
+    reads_products = 3 * n * ((on["ambient"] and shared["light_ambient"]) + on["diffuse"] + on["specular"])
+    return reads_products < reads_own
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
@@ -254,23 +281,26 @@ _HYBRID_LIGHT_COUNTS: tuple[tuple[int, int, int], ...] = (
     (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (2, 3, 3), (8, 0, 0), (0, 8, 0), (0, 0, 8))
 
 
-# What the lights need read (light_ambient, light_attenuation, light_one_color): all of it, and
-# OpenGL's default lights (no ambient colour, no attenuation, specular = diffuse).
-_GENERAL_LIGHTS = (True, True, False)
-_DEFAULT_LIGHTS = (False, False, True)
+# What the lights need read (light_ambient, light_attenuation, light_one_color, light_products):
+# all of it; OpenGL's default lights (no ambient colour, no attenuation, specular = diffuse); all
+# of it as products.
+_LIGHT_NEEDS = ("light_ambient", "light_attenuation", "light_one_color", "light_products")
+_GENERAL_LIGHTS = (True, True, False, False)
+_DEFAULT_LIGHTS = (False, False, True, False)
+_PRODUCT_LIGHTS = (True, True, False, True)
 
 
 def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int] | None],
-                light_needs: Iterable[tuple[bool, bool, bool]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
+                light_needs: Iterable[tuple[bool, ...]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
     """Every light structure with these light ``counts`` (None: the light texture), with every
     material term from the object: specular models, viewers, attenuation forms and term subsets,
     per shading, sidedness and coverage output, and each of ``light_needs`` (light_ambient,
-    light_attenuation, light_one_color)."""
+    light_attenuation, light_one_color, light_products)."""
     models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
     return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
                        clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
                        light_texture=lights is None,
-                       **dict(zip(("light_ambient", "light_attenuation", "light_one_color"), needs)))
+                       **dict(zip(_LIGHT_NEEDS, needs)))
             for shading, two_sided, lights, output_id, needs in itertools.product(
                 shadings, (False, True), counts, (False, True), light_needs)
             for terms in itertools.product((None, "object"), repeat=4)
@@ -279,12 +309,13 @@ def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, 
 
 def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, int], ...]) -> Iterator[ShaderVariant]:
     """Every combination of material sources and texture environment with these light sets, per
-    shading, sidedness and coverage output, with general and with OpenGL's default lights."""
+    shading, sidedness and coverage output, with general lights, OpenGL's default ones and their
+    products."""
     return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
                        "blinn-phong", True, True, two_sided, modulate, separate, output_id,
-                       **dict(zip(("light_ambient", "light_attenuation", "light_one_color"), needs)))
+                       **dict(zip(_LIGHT_NEEDS, needs)))
             for shading, two_sided, output_id, lights, needs in itertools.product(
-                shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _DEFAULT_LIGHTS))
+                shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _DEFAULT_LIGHTS, _PRODUCT_LIGHTS))
             for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
             for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True)))
 
@@ -325,12 +356,12 @@ def hybrid_variants() -> tuple[ShaderVariant, ...]:
 
 @cache
 def light_need_variants() -> tuple[ShaderVariant, ...]:
-    """What the lights need read (each of the 8 combinations of light_ambient, light_attenuation
-    and light_one_color) that the other families lack, over the light structures of one light of
+    """What the lights need read (each of the 16 combinations of light_ambient, light_attenuation,
+    light_one_color and light_products) that the other families lack, over the light structures of one light of
     each type, a mix of all three and the light texture, in each shading. These knobs change only the
     lines of one light's term, the same in every loop, so a spread covers them."""
     others = set(light_structure_variants()) | set(material_variants()) | set(hybrid_variants())
-    needs = tuple(itertools.product((False, True), repeat=3))
+    needs = tuple(itertools.product((False, True), repeat=len(_LIGHT_NEEDS)))
     counts = ((1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 3, 3))
     spread = itertools.chain(_structures(("fragment", "vertex"), (*counts, None), needs),
                              _structures(("hybrid",), counts, needs))

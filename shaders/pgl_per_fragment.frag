@@ -32,6 +32,11 @@
 //   PGL_LIGHT_AMBIENT [1]      0: every light's ambient colour is 0: the lights' ambient term is left out
 //   PGL_LIGHT_ONE_COLOR [0]    1: every light's specular colour equals its diffuse colour (OpenGL's
 //                              defaults): one colour a light is read, for both terms
+//   PGL_LIGHT_PRODUCTS [0]     1: each light's ambient, diffuse and specular colours are already
+//                              multiplied by u_material's (OpenGL's gl_FrontLightProduct), and
+//                              u_light_model_ambient is (a_global + the directional lights' I_a) * k_a,
+//                              their own ambient 0; the material's sources still multiply. One-sided,
+//                              and from the light block only
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
 //   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
@@ -85,6 +90,9 @@
 #ifndef PGL_LIGHT_ONE_COLOR
 #define PGL_LIGHT_ONE_COLOR 0
 #endif
+#ifndef PGL_LIGHT_PRODUCTS
+#define PGL_LIGHT_PRODUCTS 0
+#endif
 #ifndef PGL_USE_EMISSION
 #define PGL_USE_EMISSION 1
 #endif
@@ -135,6 +143,9 @@
 #endif
 #if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
 #error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
+#if PGL_LIGHT_PRODUCTS && (PGL_TWO_SIDED || PGL_LIGHT_TEXTURE)
+#error "pygl_lighting: PGL_LIGHT_PRODUCTS holds one material's products in the light block: not with PGL_TWO_SIDED or PGL_LIGHT_TEXTURE"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
@@ -551,7 +562,8 @@ vec4 pgl_shade(pgl_MaterialParameters material, vec3 P, vec3 normal, out vec3 se
 // ---- end of pgl_lighting.glsl --------------------------------------------------------------
 // ---- pgl_material.glsl: where each material term comes from (pygl_lighting) ----------------
 //
-// Each material term is its constant in u_material (or u_back_material) times its source:
+// Each material term is its constant in u_material (or u_back_material) times its source (with
+// PGL_LIGHT_PRODUCTS the ambient, diffuse and specular constants are in the lights' products):
 //   PGL_FROM_OBJECT    1                       k = constant
 //   PGL_FROM_VERTEX    the vertex colour        k = constant * a_color   (GL_COLOR_MATERIAL, any
 //                      (shininess: a_gloss)     subset of terms; n = constant * gloss)
@@ -585,6 +597,12 @@ uniform sampler2D u_shininess_map;
 /// point's vertex colour, gloss and texture coordinates (unused ones may be anything).
 pgl_MaterialParameters pgl_surface_material(pgl_MaterialParameters material, vec4 color, float gloss, vec2 uv)
 {
+#if PGL_LIGHT_PRODUCTS
+    // The constants are in the lights' products (PGL_LIGHT_PRODUCTS): only the sources multiply.
+    material.ambient.rgb = vec3(1.0);
+    material.diffuse.rgb = vec3(1.0);
+    material.specular.rgb = vec3(1.0);
+#endif
 #if PGL_EMISSION_FROM(PGL_FROM_VERTEX)
     material.emission *= color;
 #elif PGL_EMISSION_FROM(PGL_FROM_TEXTURE)

@@ -32,6 +32,11 @@
 //   PGL_LIGHT_AMBIENT [1]      0: every light's ambient colour is 0: the lights' ambient term is left out
 //   PGL_LIGHT_ONE_COLOR [0]    1: every light's specular colour equals its diffuse colour (OpenGL's
 //                              defaults): one colour a light is read, for both terms
+//   PGL_LIGHT_PRODUCTS [0]     1: each light's ambient, diffuse and specular colours are already
+//                              multiplied by u_material's (OpenGL's gl_FrontLightProduct), and
+//                              u_light_model_ambient is (a_global + the directional lights' I_a) * k_a,
+//                              their own ambient 0; the material's sources still multiply. One-sided,
+//                              and from the light block only
 //   PGL_USE_EMISSION [1], PGL_USE_AMBIENT [1], PGL_USE_DIFFUSE [1], PGL_USE_SPECULAR [1]
 //                              0 removes the term (for scenes where it is zero)
 //   PGL_TWO_SIDED [0]          1: back faces (gl_FrontFacing false) are lit with u_back_material
@@ -85,6 +90,9 @@
 #ifndef PGL_LIGHT_ONE_COLOR
 #define PGL_LIGHT_ONE_COLOR 0
 #endif
+#ifndef PGL_LIGHT_PRODUCTS
+#define PGL_LIGHT_PRODUCTS 0
+#endif
 #ifndef PGL_USE_EMISSION
 #define PGL_USE_EMISSION 1
 #endif
@@ -135,6 +143,9 @@
 #endif
 #if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
 #error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
+#if PGL_LIGHT_PRODUCTS && (PGL_TWO_SIDED || PGL_LIGHT_TEXTURE)
+#error "pygl_lighting: PGL_LIGHT_PRODUCTS holds one material's products in the light block: not with PGL_TWO_SIDED or PGL_LIGHT_TEXTURE"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"

@@ -1,6 +1,7 @@
 // ---- pgl_material.glsl: where each material term comes from (pygl_lighting) ----------------
 //
-// Each material term is its constant in u_material (or u_back_material) times its source:
+// Each material term is its constant in u_material (or u_back_material) times its source (with
+// PGL_LIGHT_PRODUCTS the ambient, diffuse and specular constants are in the lights' products):
 //   PGL_FROM_OBJECT    1                       k = constant
 //   PGL_FROM_VERTEX    the vertex colour        k = constant * a_color   (GL_COLOR_MATERIAL, any
 //                      (shininess: a_gloss)     subset of terms; n = constant * gloss)
@@ -34,6 +35,12 @@ uniform sampler2D u_shininess_map;
 /// point's vertex colour, gloss and texture coordinates (unused ones may be anything).
 pgl_MaterialParameters pgl_surface_material(pgl_MaterialParameters material, vec4 color, float gloss, vec2 uv)
 {
+#if PGL_LIGHT_PRODUCTS
+    // The constants are in the lights' products (PGL_LIGHT_PRODUCTS): only the sources multiply.
+    material.ambient.rgb = vec3(1.0);
+    material.diffuse.rgb = vec3(1.0);
+    material.specular.rgb = vec3(1.0);
+#endif
 #if PGL_EMISSION_FROM(PGL_FROM_VERTEX)
     material.emission *= color;
 #elif PGL_EMISSION_FROM(PGL_FROM_TEXTURE)
