@@ -18,6 +18,11 @@ from pygl_lighting.verify import check_scene
 from .scenes import LAMP, SUN, primitives_scene, sphere_scene, with_material
 
 SIZE = (96, 72)
+# Lights as OpenGL's defaults have them: specular = diffuse, no ambient colour, no attenuation.
+OPENGL_DEFAULT_LIGHTS = tuple(
+    Light("positional" if i % 2 else "directional", (np.cos(i) * 2, 1.0 + 0.1 * i, np.sin(i) * 2 + 1),
+          ambient=(0.0, 0.0, 0.0, 1.0), diffuse=(0.25, 0.2, 0.1 + 0.02 * i, 1.0), specular=(0.25, 0.2, 0.1 + 0.02 * i, 1.0))
+    for i in range(8))
 
 
 def assert_matches_oracle(renderer, scene, size=SIZE):
@@ -57,6 +62,10 @@ CASES = {
         Light("positional" if i % 2 else "directional", (np.cos(i) * 2, 1.0 + 0.1 * i, np.sin(i) * 2 + 1),
               diffuse=(0.2, 0.15, 0.1, 1.0), specular=(0.2, 0.2, 0.2, 1.0), attenuation=(0.5, 0.1, 0.05))
         for i in range(8))),
+    "eight lights of one colour, no ambient, no attenuation": lambda: sphere_scene(lights=OPENGL_DEFAULT_LIGHTS),
+    "one light of each kind, light x material products": lambda: sphere_scene(
+        lights=(SUN, LAMP, replace(LAMP, vector=(-1.0, 1.5, 2.0), spot_direction=(0.5, -0.7, -1.0),
+                                   spot_cutoff_deg=35.0, spot_exponent=4.0))),
     "primitives with non-uniform scale": primitives_scene,
     "camera inside the light's clamp radius": lambda: sphere_scene(
         camera=Camera(eye=(0.0, 0.0, 1.6), fov_y_deg=80.0, near=0.1, far=10.0),

@@ -12,9 +12,10 @@ import numpy as np
 from pygl_lighting.interface import LIGHT_DTYPE, SAMPLERS, interface_of
 from pygl_lighting.model import MaterialSources, SceneObject, TextureMap, Transform
 from pygl_lighting.plan import plan_render
-from pygl_lighting.variant import active_lights
+from pygl_lighting.variant import active_lights, light_needs
 
 from .scenes import LAMP, SHINY, SUN, primitives_scene, sphere_scene
+from .test_gpu_vs_oracle import OPENGL_DEFAULT_LIGHTS
 
 
 def test_the_plan_needs_no_opengl():
@@ -74,3 +75,47 @@ def test_a_scene_without_lights_plans_no_light_block():
     scene = sphere_scene(lights=())
     (item,) = plan_render(scene, (32, 32)).items
     assert item.lights == b"" and item.variant.num_lights == 0
+
+
+def test_products_hold_light_times_material_and_the_directional_ambient_moves_to_the_model_ambient():
+    scene = sphere_scene(lights=(SUN, LAMP))  # two lights of two colours each: products read fewer uniforms
+    (item,) = plan_render(scene, (32, 32)).items
+    assert item.variant.light_products and item.variant.light_one_color is None
+    block = np.frombuffer(item.lights, LIGHT_DTYPE)
+    for entry, light in zip(block, (SUN, LAMP)):
+        for term in ("diffuse", "specular"):
+            expected = np.multiply(getattr(light, term)[:3], getattr(SHINY, term)[:3], dtype=np.float64)
+            assert np.array_equal(entry[term][:3], expected.astype(np.float32)), term
+    assert not block[0]["ambient"][:3].any()  # the sun's: part of the model ambient
+    assert np.array_equal(block[1]["ambient"][:3], np.float32(np.multiply(LAMP.ambient[:3], SHINY.ambient[:3])))
+    model = (np.add(scene.global_ambient[:3], SUN.ambient[:3]) * SHINY.ambient[:3]).astype(np.float32)
+    assert np.array_equal(np.float32(dict(item.uniforms)["u_light_model_ambient"][:3]), model)
+    assert "u_material.ambient" not in interface_of(item.variant, needed_only=True).uniforms
+
+
+def test_lights_of_one_colour_keep_their_colours_and_say_what_they_need():
+    scene = sphere_scene(lights=OPENGL_DEFAULT_LIGHTS)  # eight lights: one colour each reads fewer than products
+    (item,) = plan_render(scene, (32, 32)).items
+    variant = item.variant
+    assert (variant.light_products, variant.light_one_color, variant.light_ambient, variant.light_attenuation) == \
+        (False, True, False, False)
+    block = np.frombuffer(item.lights, LIGHT_DTYPE)
+    assert np.array_equal(block["diffuse"], np.float32([l.diffuse for l in active_lights(scene, scene.objects[0])]))
+
+
+def test_two_sided_lighting_and_the_light_texture_never_take_products():
+    two_sided = sphere_scene(lights=(SUN,), two_sided=True)
+    (item,) = plan_render(two_sided, (32, 32)).items
+    assert item.variant.light_products is False
+    (item,) = plan_render(sphere_scene(lights=(SUN,)), (32, 32), block_lights=0).items
+    assert item.variant.light_texture and item.variant.light_products is False
+
+
+def test_light_needs_leave_out_only_what_is_zero_one_or_equal():
+    plain = replace(LAMP, ambient=(0.0, 0.0, 0.0, 1.0), attenuation=(1.0, 0.0, 0.0), specular=LAMP.diffuse)
+    assert light_needs((plain,)) == {"light_ambient": False, "light_attenuation": False, "light_one_color": True}
+    assert light_needs((plain, replace(plain, attenuation=(1.0, 0.0, 1e-6))))["light_attenuation"]
+    assert light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.9, 0.5))))["light_one_color"]  # alpha unused
+    assert not light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.91, 1.0))))["light_one_color"]
+    sun = replace(SUN, ambient=(0.1, 0.0, 0.0, 1.0))
+    assert light_needs((plain, sun))["light_ambient"] and not light_needs((plain, sun), products=True)["light_ambient"]
