@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -199,3 +202,26 @@ def test_skips_time_ours_without_each_skip_and_match_its_image(tmp_path, capsys)
         assert case["image"]["max_abs_lsb"] <= 1 and case["image"]["coverage_difference"] == 0, case
         assert case["ratio"]["cpu"] > 0
     capsys.readouterr()
+
+
+SHADER_AB = Path(__file__).resolve().parents[1] / "benchmarks" / "shader_ab.py"
+
+
+def _shader_ab(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SHADER_AB.parents[1]), os.environ.get("PYTHONPATH", "")]))
+    return subprocess.run([sys.executable, str(SHADER_AB), *args], cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_the_shader_pack_a_b_runs_end_to_end_and_refuses_a_folder_without_the_pack(tmp_path):
+    pack = SHADER_AB.parents[1] / "shaders"
+    result = _shader_ab(str(pack), str(pack), "--size", "16x12", "--frames", "2", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    rows = [line for line in result.stdout.splitlines() if "paired ratio" in line]
+    assert len(rows) == 2 and rows[0].endswith("paired ratio 1.000"), result.stdout
+    (tmp_path / "empty").mkdir()
+    result = _shader_ab(str(pack), "empty", cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert result.stderr.strip().splitlines() == [
+        "shader_ab.py: empty: not a shader pack (no pgl_per_fragment.vert, pgl_per_fragment.frag, pgl_per_vertex.vert, "
+        "pgl_per_vertex.frag, pgl_hybrid.vert, pgl_hybrid.frag)"]

@@ -221,6 +221,7 @@ SIZE_TOOLS = {
     "cli": ["-m", "pygl_lighting", "render", "-o", "out.png"],
     "lab": [str(REPO / "demos" / "lab.py")],
     "bench_frame": [str(REPO / "benchmarks" / "bench_frame.py")],
+    "shader_ab": [str(REPO / "benchmarks" / "shader_ab.py"), str(REPO / "shaders"), str(REPO / "shaders")],
 }
 
 

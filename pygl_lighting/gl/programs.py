@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 from collections import OrderedDict
+from collections.abc import Callable
 
 import moderngl
 
@@ -34,11 +35,13 @@ def compile_program(
 
 
 class ProgramCache:
-    """One linked program per ShaderVariant, compiled on first use; ``trim`` releases the least
-    recently used ones beyond a bound."""
+    """One linked program per ShaderVariant, compiled on first use from the texts ``read`` gives
+    for a file name (the shipped pack's by default); ``trim`` releases the least recently used ones
+    beyond a bound."""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
+    def __init__(self, ctx: moderngl.Context, read: Callable[[str], str] = read_shader) -> None:
         self.ctx = ctx
+        self._read = read
         self._programs: OrderedDict[ShaderVariant, moderngl.Program] = OrderedDict()
         self.compilations = 0  # how many programs were compiled (the tests check caching with it)
 
@@ -52,7 +55,7 @@ class ProgramCache:
             self._programs.move_to_end(variant)
         else:
             names = SHADER_PAIRS[variant.shading]
-            vertex, fragment = (with_defines(read_shader(name), defines(variant), name) for name in names)
+            vertex, fragment = (with_defines(self._read(name), defines(variant), name) for name in names)
             program = compile_program(self.ctx, vertex, fragment, names)
             self._programs[variant] = program
             self.compilations += 1
