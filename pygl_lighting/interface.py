@@ -293,7 +293,8 @@ UNIFORMS: tuple[Uniform, ...] = (
     *_material_uniforms("u_back_material", "back_material", two_sided=True),
     _uniform("u_light_model_ambient", "vec4", "lighting", lambda v: v.uses("ambient"),
              lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT",
-             "a_global (GL_LIGHT_MODEL_AMBIENT); with PGL_LIGHT_PRODUCTS (a_global + the directional lights' I_a) × k_a"),
+             "a_global (GL_LIGHT_MODEL_AMBIENT); with PGL_LIGHT_PRODUCTS "
+             "(a_global + the directional lights' I_a) × k_a"),
     _uniform("u_light_texture", "sampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_TEXTURE_UNIT,
              "PGL_LIGHT_TEXTURE", "the unit of the light texture ([layout](#light-texture-layout))"),
     _uniform("u_light_list", "isampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_LIST_UNIT,
@@ -372,7 +373,8 @@ LIGHT_DTYPE = np.dtype(
 
 
 LIGHT_FIELD_DOCS: dict[str, str] = {
-    "ambient": "I_a, the light's ambient colour (alpha unused); with PGL_LIGHT_PRODUCTS I_a × k_a (0 for a directional light)",
+    "ambient": "I_a, the light's ambient colour (alpha unused); with PGL_LIGHT_PRODUCTS I_a × k_a "
+               "(0 for a directional light)",
     "diffuse": "I_d, the light's diffuse colour; with PGL_LIGHT_PRODUCTS I_d × k_d",
     "specular": "I_s, the light's specular colour; with PGL_LIGHT_PRODUCTS I_s × k_s",
     "position": "eye space; w = 0: `xyz` points towards a directional light; w = 1: a positional light's position",

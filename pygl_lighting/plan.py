@@ -108,13 +108,11 @@ def pack_lights(lights: tuple[Light, ...], view: np.ndarray, products: Material 
         block[i]["spotDirection"] = unit_vector(spot)
         block[i]["spotExponent"] = gpu_float(light.spot_exponent)
         block[i]["spotCosCutoff"] = spot_cos_cutoff(light.spot_cutoff_deg)
-        if products is None:
-            block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = light.ambient, light.diffuse, light.specular
-        else:
+        colors = light.ambient, light.diffuse, light.specular
+        if products is not None:
             ambient = (0.0, 0.0, 0.0, 1.0) if light.type == "directional" else _times(light.ambient, products.ambient)
-            block[i]["ambient"] = ambient
-            block[i]["diffuse"] = _times(light.diffuse, products.diffuse)
-            block[i]["specular"] = _times(light.specular, products.specular)
+            colors = ambient, _times(light.diffuse, products.diffuse), _times(light.specular, products.specular)
+        block[i]["ambient"], block[i]["diffuse"], block[i]["specular"] = colors
         c0, c1, c2 = light.attenuation
         block[i]["constantAttenuation"], block[i]["linearAttenuation"], block[i]["quadraticAttenuation"] = c0, c1, c2
     return block.tobytes()

@@ -59,7 +59,8 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
     assert flat == ShaderVariant(shading="fragment", num_directional=0, num_point=0, specular_model=None,
                                  attenuation_clamp=None, output_id=False, num_spot=0, local_viewer=None,
                                  ambient_source=None, diffuse_source=None, specular_source=None,
-                                 shininess_source=None)
+                                 shininess_source=None, light_ambient=None, light_attenuation=None,
+                                 light_one_color=None, light_products=None)
     assert not flat.needs_normal and not flat.needs_position
     assert active_lights(emissive, emissive.objects[0]) == ()
 

@@ -26,14 +26,23 @@ MUTATIONS = [
     ("exponent + 1", "return pgl_power(cosine, shininess);", "return pgl_power(cosine, shininess + 1.0);"),
     ("exponent halved", "return pgl_power(cosine, shininess);", "return pgl_power(cosine, 0.5 * shininess);"),
     ("specular gate dropped", "float gated_att = NdotL > 0.0 ? att : 0.0;", "float gated_att = att;"),
-    ("diffuse without max(N.L, 0)", "material.diffuse.rgb * max(NdotL, 0.0)", "material.diffuse.rgb * NdotL"),
-    ("diffuse with |N.L|", "material.diffuse.rgb * max(NdotL, 0.0)", "material.diffuse.rgb * abs(NdotL)"),
-    ("light ambient dropped", "term += light.ambient.rgb * material.ambient.rgb;", "term += vec3(0.0);"),
-    ("global ambient dropped", "sums.primary += u_light_model_ambient.rgb * material.ambient.rgb;", ""),
+    ("diffuse without max(N.L, 0)", "(att * max(NdotL, 0.0)) * light.diffuse.rgb", "(att * NdotL) * light.diffuse.rgb"),
+    ("diffuse with |N.L|", "(att * max(NdotL, 0.0)) * light.diffuse.rgb", "(att * abs(NdotL)) * light.diffuse.rgb"),
+    ("light ambient dropped", "totals.ambient += att * light.ambient.rgb;", ""),
+    ("global ambient dropped", "(u_light_model_ambient.rgb + totals.ambient) * material.ambient.rgb;",
+     "totals.ambient * material.ambient.rgb;"),
     ("emission dropped", "sums.primary += material.emission.rgb;", ""),
-    ("diffuse and ambient not attenuated", "sums.primary += att * term;", "sums.primary += term;"),
-    ("specular not attenuated", "vec3 specular = gated_att * light.specular.rgb",
-     "vec3 specular = (NdotL > 0.0 ? 1.0 : 0.0) * light.specular.rgb"),
+    ("ambient not attenuated", "totals.ambient += att * light.ambient.rgb;", "totals.ambient += light.ambient.rgb;"),
+    ("diffuse not attenuated", "(att * max(NdotL, 0.0)) * light.diffuse.rgb", "max(NdotL, 0.0) * light.diffuse.rgb"),
+    ("specular not attenuated", "float gated_att = NdotL > 0.0 ? att : 0.0;", "float gated_att = NdotL > 0.0 ? 1.0 : 0.0;"),
+    ("the diffuse sum without k_d", "sums.primary += totals.diffuse * material.diffuse.rgb;",
+     "sums.primary += totals.diffuse;"),
+    ("the specular sum without k_s", "sums.primary += totals.specular * material.specular.rgb;",
+     "sums.primary += totals.specular;"),
+    ("products times k_d again", "    material.diffuse.rgb = vec3(1.0);\n", ""),
+    ("two colours read as one", "#else\n    return light.specular.rgb;", "#else\n    return light.diffuse.rgb;"),
+    ("unattenuated lights at half strength", "    return 1.0;\n#endif\n}", "    return 0.5;\n#endif\n}"),
+    ("d as d squared", "float d = d2 * inverse_d;", "float d = d2;"),
     ("linear attenuation dropped", "+ light.linearAttenuation * d", "+ 0.0 * d"),
     ("quadratic attenuation on d", "+ light.quadraticAttenuation * d * d;", "+ light.quadraticAttenuation * d;"),
     ("clamped form unclamped", "return denominator > 1.0 ? 1.0 / denominator : 1.0;", "return 1.0 / denominator;"),
@@ -43,14 +52,14 @@ MUTATIONS = [
     ("spot exponent ignored", "pgl_power(max(cosine, 0.0), light.spotExponent) : 0.0;", "1.0 : 0.0;"),
     ("spot factor not applied", "factor *= pgl_spot_factor(light, L);", "factor *= 1.0;"),
     ("Phong R without the 2", "vec3 R = 2.0 * dot(L, N) * N - L;", "vec3 R = dot(L, N) * N - L;"),
-    ("Blinn-Phong H not normalised", "vec3 H = pgl_safe_normalize(L + V);", "vec3 H = L + V;"),
+    ("Blinn-Phong H not normalised", "max(dot(N, H), 0.0) * inversesqrt(length2)", "max(dot(N, H), 0.0)"),
     ("specular models swapped", "#if PGL_SPECULAR_MODEL == PGL_PHONG", "#if PGL_SPECULAR_MODEL != PGL_PHONG"),
     ("first directional light skipped", "for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i)",
      "for (int i = 1; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i)"),
     ("last point light skipped", "for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT; ++i)",
      "for (int i = PGL_NUM_DIRECTIONAL_LIGHTS; i < PGL_FIRST_SPOT_LIGHT - 1; ++i)"),
-    ("spotlights lit as point lights", "pgl_add_positional_light(sums, u_light[i], material, P, N, V, true);",
-     "pgl_add_positional_light(sums, u_light[i], material, P, N, V, false);"),
+    ("spotlights lit as point lights", "pgl_add_positional_light(totals, u_light[i], shininess, P, N, V, true);",
+     "pgl_add_positional_light(totals, u_light[i], shininess, P, N, V, false);"),
     ("V pointing away from the eye", "vec3 V = pgl_safe_normalize(-P);", "vec3 V = pgl_safe_normalize(P);"),
     ("viewer at infinity behind", "vec3 V = vec3(0.0, 0.0, 1.0);", "vec3 V = vec3(0.0, 0.0, -1.0);"),
     ("normal not normalised", "vec3 N = pgl_safe_normalize(normal);", "vec3 N = normal;"),
@@ -77,8 +86,14 @@ EQUIVALENT: dict[str, str] = {
 }
 
 
+# The bench's scenes of at most 8 lights: unlike the examples, some read the lights' own colours
+# with the material's constants rather than products (variant.prefers_products).
+BENCH_SCENES = [path for path in sorted((EXAMPLES[0].parents[1] / "benchmarks" / "scenes").glob("*.json"))
+                if path.name != "set.json" and len(load_scene(path).lights) <= 8]
+
+
 def _scenes():
-    for path in [None, *EXAMPLES]:
+    for path in [None, *EXAMPLES, *BENCH_SCENES]:
         scene = load_scene(path)
         for shading in ("fragment", "vertex"):
             yield f"{'default' if path is None else path.stem}, per {shading}", replace(scene, shading=shading)

@@ -36,10 +36,10 @@ def compile_program(
 
 class ProgramCache:
     """One linked program per ShaderVariant, compiled on first use from the texts ``read`` gives
-    for a file name (the shipped pack's by default); ``trim`` releases the least recently used ones
-    beyond a bound."""
+    for a file name (None: the shipped pack's, ``read_shader``); ``trim`` releases the least
+    recently used ones beyond a bound."""
 
-    def __init__(self, ctx: moderngl.Context, read: Callable[[str], str] = read_shader) -> None:
+    def __init__(self, ctx: moderngl.Context, read: Callable[[str], str] | None = None) -> None:
         self.ctx = ctx
         self._read = read
         self._programs: OrderedDict[ShaderVariant, moderngl.Program] = OrderedDict()
@@ -55,7 +55,8 @@ class ProgramCache:
             self._programs.move_to_end(variant)
         else:
             names = SHADER_PAIRS[variant.shading]
-            vertex, fragment = (with_defines(self._read(name), defines(variant), name) for name in names)
+            read = self._read or read_shader
+            vertex, fragment = (with_defines(read(name), defines(variant), name) for name in names)
             program = compile_program(self.ctx, vertex, fragment, names)
             self._programs[variant] = program
             self.compilations += 1
