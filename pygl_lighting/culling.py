@@ -89,8 +89,7 @@ def attenuation_maxima(scene: Scene, c: np.ndarray, distance: np.ndarray) -> np.
     denominator = c[:, 0] + c[:, 1] * distance + c[:, 2] * distance * distance
     if scene.attenuation == "clamped":
         return 1.0 / np.maximum(denominator, 1.0)
-    with np.errstate(divide="ignore"):
-        return np.where(denominator <= 0.0, np.inf, 1.0 / np.where(denominator <= 0.0, 1.0, denominator))
+    return np.divide(1.0, denominator, out=np.full_like(denominator, np.inf), where=denominator > 0.0)
 
 
 def _spot_max(light: Light, to_centre: np.ndarray, distance: float, radius: float) -> float:
@@ -119,9 +118,9 @@ def cone_maxima(lights: tuple[Light, ...], space: np.ndarray, centres: np.ndarra
     to_centre = centres[:, None, :] - at[None]
     distance = np.linalg.norm(to_centre, axis=2)
     inside = distance <= radii[:, None]
-    with np.errstate(divide="ignore", invalid="ignore"):  # inside: the factor is 1 whatever this gives
-        cosine = np.einsum("bsk,sk->bs", to_centre, axes) / distance
-        spread = np.arcsin(np.clip(radii[:, None] / distance, 0.0, 1.0))
+    outside = np.where(inside, 1.0, distance)  # > 0; inside, the factor is 1 whatever the angles give
+    cosine = np.einsum("bsk,sk->bs", to_centre, axes) / outside
+    spread = np.arcsin(np.clip(radii[:, None] / outside, 0.0, 1.0))
     theta_min = np.maximum(0.0, np.arccos(np.clip(cosine, -1.0, 1.0)) - spread - _CONE_MARGIN_RAD)
     cutoff = np.radians([lights[i].spot_cutoff_deg for i in spots])
     exponent = np.array([lights[i].spot_exponent for i in spots])
@@ -133,9 +132,9 @@ def cone_maxima(lights: tuple[Light, ...], space: np.ndarray, centres: np.ndarra
 def contribution_bounds(strength: np.ndarray, positional: np.ndarray, attenuation: np.ndarray) -> np.ndarray:
     """The bound of each light's contribution (``light_strengths`` times the cone's bound), as
     ``strength`` times ``attenuation`` where ``positional`` (directional lights are never
-    attenuated); a black light bounds nothing, even with an unbounded attenuation."""
-    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
-        bounds: np.ndarray = np.where(strength > 0.0, strength * np.where(positional, attenuation, 1.0), 0.0)
+    attenuated); a black light (or a cone that misses) bounds nothing, even with an unbounded attenuation."""
+    factor = np.where(positional, attenuation, 1.0)
+    bounds: np.ndarray = strength * np.where(strength > 0.0, factor, 0.0)  # never 0 * inf
     return bounds
 
 
@@ -168,10 +167,7 @@ def light_bounds(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -> n
     positions = np.array([l.vector for l in lights], np.float64).reshape(-1, 3)
     d_min = np.maximum(np.linalg.norm(positions - centre, axis=1) - radius, 0.0)
     attenuation = attenuation_maxima(scene, attenuations(lights), d_min)
-    factor = np.where(positional, attenuation * spot_maxima(obj, lights), 1.0)
-    strength = light_strengths(scene, obj, lights)
-    with np.errstate(invalid="ignore"):  # an unbounded attenuation times a black light: nothing
-        return np.where(strength > 0.0, factor * strength, 0.0)
+    return contribution_bounds(light_strengths(scene, obj, lights) * spot_maxima(obj, lights), positional, attenuation)
 
 
 def light_bound(scene: Scene, obj: SceneObject, light: Light) -> float:

@@ -5,6 +5,7 @@ with a transform that keeps the winding)."""
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from pygl_lighting.culling import (
     LIGHT_EPSILON,
     back_faces_hidden,
     bounding_sphere,
+    cone_maxima,
     light_bound,
     reaching_lights,
 )
@@ -106,6 +108,38 @@ def test_a_spotlight_facing_away_is_skipped():
     assert light_bound(scene, scene.objects[0], away) == 0.0
     assert plan_render(scene, SIZE).skipped_lights == 1
     assert plan_render(scene, SIZE, light_epsilon=0.0).skipped_lights == 0
+
+
+_BLACK = {"ambient": (0.0, 0.0, 0.0, 1.0), "diffuse": (0.0, 0.0, 0.0, 1.0), "specular": (0.0, 0.0, 0.0, 1.0)}
+# Lights where a bound's arithmetic meets 0/0, x/0 or 0 * inf on the unit sphere at the origin, with
+# the defined bound of each: a light at the centre (distance 0), one on the surface with c0 = 0
+# (f_att unbounded), the same light black (nothing, not 0 * inf), all-zero coefficients (the model
+# takes them; a scene file does not) behind a cone that misses the sphere (nothing).
+_DEGENERATE_LIGHTS = {
+    "spotlight at the centre": (Light("positional", (0.0, 0.0, 0.0), spot_cutoff_deg=30.0, spot_exponent=2.0), 1.5),
+    "on the surface, c0 = 0": (Light("positional", (1.0, 0.0, 0.0), attenuation=(0.0, 1.0, 0.0)), np.inf),
+    "black, on the surface, c0 = 0": (Light("positional", (1.0, 0.0, 0.0), attenuation=(0.0, 1.0, 0.0), **_BLACK), 0.0),
+    "no attenuation, cone missing": (Light("positional", (0.0, 0.0, 3.0), attenuation=(0.0, 0.0, 0.0),
+                                           spot_direction=(0.0, 0.0, 1.0), spot_cutoff_deg=10.0), 0.0),
+}
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+@pytest.mark.parametrize("name", sorted(_DEGENERATE_LIGHTS))
+def test_degenerate_lights_get_their_defined_bound_without_a_numpy_warning(name, shading):
+    """The bound of each degenerate light, and a plan with 12 of them (the light lists' bounds
+    too), raise no RuntimeWarning: the answer is computed, not a NaN that happens to be masked."""
+    light, bound = _DEGENERATE_LIGHTS[name]
+    scene = sphere_scene(lights=(light,), attenuation="unclamped")
+    scene = replace(scene, objects=tuple(replace(o, shading=shading) for o in scene.objects))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert light_bound(scene, scene.objects[0], light) == bound
+        plan = plan_render(replace(scene, lights=(light,) * 12), SIZE)
+        cones = cone_maxima((light,), np.eye(4), np.array([light.vector]), np.array([0.0]))
+    kept = plan.lit_pairs - plan.skipped_lights
+    assert kept == (0 if bound == 0.0 else 12) and (plan.items[0].light_list is None) == (kept == 0)
+    assert cones.tolist() == [[1.0]]
 
 
 def test_objects_outside_the_view_are_not_drawn_and_no_covered_pixel_is_lost(ctx):
