@@ -21,8 +21,10 @@ from typing import Literal
 
 import numpy as np
 
+from .errors import PglError
 from .float32 import gpu_float
 from .model import MATERIAL_TERMS, Color, Material, MaterialTerm
+from .shipped import regenerate
 from .transforms import normal_matrix
 from .variant import COLOR_TERMS, ShaderVariant, SourceKind
 
@@ -450,7 +452,7 @@ def _light_texels() -> list[tuple[object, ...]]:
     return [(j, *(f"`{slot}`" for slot in texel)) for j, texel in enumerate(LIGHT_TEXTURE_LAYOUT)]
 
 
-README = Path(__file__).resolve().parent.parent / "shaders" / "README.md"
+README = Path("shaders", "README.md")  # in the repository (shipped.checkout_dir)
 
 
 def _marker(name: str, end: bool = False) -> str:
@@ -462,19 +464,20 @@ def with_generated_tables(text: str) -> str:
     for name, table in markdown_tables().items():
         begin, end = _marker(name), _marker(name, end=True)
         if begin not in text or end not in text:
-            raise ValueError(f"shaders/README.md: the markers of the {name!r} table are missing: {begin}")
+            raise PglError(f"shaders/README.md: the markers of the {name!r} table are missing: {begin}")
         head, rest = text.split(begin, 1)
         _, tail = rest.split(end, 1)
         text = f"{head}{begin}\n{table}\n{end}{tail}"
     return text
 
 
-def main() -> None:
-    """Regenerate the tables of shaders/README.md from this module."""
-    README.write_text(with_generated_tables(README.read_text(encoding="utf-8")), encoding="utf-8")
-    print(f"wrote the interface tables of {README}", file=sys.stderr)
+def write_tables(checkout: Path) -> None:
+    """Regenerate the tables of the repository ``checkout``'s shaders/README.md from this module."""
+    readme = checkout / README
+    readme.write_text(with_generated_tables(readme.read_text(encoding="utf-8")), encoding="utf-8")
+    print(f"wrote the interface tables of {readme}", file=sys.stderr)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(regenerate("pygl_lighting.interface", write_tables))
 

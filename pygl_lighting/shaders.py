@@ -7,11 +7,12 @@ still point at the file's own lines. Sources are never rewritten otherwise.
 from __future__ import annotations
 
 import re
+import sys
 from functools import cache
 from pathlib import Path
 
 from .errors import ShaderError
-from .shipped import shipped_dir
+from .shipped import regenerate, shipped_dir
 
 # The shipped pairs, by shading frequency: (vertex stage, fragment stage).
 SHADER_PAIRS = {
@@ -137,13 +138,13 @@ def shipped_texts() -> dict[str, str]:
     return texts
 
 
-def main() -> None:
-    """Rewrite every shipped shader from its sources."""
-    (shader_dir() / ES_DIR).mkdir(exist_ok=True)
+def write_shipped(checkout: Path) -> None:
+    """Rewrite every shipped shader of the repository ``checkout`` from its sources."""
+    (checkout / "shaders" / ES_DIR).mkdir(exist_ok=True)
     for path, text in shipped_texts().items():
-        (shader_dir() / path).write_text(text, encoding="utf-8")
+        (checkout / "shaders" / path).write_text(text, encoding="utf-8")
         print(f"wrote shaders/{path}")
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(regenerate("pygl_lighting.shaders", write_shipped))

@@ -20,6 +20,7 @@ from pygl_lighting.interface import (
     with_generated_tables,
 )
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, read_shader, shader_dir, with_defines
+from pygl_lighting.shipped import checkout_dir
 from pygl_lighting.variant import ShaderVariant
 
 from .variants import host_interface_variants, stage_interface_variants
@@ -96,5 +97,5 @@ def test_a_needed_uniform_the_program_lacks_is_refused(ctx):
 
 
 def test_the_shader_readme_tables_are_generated_from_the_interface():
-    text = README.read_text(encoding="utf-8")
+    text = (checkout_dir() / README).read_text(encoding="utf-8")
     assert with_generated_tables(text) == text, "run: python -m pygl_lighting.interface (shaders/README.md is stale)"

@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 
 import pygl_lighting
+from pygl_lighting.errors import ShaderError
+from pygl_lighting.shipped import regenerate
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -47,10 +49,23 @@ def test_wheel_version_is_the_package_version(wheel):
     assert wheel.name.startswith(f"pygl_lighting-{pygl_lighting.__version__}-")
 
 
-def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
-    target = tmp_path / "site"
+@pytest.fixture(scope="module")
+def installed(wheel, tmp_path_factory) -> Path:
+    """The wheel installed (non-editable) into a folder of its own."""
+    target = tmp_path_factory.mktemp("site")
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
                    check=True, timeout=300)
+    return target
+
+
+def _run_installed(target: Path, args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    """``python args`` outside the source tree, with the installed copy first on the path."""
+    return subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True,
+                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"}, timeout=300)
+
+
+def test_installed_package_finds_its_shaders_and_renders(installed, tmp_path):
+    target = installed
     probe = (
         "import pygl_lighting, pygl_lighting.shaders as s, sys;"
         "print(pygl_lighting.__file__); print(s.shader_dir());"
@@ -61,11 +76,34 @@ def test_installed_package_finds_its_shaders_and_renders(wheel, tmp_path):
         " or sys.exit('example failed');"
         "sys.exit(main(['check', '--size', '64x48']))"
     )
-    # Run outside the source tree, with the installed copy first on the path.
-    result = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True,
-                            env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"}, timeout=300)
+    result = _run_installed(target, ["-c", probe], tmp_path)
     assert result.returncode == 0, result.stdout + result.stderr
     package_file, shader_dir = result.stdout.splitlines()[:2]
     assert Path(package_file).is_relative_to(target) and Path(shader_dir).is_relative_to(target)
     assert result.stdout.count("PASS") == 2
     assert (tmp_path / "gallery" / "panels" / "18_material_per_vertex.png").is_file()  # the shipped PLY was read
+
+
+@pytest.mark.parametrize("module", ["pygl_lighting.shaders", "pygl_lighting.interface"])
+def test_the_generators_refuse_to_write_into_an_installed_package(installed, tmp_path, module):
+    """They rewrite repository files: from an install they say so in one line, exit 2, write nothing."""
+    package = installed / "pygl_lighting"
+    before = {p: p.stat().st_mtime_ns for p in package.rglob("*") if p.is_file()}
+    result = _run_installed(installed, ["-m", module], tmp_path)
+    assert result.returncode == 2 and not result.stdout, result.stdout + result.stderr
+    assert result.stderr == (f"python -m {module}: error: {installed}: not a pygl_lighting checkout (expected "
+                             "pyproject.toml and shaders/src there); this rewrites the repository's files: run it "
+                             "with a clone's pygl_lighting imported\n")
+    assert {p: p.stat().st_mtime_ns for p in package.rglob("*") if p.is_file()} == before
+
+
+def test_the_generators_write_into_this_checkout_and_report_a_bad_source(capsys):
+    written: list[Path] = []
+    assert regenerate("pygl_lighting.shaders", written.append) == 0 and written == [ROOT]
+
+    def bad_source(checkout: Path) -> None:
+        raise ShaderError(f"{checkout / 'shaders'}/src/x.vert:1: the first line must be the #version directive")
+
+    assert regenerate("pygl_lighting.shaders", bad_source) == 2
+    assert capsys.readouterr().err == (f"python -m pygl_lighting.shaders: error: {ROOT}/shaders/src/x.vert:1: "
+                                       "the first line must be the #version directive\n")
