@@ -140,15 +140,14 @@ def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
 
 
 def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
-                view: np.ndarray, size: tuple[int, int], light_epsilon: float
+                light_index: dict[int, int], view: np.ndarray, size: tuple[int, int], light_epsilon: float
                 ) -> tuple[np.ndarray | None, ClusterGrid | None, CellGrid | None]:
     """The light list entries of a draw that reads the light texture (light indices in the scene's
-    order, of ``candidates``) and its grid: per fragment each view cluster's list, per vertex each
-    cell's of the object's eye-space box (``clusters``)."""
+    order, ``light_index`` by ``id``, of ``candidates``) and its grid: per fragment each view
+    cluster's list, per vertex each cell's of the object's eye-space box (``clusters``)."""
     if not variant.light_texture:
         return None, None, None
-    index = {id(light): i for i, light in enumerate(scene.lights)}
-    indices = np.array([index[id(l)] for l in candidates], np.int64)
+    indices = np.array([light_index[id(l)] for l in candidates], np.int64)
     if variant.shading == "vertex":
         cells = cell_lists(scene, obj, candidates, indices, view, light_epsilon)
         return cells.entries, None, cells.grid
@@ -157,11 +156,12 @@ def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidat
 
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
-          candidates: tuple[Light, ...], lights: tuple[Light, ...], cull_back_faces: bool,
-          size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
+          candidates: tuple[Light, ...], lights: tuple[Light, ...], light_index: dict[int, int],
+          cull_back_faces: bool, size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
-    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
+    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, light_index, view, size,
+                                              light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
     inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
@@ -191,6 +191,7 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
+    light_index = {id(light): i for i, light in enumerate(scene.lights)}  # the light texture's order
     items, skipped_objects, lit_pairs, skipped_lights = [], [], 0, 0
     for index in front_to_back(scene, view):
         obj = scene.objects[index]
@@ -203,8 +204,8 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
             lights = strongest_lights(scene, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, candidates, lights, cull_back_faces, size,
-                           light_epsilon, block_lights))
+        items.append(_item(scene, index, view, projection, ids, candidates, lights, light_index, cull_back_faces,
+                           size, light_epsilon, block_lights))
     texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,
                       tuple(skipped_objects))
