@@ -71,10 +71,11 @@ def _mesh_sphere(source: MeshSource) -> tuple[np.ndarray, float]:
 
 
 def bounding_sphere(obj: SceneObject) -> tuple[np.ndarray, float]:
-    """World-space centre and radius of a sphere holding every vertex of ``obj``."""
+    """World-space centre and radius of a sphere holding every vertex of ``obj``: M = T R S
+    stretches no length by more than the largest |scale| (M's spectral norm, without an SVD)."""
     centre, radius = _mesh_sphere(obj.mesh)
     m = model_matrix(obj.transform)
-    return m[:3, :3] @ centre + m[:3, 3], radius * float(np.linalg.norm(m[:3, :3], 2))
+    return m[:3, :3] @ centre + m[:3, 3], radius * max(abs(s) for s in obj.transform.scale)
 
 
 def attenuations(lights: tuple[Light, ...]) -> np.ndarray:

@@ -139,15 +139,32 @@ def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
     return texels.reshape(rows, LIGHT_ROW, 4)
 
 
+class _LightTables:
+    """What every draw of a plan reads of the scene's lights, built once per plan: each light's
+    index in the light texture (the scene's order), and the light block of each set of lights."""
+
+    def __init__(self, scene: Scene, view: np.ndarray) -> None:
+        self.index = {id(light): i for i, light in enumerate(scene.lights)}
+        self._view = view
+        self._blocks: dict[tuple[int, ...], bytes] = {}
+
+    def block(self, lights: tuple[Light, ...]) -> bytes:
+        """``pack_lights(lights, view)``, packed once per set of the scene's lights."""
+        key = tuple(id(light) for light in lights)  # the scene holds them while the plan is made
+        if key not in self._blocks:
+            self._blocks[key] = pack_lights(lights, self._view)
+        return self._blocks[key]
+
+
 def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
-                light_index: dict[int, int], view: np.ndarray, size: tuple[int, int], light_epsilon: float
+                tables: _LightTables, view: np.ndarray, size: tuple[int, int], light_epsilon: float
                 ) -> tuple[np.ndarray | None, ClusterGrid | None, CellGrid | None]:
     """The light list entries of a draw that reads the light texture (light indices in the scene's
-    order, ``light_index`` by ``id``, of ``candidates``) and its grid: per fragment each view
-    cluster's list, per vertex each cell's of the object's eye-space box (``clusters``)."""
+    order, of ``candidates``) and its grid: per fragment each view cluster's list, per vertex each
+    cell's of the object's eye-space box (``clusters``)."""
     if not variant.light_texture:
         return None, None, None
-    indices = np.array([light_index[id(l)] for l in candidates], np.int64)
+    indices = np.array([tables.index[id(l)] for l in candidates], np.int64)
     if variant.shading == "vertex":
         cells = cell_lists(scene, obj, candidates, indices, view, light_epsilon)
         return cells.entries, None, cells.grid
@@ -156,11 +173,11 @@ def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidat
 
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
-          candidates: tuple[Light, ...], lights: tuple[Light, ...], light_index: dict[int, int],
+          candidates: tuple[Light, ...], lights: tuple[Light, ...], tables: _LightTables,
           cull_back_faces: bool, size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
-    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, light_index, view, size,
+    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, tables, view, size,
                                               light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
@@ -169,7 +186,7 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
-    block = pack_lights(lights, view) if variant.num_lights else b""
+    block = tables.block(lights) if variant.num_lights else b""
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), block, light_list, tuple((sampler.unit, texture) for sampler, texture in maps),
                     cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))
@@ -191,7 +208,7 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
-    light_index = {id(light): i for i, light in enumerate(scene.lights)}  # the light texture's order
+    tables = _LightTables(scene, view)
     items, skipped_objects, lit_pairs, skipped_lights = [], [], 0, 0
     for index in front_to_back(scene, view):
         obj = scene.objects[index]
@@ -204,7 +221,7 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
             lights = strongest_lights(scene, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, candidates, lights, light_index, cull_back_faces,
+        items.append(_item(scene, index, view, projection, ids, candidates, lights, tables, cull_back_faces,
                            size, light_epsilon, block_lights))
     texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,

@@ -60,6 +60,16 @@ def test_the_bounding_sphere_holds_every_vertex():
         assert np.linalg.norm(world - centre, axis=1).max() <= radius * (1 + 1e-12), obj.name
 
 
+def test_the_bounding_radius_scales_by_the_model_matrix_spectral_norm():
+    """M = T R S: the largest |scale|, mirrored or not, is what an SVD of M's 3x3 part gives."""
+    for obj in primitives_scene().objects:
+        for scale in ((0.5, -2.0, 0.7), (-1.5, 1.5, 1.5), (0.3, 0.2, -0.1)):
+            mirrored = replace(obj, transform=replace(obj.transform, scale=scale))
+            unscaled = replace(obj, transform=Transform())
+            norm = np.linalg.norm(model_matrix(mirrored.transform)[:3, :3], 2)
+            assert bounding_sphere(mirrored)[1] == pytest.approx(bounding_sphere(unscaled)[1] * norm, rel=1e-12)
+
+
 @pytest.mark.parametrize("attenuation", ["clamped", "unclamped"])
 def test_a_lights_contribution_never_exceeds_its_bound(renderer, attenuation):
     """The oracle's image with a light, less the image without it, stays within the bound on every

@@ -11,7 +11,8 @@ import numpy as np
 
 from pygl_lighting.interface import LIGHT_DTYPE, SAMPLERS, interface_of
 from pygl_lighting.model import MaterialSources, SceneObject, TextureMap, Transform
-from pygl_lighting.plan import plan_render
+from pygl_lighting.plan import pack_lights, plan_render
+from pygl_lighting.transforms import view_matrix
 from pygl_lighting.variant import active_lights
 
 from .scenes import LAMP, SHINY, SUN, primitives_scene, sphere_scene
@@ -74,3 +75,17 @@ def test_a_scene_without_lights_plans_no_light_block():
     scene = sphere_scene(lights=())
     (item,) = plan_render(scene, (32, 32)).items
     assert item.lights == b"" and item.variant.num_lights == 0
+
+
+def test_each_draw_gets_the_block_of_its_own_lights_packed_once_per_set():
+    """Objects lit by the same lights share one block; an object a spotlight misses gets its own."""
+    spot = replace(LAMP, vector=(0.0, 4.0, 0.0), spot_direction=(0.0, -1.0, 0.0), spot_cutoff_deg=5.0)
+    mesh = sphere_scene().objects[0].mesh
+    objects = tuple(SceneObject(f"ball{i}", mesh, Transform((x, 0.0, 0.0), scale=(0.3, 0.3, 0.3)), SHINY)
+                    for i, x in enumerate([-1.0, 1.0, 0.0]))  # the last in the cone
+    scene = sphere_scene(objects=objects, lights=(SUN, LAMP, spot))
+    plan = plan_render(scene, (32, 32))
+    view = view_matrix(scene.camera)
+    blocks = {item.name: item.lights for item in plan.items}
+    assert blocks["ball0"] is blocks["ball1"] and blocks["ball0"] == pack_lights((SUN, LAMP), view)
+    assert blocks["ball2"] == pack_lights((SUN, LAMP, spot), view)
