@@ -157,12 +157,10 @@ def choose(measurement: Measurement, budget: ErrorBudget) -> Choice:
 
 
 def _part(obj: SceneObject, shading: Shading, triangles: np.ndarray) -> SceneObject:
-    """``obj`` drawing only ``triangles`` (indices into its mesh's), shaded with ``shading``."""
-    if isinstance(obj.mesh, MeshPart):  # a part of a part: the same base, its triangles picked again
-        base, triangles = obj.mesh.mesh, np.frombuffer(obj.mesh.triangles, np.int32)[triangles]
-    else:
-        base = obj.mesh
-    return dataclasses.replace(obj, mesh=MeshPart(base, triangles.astype(np.int32).tobytes()), shading=shading)
+    """``obj`` drawing only ``triangles`` (indices into its mesh's), shaded with ``shading``. Its
+    mesh is never a part: the budget splits the objects of scene files, which cannot hold one."""
+    assert not isinstance(obj.mesh, MeshPart), obj.name
+    return dataclasses.replace(obj, mesh=MeshPart(obj.mesh, triangles.astype(np.int32).tobytes()), shading=shading)
 
 
 def budget_scene(scene: Scene, choice: Choice) -> Scene:
