@@ -81,8 +81,9 @@ KNOBS: tuple[Knob, ...] = (
          "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
     Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
          "1: `min(1, 1/(c0 + c1·d + c2·d²))` (the lecture); 0: OpenGL 2.1's unclamped form"),
-    Knob("PGL_LIGHT_ATTENUATION", 1, lambda v: int(v.light_attenuation is not False),
-         "0: every positional light has c = (1, 0, 0), so f_att = 1 and the attenuation is not read"),
+    Knob("PGL_LIGHT_ATTENUATION", 1, lambda v: {"none": 0, "shared": 2}.get(v.light_attenuation or "each", 1),
+         "0: every positional light has c = (1, 0, 0), so f_att = 1 and the attenuation is not read; 1: each "
+         "light's own; 2: every positional light has the same, read once (the first positional light's; block only)"),
     Knob("PGL_LIGHT_AMBIENT", 1, lambda v: int(v.light_ambient is not False),
          "0: every light's ambient colour is 0: the lights' ambient term is left out (`u_light_model_ambient` stays)"),
     Knob("PGL_LIGHT_ONE_COLOR", 0, lambda v: int(bool(v.light_one_color)),

@@ -38,6 +38,20 @@ from .model import (
 )
 
 SourceKind = Literal["object", "vertex", "texture"]
+# How the positional lights' attenuation is read: not at all (every light's is (1, 0, 0)), each
+# light's own, or one for all (every positional light's is the same; from the light block only).
+AttenuationRead = Literal["none", "each", "shared"]
+
+
+@dataclass(frozen=True)
+class LightNeeds:
+    """What a set of lights needs a shader to read of them: their ambient colours (some light's is
+    not 0), their attenuation (AttenuationRead), and one colour a light or two (``one_color``: each
+    light's specular colour is its diffuse colour). The defaults read everything."""
+
+    ambient: bool = True
+    attenuation: AttenuationRead = "each"
+    one_color: bool = False
 SOURCE_KINDS: tuple[SourceKind, ...] = ("object", "vertex", "texture")
 COLOR_TERMS: tuple[MaterialTerm, ...] = ("emission", "ambient", "diffuse", "specular")
 
@@ -70,10 +84,10 @@ class ShaderVariant:
     modulate: bool = False  # an object texture multiplies the lit colour (GL_MODULATE)
     separate_specular: bool = False  # True only where it changes the result
     # What the lights themselves need read (None where nothing reads it): an ambient colour (some
-    # light's is not 0), attenuation (some positional light's is not (1, 0, 0)), and whether each
-    # light's specular colour is its diffuse colour (one colour a light).
+    # light's is not 0), attenuation (AttenuationRead), and whether each light's specular colour
+    # is its diffuse colour (one colour a light).
     light_ambient: bool | None = True
-    light_attenuation: bool | None = True
+    light_attenuation: AttenuationRead | None = "each"
     light_one_color: bool | None = False
     # The block's colours are light x material products (OpenGL's gl_FrontLightProduct), the
     # directional lights' ambient ones in u_light_model_ambient: one-sided, from the block only.
@@ -136,8 +150,7 @@ class ShaderVariant:
 def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
                modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False,
-               light_ambient: bool = True, light_attenuation: bool = True, light_one_color: bool = False,
-               light_products: bool = False) -> ShaderVariant:
+               needs: LightNeeds = LightNeeds(), light_products: bool = False) -> ShaderVariant:
     """The variant for these settings with everything that cannot change the result left out:
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
@@ -148,10 +161,9 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     positional lights, one colour a light with the specular term).
     ``lights`` = (directional, point, spot) counts, all 0 with ``light_texture`` (any number of
     lights of any type, from the light texture); ``sources`` a term's source or None (off).
-    ``light_ambient``, ``light_attenuation``: whether some light has an ambient colour, some
-    positional light attenuation; ``light_one_color``: whether every light's specular colour is its
-    diffuse colour; ``light_products``: whether the block holds light x material products (not with
-    two-sided lighting or the light texture; the one colour a light then means nothing)."""
+    ``needs``: what the lights need read (each light's attenuation with the light texture);
+    ``light_products``: whether the block holds light x material products (not with two-sided
+    lighting or the light texture; the one colour a light then means nothing)."""
     on = dict(sources)
     if light_texture:
         if shading == "hybrid":
@@ -178,9 +190,10 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
         local_viewer=local_viewer if specular else None,
         two_sided=two_sided, output_id=output_id, modulate=modulate,
         separate_specular=separate_specular and specular and (modulate or shading == "vertex"),
-        light_ambient=light_ambient if lit and on["ambient"] else None,
-        light_attenuation=light_attenuation if positional else None,
-        light_one_color=light_one_color if lit and specular and not products else None,
+        light_ambient=needs.ambient if lit and on["ambient"] else None,
+        light_attenuation=("each" if light_texture and needs.attenuation == "shared" else needs.attenuation)
+        if positional else None,
+        light_one_color=needs.one_color if lit and specular and not products else None,
         light_products=products,
     )
 
@@ -239,21 +252,24 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
-        light_texture=light_texture, **light_needs(lights, products),
+        light_texture=light_texture, needs=light_needs(lights, products),
         light_products=products)
 
 
-def light_needs(lights: tuple[Light, ...], products: bool = False) -> dict[str, bool]:
-    """What ``lights`` need a shader to read (``normalized``'s light_ambient, light_attenuation and
-    light_one_color): the ambient colours where some light has one (with products, some positional
-    light: the directional ones' are in u_light_model_ambient), attenuation where some positional
-    light's is not (1, 0, 0), one colour a light where each light's specular colour is its diffuse
-    colour. Leaving out what is 0, 1 or equal changes no result."""
+def light_needs(lights: tuple[Light, ...], products: bool = False) -> LightNeeds:
+    """What ``lights`` need a shader to read: the ambient colours where some light has one (with
+    products, some positional light: the directional ones' are in u_light_model_ambient);
+    attenuation where some positional light's is not (1, 0, 0), read once where two or more
+    positional lights all have the same;
+    one colour a light where each light's specular colour is its diffuse colour. Leaving out what
+    is 0, 1 or equal changes no result."""
     ambient = (l for l in lights if not (products and l.type == "directional"))
-    return {"light_ambient": any(_nonzero(l.ambient) for l in ambient),
-            "light_attenuation": any(l.type == "positional" and tuple(l.attenuation) != (1.0, 0.0, 0.0)
-                                     for l in lights),
-            "light_one_color": all(tuple(l.specular[:3]) == tuple(l.diffuse[:3]) for l in lights)}
+    attenuations = [tuple(l.attenuation) for l in lights if l.type == "positional"]
+    attenuation: AttenuationRead = ("none" if set(attenuations) <= {(1.0, 0.0, 0.0)}
+                                    else "shared" if len(attenuations) > 1 and len(set(attenuations)) == 1
+                                    else "each")
+    return LightNeeds(any(_nonzero(l.ambient) for l in ambient), attenuation,
+                      all(tuple(l.specular[:3]) == tuple(l.diffuse[:3]) for l in lights))
 
 
 def prefers_products(on: dict[MaterialTerm, bool], lights: tuple[Light, ...]) -> bool:
@@ -265,10 +281,10 @@ def prefers_products(on: dict[MaterialTerm, bool], lights: tuple[Light, ...]) ->
     n = len(lights)
     own, shared = light_needs(lights), light_needs(lights, products=True)
     reads_own = (3 * sum(on[t] for t in ("ambient", "diffuse", "specular"))
-                 + 3 * n * (on["ambient"] and own["light_ambient"])
-                 + 3 * n * (on["diffuse"] or (on["specular"] and own["light_one_color"]))
-                 + 3 * n * (on["specular"] and not own["light_one_color"]))
-    reads_products = 3 * n * ((on["ambient"] and shared["light_ambient"]) + on["diffuse"] + on["specular"])
+                 + 3 * n * (on["ambient"] and own.ambient)
+                 + 3 * n * (on["diffuse"] or (on["specular"] and own.one_color))
+                 + 3 * n * (on["specular"] and not own.one_color))
+    reads_products = 3 * n * ((on["ambient"] and shared.ambient) + on["diffuse"] + on["specular"])
     return reads_products < reads_own
 
 
@@ -281,17 +297,16 @@ _HYBRID_LIGHT_COUNTS: tuple[tuple[int, int, int], ...] = (
     (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (2, 3, 3), (8, 0, 0), (0, 8, 0), (0, 0, 8))
 
 
-# What the lights need read (light_ambient, light_attenuation, light_one_color, light_products):
+# What the lights need read, and whether as products (_structures' light_needs):
 # all of it; OpenGL's default lights (no ambient colour, no attenuation, specular = diffuse); all
 # of it as products.
-_LIGHT_NEEDS = ("light_ambient", "light_attenuation", "light_one_color", "light_products")
-_GENERAL_LIGHTS = (True, True, False, False)
-_DEFAULT_LIGHTS = (False, False, True, False)
-_PRODUCT_LIGHTS = (True, True, False, True)
+_GENERAL_LIGHTS = (LightNeeds(), False)
+_DEFAULT_LIGHTS = (LightNeeds(ambient=False, attenuation="none", one_color=True), False)
+_PRODUCT_LIGHTS = (LightNeeds(), True)
 
 
 def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int] | None],
-                light_needs: Iterable[tuple[bool, ...]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
+                light_needs: Iterable[tuple[LightNeeds, bool]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
     """Every light structure with these light ``counts`` (None: the light texture), with every
     material term from the object: specular models, viewers, attenuation forms and term subsets,
     per shading, sidedness and coverage output, and each of ``light_needs`` (light_ambient,
@@ -300,8 +315,8 @@ def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, 
     return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
                        clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
                        light_texture=lights is None,
-                       **dict(zip(_LIGHT_NEEDS, needs)))
-            for shading, two_sided, lights, output_id, needs in itertools.product(
+                       needs=needs, light_products=products)
+            for shading, two_sided, lights, output_id, (needs, products) in itertools.product(
                 shadings, (False, True), counts, (False, True), light_needs)
             for terms in itertools.product((None, "object"), repeat=4)
             for model, local, clamp in itertools.product(models, (True, False), (True, False)))
@@ -313,8 +328,8 @@ def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, 
     products."""
     return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
                        "blinn-phong", True, True, two_sided, modulate, separate, output_id,
-                       **dict(zip(_LIGHT_NEEDS, needs)))
-            for shading, two_sided, output_id, lights, needs in itertools.product(
+                       needs=needs, light_products=products)
+            for shading, two_sided, output_id, lights, (needs, products) in itertools.product(
                 shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _DEFAULT_LIGHTS, _PRODUCT_LIGHTS))
             for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
             for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True)))
@@ -356,12 +371,14 @@ def hybrid_variants() -> tuple[ShaderVariant, ...]:
 
 @cache
 def light_need_variants() -> tuple[ShaderVariant, ...]:
-    """What the lights need read (each of the 16 combinations of light_ambient, light_attenuation,
+    """What the lights need read (each of the 24 combinations of light_ambient, light_attenuation,
     light_one_color and light_products) that the other families lack, over the light structures of one light of
     each type, a mix of all three and the light texture, in each shading. These knobs change only the
     lines of one light's term, the same in every loop, so a spread covers them."""
     others = set(light_structure_variants()) | set(material_variants()) | set(hybrid_variants())
-    needs = tuple(itertools.product((False, True), repeat=len(_LIGHT_NEEDS)))
+    attenuations: tuple[AttenuationRead, ...] = ("none", "each", "shared")
+    needs = tuple((LightNeeds(ambient, attenuation, one_color), products) for ambient, attenuation, one_color, products
+                  in itertools.product((False, True), attenuations, (False, True), (False, True)))
     counts = ((1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 3, 3))
     spread = itertools.chain(_structures(("fragment", "vertex"), (*counts, None), needs),
                              _structures(("hybrid",), counts, needs))

@@ -28,7 +28,9 @@
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
 //   PGL_ATTENUATION_CLAMP [1]  1: min(1, 1/(...)) as in the lecture; 0: OpenGL 2.1's unclamped form
-//   PGL_LIGHT_ATTENUATION [1]  0: every positional light has c = (1, 0, 0) (f_att = 1): not read
+//   PGL_LIGHT_ATTENUATION [1]  0: every positional light has c = (1, 0, 0) (f_att = 1): not read;
+//                              1: each light's own; 2: every positional light has the same c,
+//                              read once, from the first positional light (u_light[PGL_NUM_DIRECTIONAL_LIGHTS])
 //   PGL_LIGHT_AMBIENT [1]      0: every light's ambient colour is 0: the lights' ambient term is left out
 //   PGL_LIGHT_ONE_COLOR [0]    1: every light's specular colour equals its diffuse colour (OpenGL's
 //                              defaults): one colour a light is read, for both terms
@@ -143,6 +145,9 @@
 #endif
 #if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
 #error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#endif
+#if PGL_LIGHT_ATTENUATION < 0 || PGL_LIGHT_ATTENUATION > 2 || (PGL_LIGHT_ATTENUATION == 2 && PGL_LIGHT_TEXTURE)
+#error "pygl_lighting: PGL_LIGHT_ATTENUATION must be 0, 1 or 2, and 2 (one attenuation, from the light block) not with PGL_LIGHT_TEXTURE"
 #endif
 #if PGL_LIGHT_PRODUCTS && (PGL_TWO_SIDED || PGL_LIGHT_TEXTURE)
 #error "pygl_lighting: PGL_LIGHT_PRODUCTS holds one material's products in the light block: not with PGL_TWO_SIDED or PGL_LIGHT_TEXTURE"
@@ -381,13 +386,19 @@ float pgl_power(float base, float exponent)
 /// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
 /// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
 /// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
-/// Without PGL_LIGHT_ATTENUATION every light has c = (1, 0, 0), so f_att = 1 in both forms.
+/// With PGL_LIGHT_ATTENUATION 0 every light has c = (1, 0, 0), so f_att = 1 in both forms; with 2
+/// every positional light has the first one's c, read once for all of them.
 float pgl_attenuation(pgl_LightSourceParameters light, float d)
 {
+#if PGL_LIGHT_ATTENUATION == 2
+    pgl_LightSourceParameters c = u_light[PGL_NUM_DIRECTIONAL_LIGHTS];
+#else
+    pgl_LightSourceParameters c = light;
+#endif
 #if PGL_LIGHT_ATTENUATION
-    float denominator = light.constantAttenuation
-                      + light.linearAttenuation * d
-                      + light.quadraticAttenuation * d * d;
+    float denominator = c.constantAttenuation
+                      + c.linearAttenuation * d
+                      + c.quadraticAttenuation * d * d;
 #if PGL_ATTENUATION_CLAMP
     return denominator > 1.0 ? 1.0 / denominator : 1.0;
 #else

@@ -242,3 +242,24 @@ def test_objects_may_mix_shading_frequencies(renderer):
                                            if shading_of(mixed, obj) == shading])
         assert mine.any() and (alone.ids[mine] == frame.ids[mine]).all()
         assert (alone.color[mine] == frame.color[mine]).all(), shading
+
+
+def test_shared_attenuation_is_read_from_the_first_positional_light(ctx, monkeypatch):
+    """Four directional lights, then four point lights of one attenuation (PGL_LIGHT_ATTENUATION 2):
+    read from u_light[0], a directional light's (1, 0, 0), it must fail check."""
+    from pygl_lighting.gl import Renderer
+    from pygl_lighting.gl import programs as programs_module
+    from pygl_lighting.shaders import read_shader
+    from pygl_lighting.variant import variant_for
+
+    scene = CASES["eight lights"]()
+    scene = replace(scene, lights=tuple(replace(l, attenuation=(1.0, 0.6, 0.3) if l.type == "positional" else l.attenuation)
+                                        for l in scene.lights))
+    assert variant_for(scene, scene.objects[0]).light_attenuation == "shared"
+    assert_matches_oracle(Renderer(ctx), scene)
+    old = "pgl_LightSourceParameters c = u_light[PGL_NUM_DIRECTIONAL_LIGHTS];"
+    assert old in read_shader("pgl_per_fragment.frag")
+    monkeypatch.setattr(programs_module, "read_shader",
+                        lambda name: read_shader(name).replace(old, "pgl_LightSourceParameters c = u_light[0];"))
+    with Renderer(ctx) as renderer:
+        assert not check_scene(renderer, scene, SIZE).report.passed

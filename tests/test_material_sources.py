@@ -131,15 +131,18 @@ def test_a_wrong_source_is_caught(renderer, files, change):
     assert not report.passed and report.pixels_beyond_allowance > 50, report.format()
 
 
+SPOT = replace(LAMP, spot_cutoff_deg=30.0, attenuation=(0.5, 0.1, 0.05))
+
+
 def test_the_validated_variants_include_every_case(files):
     """What variant_for returns for these scenes, its lights set to the material family's one of
-    each type, is among the variants test_shaders compiles."""
+    each type (each with its own attenuation), is among the variants test_shaders compiles."""
     from pygl_lighting.variant import all_variants, variant_for
 
     compiled = set(all_variants())
     for name, make in CASES.items():
         for shading in ("fragment", "vertex", "hybrid"):
-            scene = replace(make(files), shading=shading, lights=(SUN, LAMP, replace(LAMP, spot_cutoff_deg=30.0)))
+            scene = replace(make(files), shading=shading, lights=(SUN, LAMP, SPOT))
             for output_id in (False, True):
                 assert variant_for(scene, scene.objects[0], output_id) in compiled, (name, shading)
 

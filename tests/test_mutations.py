@@ -43,8 +43,10 @@ MUTATIONS = [
     ("two colours read as one", "#else\n    return light.specular.rgb;", "#else\n    return light.diffuse.rgb;"),
     ("unattenuated lights at half strength", "    return 1.0;\n#endif\n}", "    return 0.5;\n#endif\n}"),
     ("d as d squared", "float d = d2 * inverse_d;", "float d = d2;"),
-    ("linear attenuation dropped", "+ light.linearAttenuation * d", "+ 0.0 * d"),
-    ("quadratic attenuation on d", "+ light.quadraticAttenuation * d * d;", "+ light.quadraticAttenuation * d;"),
+    ("one attenuation from the first light", "pgl_LightSourceParameters c = u_light[PGL_NUM_DIRECTIONAL_LIGHTS];",
+     "pgl_LightSourceParameters c = u_light[0];"),
+    ("linear attenuation dropped", "+ c.linearAttenuation * d", "+ 0.0 * d"),
+    ("quadratic attenuation on d", "+ c.quadraticAttenuation * d * d;", "+ c.quadraticAttenuation * d;"),
     ("clamped form unclamped", "return denominator > 1.0 ? 1.0 / denominator : 1.0;", "return 1.0 / denominator;"),
     ("unclamped form clamped", "return denominator > 0.0 ? 1.0 / denominator : 0.0;",
      "return min(1.0, 1.0 / denominator);"),
@@ -83,6 +85,9 @@ MUTATIONS = [
 EQUIVALENT: dict[str, str] = {
     "directional L not normalised": "the host sends unit directions (normalised in float64 by plan.pack_lights); "
                                     "the shader's normalize is there for hosts that do not",
+    "one attenuation from the first light": "no shipped scene has a directional light before positional lights that "
+                                            "share one attenuation; test_gpu_vs_oracle's "
+                                            "test_shared_attenuation_is_read_from_the_first_positional_light has one",
 }
 
 

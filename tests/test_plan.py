@@ -13,7 +13,7 @@ from pygl_lighting.interface import LIGHT_DTYPE, SAMPLERS, interface_of
 from pygl_lighting.model import MaterialSources, SceneObject, TextureMap, Transform
 from pygl_lighting.plan import pack_lights, plan_render
 from pygl_lighting.transforms import view_matrix
-from pygl_lighting.variant import active_lights, light_needs
+from pygl_lighting.variant import LightNeeds, active_lights, light_needs
 
 from .scenes import LAMP, SHINY, SUN, primitives_scene, sphere_scene
 from .test_gpu_vs_oracle import OPENGL_DEFAULT_LIGHTS
@@ -114,7 +114,7 @@ def test_lights_of_one_colour_keep_their_colours_and_say_what_they_need():
     (item,) = plan_render(scene, (32, 32)).items
     variant = item.variant
     assert (variant.light_products, variant.light_one_color, variant.light_ambient, variant.light_attenuation) == \
-        (False, True, False, False)
+        (False, True, False, "none")
     block = np.frombuffer(item.lights, LIGHT_DTYPE)
     assert np.array_equal(block["diffuse"], np.float32([l.diffuse for l in active_lights(scene, scene.objects[0])]))
 
@@ -129,9 +129,20 @@ def test_two_sided_lighting_and_the_light_texture_never_take_products():
 
 def test_light_needs_leave_out_only_what_is_zero_one_or_equal():
     plain = replace(LAMP, ambient=(0.0, 0.0, 0.0, 1.0), attenuation=(1.0, 0.0, 0.0), specular=LAMP.diffuse)
-    assert light_needs((plain,)) == {"light_ambient": False, "light_attenuation": False, "light_one_color": True}
-    assert light_needs((plain, replace(plain, attenuation=(1.0, 0.0, 1e-6))))["light_attenuation"]
-    assert light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.9, 0.5))))["light_one_color"]  # alpha unused
-    assert not light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.91, 1.0))))["light_one_color"]
+    assert light_needs((plain,)) == LightNeeds(ambient=False, attenuation="none", one_color=True)
+    dim = replace(plain, attenuation=(1.0, 0.0, 1e-6))
+    assert light_needs((plain, dim)).attenuation == "each"
+    assert light_needs((dim,)).attenuation == "each"  # one light: nothing to share
+    assert light_needs((dim, replace(dim, vector=(0.0, 3.0, 0.0)), SUN)).attenuation == "shared"
+    assert light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.9, 0.5)))).one_color  # alpha unused
+    assert not light_needs((plain, replace(plain, specular=(0.5, 0.6, 0.91, 1.0)))).one_color
     sun = replace(SUN, ambient=(0.1, 0.0, 0.0, 1.0))
-    assert light_needs((plain, sun))["light_ambient"] and not light_needs((plain, sun), products=True)["light_ambient"]
+    assert light_needs((plain, sun)).ambient and not light_needs((plain, sun), products=True).ambient
+
+
+def test_one_attenuation_for_every_positional_light_is_read_once_from_the_block_only():
+    lamps = (LAMP, replace(LAMP, vector=(-1.5, 1.0, 2.0)), SUN)
+    (item,) = plan_render(sphere_scene(lights=lamps), (32, 32)).items
+    assert item.variant.light_attenuation == "shared"
+    (item,) = plan_render(sphere_scene(lights=lamps), (32, 32), block_lights=0).items
+    assert item.variant.light_texture and item.variant.light_attenuation == "each"

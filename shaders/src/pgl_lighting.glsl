@@ -58,13 +58,19 @@ float pgl_power(float base, float exponent)
 /// Distance attenuation f_att = 1 / (c0 + c1 d + c2 d^2), clamped to at most 1 when
 /// PGL_ATTENUATION_CLAMP (the lecture's min(1, ...)); unclamped as in OpenGL 2.1. Where the
 /// denominator is 0 (c0 = 0 and the light exactly at the point): 1 clamped, 0 unclamped.
-/// Without PGL_LIGHT_ATTENUATION every light has c = (1, 0, 0), so f_att = 1 in both forms.
+/// With PGL_LIGHT_ATTENUATION 0 every light has c = (1, 0, 0), so f_att = 1 in both forms; with 2
+/// every positional light has the first one's c, read once for all of them.
 float pgl_attenuation(pgl_LightSourceParameters light, float d)
 {
+#if PGL_LIGHT_ATTENUATION == 2
+    pgl_LightSourceParameters c = u_light[PGL_NUM_DIRECTIONAL_LIGHTS];
+#else
+    pgl_LightSourceParameters c = light;
+#endif
 #if PGL_LIGHT_ATTENUATION
-    float denominator = light.constantAttenuation
-                      + light.linearAttenuation * d
-                      + light.quadraticAttenuation * d * d;
+    float denominator = c.constantAttenuation
+                      + c.linearAttenuation * d
+                      + c.quadraticAttenuation * d * d;
 #if PGL_ATTENUATION_CLAMP
     return denominator > 1.0 ? 1.0 / denominator : 1.0;
 #else
