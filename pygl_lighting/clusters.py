@@ -1,18 +1,21 @@
-"""Clustered light lists for an object lit by more lights than the light block holds. No OpenGL here.
+"""Light lists for an object lit by more lights than the light block holds. No OpenGL here.
 
-The view is cut into clusters: screen tiles of ``TILE_SIZE`` pixels square, times slices of
-eye-space depth, logarithmic over the object's depth range. A fragment of the object lies in the
-cluster of its pixel and depth, so a light's largest contribution to it is bounded by
-``culling``'s bound at the nearest distance between the light and that cluster's box (or the
-object's bounding sphere, whichever is farther). Each cluster's list leaves out lights whose
-bounds are each below epsilon (1e-7), weakest first while they sum to at most
-``culling.MANY_LIGHTS_TAIL`` (4e-6), so the image differs from the all-lights one by at most that
-per channel; the oracle skips by the same rule on its own, finer bound (the points it shades), so
-``check`` verifies the lists on every render.
+Each list serves some points of the object and leaves out lights whose bounds there (``culling``'s
+bound at the nearest distance between the light and those points) are each below epsilon (1e-7),
+weakest first while they sum to at most ``culling.MANY_LIGHTS_TAIL`` (4e-6), so the image differs
+from the all-lights one by at most that per channel; the oracle skips by the same rule on its own,
+finer bound (the points it shades), so ``check`` verifies the lists on every render.
 
-The fragment shader finds its cluster from ``gl_FragCoord`` and its interpolated eye-space depth:
-the boxes are widened by ``_MARGIN`` (relative) so that float32 rounding at a boundary cannot put
-a point in a cluster whose box does not hold it.
+Per vertex, each vertex of the object's mesh has its own list, bounded at the vertex itself; the
+vertex shader finds it by ``gl_VertexID``.
+
+Per fragment, the view is cut into clusters: screen tiles of ``TILE_SIZE`` pixels square, times
+slices of eye-space depth, logarithmic over the object's depth range. A fragment of the object
+lies in the cluster of its pixel and depth, so its list is bounded over that cluster's box (or
+the object's bounding sphere, whichever is farther). The fragment shader finds its cluster from
+``gl_FragCoord`` and its interpolated eye-space depth: the boxes are widened by ``_MARGIN``
+(relative) so that float32 rounding at a boundary cannot put a point in a cluster whose box does
+not hold it.
 """
 
 from __future__ import annotations
@@ -29,20 +32,20 @@ from .culling import (
     attenuation_maxima,
     attenuations,
     bounding_sphere,
-    box_corners,
     cone_maxima,
     contribution_bounds,
     kept_lights,
     light_strengths,
     spot_maxima,
 )
-from .interface import CellGrid, ClusterGrid
+from .geometry import build_mesh
+from .interface import ClusterGrid
 from .model import Camera, Light, Scene, SceneObject
 from .transforms import model_matrix, transform_points
 
 TILE_SIZE = 16  # pixels; a tile's side
 MAX_SLICES = 32  # depth slices over an object's depth range
-MAX_CELLS = 16  # cells a side of a per-vertex draw's grid
+BLOCK_VERTICES = 64  # vertices a block whose lights are chosen first holds on average (see vertex_lists)
 _MARGIN = 1e-4  # relative widening of each cluster's box: far above float32's rounding of depth and pixel
 BLOCK = 8  # tiles a side of the blocks whose lights are chosen first (see cluster_lists)
 
@@ -58,14 +61,6 @@ class ClusterLists:
     def cluster(self, index: int) -> np.ndarray:
         """The light indices of cluster ``index``."""
         return list_of(self.entries, index)
-
-
-@dataclass(frozen=True)
-class CellLists:
-    """The cells of one per-vertex draw and their light lists (as ``ClusterLists``)."""
-
-    grid: CellGrid
-    entries: np.ndarray
 
 
 def list_of(entries: np.ndarray, index: int) -> np.ndarray:
@@ -130,56 +125,40 @@ def cluster_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], ind
     grid = cluster_grid(scene.camera, obj, view, size)
     lo, hi = cluster_boxes(scene.camera, grid, size)
     nx, ny, slices = grid.counts
-    blocks = (((s * ny + j) * nx + i).ravel()
-              for s, by, bx in itertools.product(range(slices), range(0, ny, BLOCK), range(0, nx, BLOCK))
-              for j, i in [np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)),
-                                       indexing="ij")])
-    return ClusterLists(grid, _lists(_Bound(scene, obj, lights, view), lo, hi, blocks, indices, epsilon))
+    bound = _Bound(scene, obj, lights, view)
+    # A cluster that misses the object's bounding sphere holds none of its points: it gets no list.
+    meets = _box_distance(lo, hi, bound.centre[None])[:, 0] <= bound.radius
+    blocks = []
+    for s, by, bx in itertools.product(range(slices), range(0, ny, BLOCK), range(0, nx, BLOCK)):
+        j, i = np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")
+        block = ((s * ny + j) * nx + i).ravel()
+        blocks.append(block[meets[block]])
+    return ClusterLists(grid, _lists(bound, lo, hi, blocks, indices, epsilon))
 
 
-def cell_grid(obj: SceneObject, view: np.ndarray) -> CellGrid:
-    """The cells of ``obj``'s per-vertex draw: its eye-space bounding box (of its object-space box's
-    corners, widened by the margin) cut into up to MAX_CELLS cubes a side of equal edges."""
-    corners = transform_points(view @ model_matrix(obj.transform), box_corners(obj.mesh))
-    lo, hi = corners.min(axis=0), corners.max(axis=0)
-    widen = _MARGIN * (np.abs(lo).max() + np.abs(hi).max()) + 1e-30
-    lo, hi = lo - widen, hi + widen
-    edge = (hi - lo).max() / MAX_CELLS
-    counts = np.clip(np.ceil((hi - lo) / edge), 1, MAX_CELLS).astype(int)
-    return CellGrid((int(counts[0]), int(counts[1]), int(counts[2])), tuple(float(v) for v in lo),  # type: ignore[arg-type]
-                    tuple(float(v) for v in counts / (hi - lo)))  # type: ignore[arg-type]
-
-
-def cell_boxes(grid: CellGrid) -> tuple[np.ndarray, np.ndarray]:
-    """The eye-space boxes (lo, hi), each (cells, 3), of ``grid``'s cells (widened by the margin),
-    in the shader's order: x fastest, then y, then z."""
-    counts, origin, scale = np.array(grid.counts), np.array(grid.origin), np.array(grid.scale)
-    z, y, x = (axis.ravel() for axis in np.meshgrid(*(np.arange(n) for n in counts[::-1]), indexing="ij"))
-    cell = np.stack([x, y, z], axis=1).astype(np.float64)
-    widen = _MARGIN * (np.abs(origin).max() + (counts / scale).max())
-    return origin + cell / scale - widen, origin + (cell + 1.0) / scale + widen
-
-
-def cell_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
-               view: np.ndarray, epsilon: float) -> CellLists:
-    """The light lists of ``obj``'s cells (per vertex): of ``lights`` (with their ``indices`` in
-    the light texture), as ``_lists`` chooses them, blocks of BLOCK^3 cells first."""
-    grid = cell_grid(obj, view)
-    lo, hi = cell_boxes(grid)
-    nx, ny, nz = grid.counts
-    blocks = (((k * ny + j) * nx + i).ravel()
-              for bz, by, bx in itertools.product(range(0, nz, BLOCK), range(0, ny, BLOCK), range(0, nx, BLOCK))
-              for k, j, i in [np.meshgrid(np.arange(bz, min(bz + BLOCK, nz)), np.arange(by, min(by + BLOCK, ny)),
-                                          np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")])
-    return CellLists(grid, _lists(_Bound(scene, obj, lights, view), lo, hi, blocks, indices, epsilon))
+def vertex_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
+                 view: np.ndarray, epsilon: float) -> np.ndarray:
+    """The light list entries of ``obj``'s vertices (per vertex): one list per vertex of its mesh,
+    in the vertex buffer's order (the vertex shader's ``gl_VertexID``), of ``lights`` (with their
+    ``indices`` in the light texture), as ``_lists`` chooses them at each vertex's own position,
+    the vertices grouped into blocks by the cubes of a grid over their box (n^3 cubes for about
+    BLOCK_VERTICES n^3 vertices: fewer blocks would keep more candidates, more cost more passes)."""
+    points = transform_points(view @ model_matrix(obj.transform), build_mesh(obj.mesh).positions)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    side = max(1, round((len(points) / BLOCK_VERTICES) ** (1.0 / 3.0)))
+    edge = max(float((hi - lo).max()) / side, 1e-30)
+    cube = np.minimum(((points - lo) / edge).astype(np.int64), side - 1)
+    key = (cube[:, 2] * side + cube[:, 1]) * side + cube[:, 0]
+    order = np.argsort(key, kind="stable")
+    blocks = np.split(order, np.flatnonzero(np.diff(key[order])) + 1)
+    return _lists(_Bound(scene, obj, lights, view), points, points, blocks, indices, epsilon)
 
 
 def _lists(bound: _Bound, lo: np.ndarray, hi: np.ndarray, blocks: Iterable[np.ndarray], indices: np.ndarray,
            epsilon: float) -> np.ndarray:
-    """The light list entries of the boxes (lo, hi): each leaves out lights whose bounds there are
-    each at most ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first (``epsilon`` 0
-    keeps every light everywhere); a box that misses the object's bounding sphere holds none of
-    its points and gets an empty list.
+    """The light list entries of the boxes (lo, hi): each box of ``blocks`` leaves out lights whose
+    bounds there are each at most ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first
+    (``epsilon`` 0 keeps every light everywhere); a box in no block gets an empty list.
 
     Two steps, each with half the tail: each of ``blocks`` (box indices) keeps the lights that the
     box around it does not let skip, and each of its boxes skips from those. A light skipped by the
@@ -188,7 +167,6 @@ def _lists(bound: _Bound, lo: np.ndarray, hi: np.ndarray, blocks: Iterable[np.nd
     lists: list[np.ndarray] = [_EMPTY] * len(lo)
     budget = MANY_LIGHTS_TAIL / 2.0 if epsilon > 0.0 else 0.0
     for block in blocks:
-        block = block[_box_distance(lo[block], hi[block], bound.centre[None])[:, 0] <= bound.radius]
         if not len(block):
             continue
         block_lo, block_hi = lo[block].min(axis=0), hi[block].max(axis=0)

@@ -71,7 +71,7 @@ KNOBS: tuple[Knob, ...] = (
          "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
     Knob("PGL_LIGHT_TEXTURE", 0, lambda v: int(v.light_texture),
          "1: any number of lights of any type from `u_light_texture`, through the light lists of "
-         "`u_light_list` (per vertex the object's, per fragment its view cluster's); the `PGL_NUM_*_LIGHTS` must be 0"),
+         "`u_light_list` (per vertex the vertex's, per fragment its view cluster's); the `PGL_NUM_*_LIGHTS` must be 0"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
          "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
     Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
@@ -147,16 +147,6 @@ class ClusterGrid:
 
 
 @dataclass(frozen=True)
-class CellGrid:
-    """The cells of a per-vertex light texture draw: an eye-space box cut into ``counts`` = (x, y, z)
-    cells; a point P is in cell floor((P - origin) * scale)."""
-
-    counts: tuple[int, int, int]
-    origin: tuple[float, float, float]
-    scale: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
 class DrawInputs:
     """What one draw's uniform values are computed from (matrices in float64, eye space)."""
 
@@ -167,17 +157,11 @@ class DrawInputs:
     global_ambient: Color
     object_id: int  # the object's index + 1 (0 is the background in the coverage output)
     clusters: ClusterGrid | None = None  # per fragment with the light texture
-    cells: CellGrid | None = None  # per vertex with the light texture
 
 
 def _clusters(d: DrawInputs) -> ClusterGrid:
     assert d.clusters is not None, "a per-fragment light texture draw has its cluster grid"
     return d.clusters
-
-
-def _cells(d: DrawInputs) -> CellGrid:
-    assert d.cells is not None, "a per-vertex light texture draw has its cell grid"
-    return d.cells
 
 
 def matrix_bytes(m: np.ndarray) -> bytes:
@@ -266,10 +250,6 @@ def _per_fragment_texture(variant: ShaderVariant) -> bool:
     return variant.light_texture and variant.shading == "fragment"
 
 
-def _per_vertex_texture(variant: ShaderVariant) -> bool:
-    return variant.light_texture and variant.shading == "vertex"
-
-
 UNIFORMS: tuple[Uniform, ...] = (
     _uniform("u_model_view", "mat4", "vertex", _always, lambda d: matrix_bytes(d.model_view), "always",
              "object -> eye space"),
@@ -292,12 +272,6 @@ UNIFORMS: tuple[Uniform, ...] = (
              "PGL_LIGHT_TEXTURE, per fragment", "a tile's side in pixels"),
     _uniform("u_light_depths", "vec2", "fragment", _per_fragment_texture, lambda d: _clusters(d).depths,
              "PGL_LIGHT_TEXTURE, per fragment", "(z0, s): eye-space depth z is in slice floor(s log(z / z0))"),
-    _uniform("u_light_cells", "ivec3", "vertex", _per_vertex_texture, lambda d: _cells(d).counts,
-             "PGL_LIGHT_TEXTURE, per vertex", "cells along x, y, z of the object's eye-space box"),
-    _uniform("u_light_cell_origin", "vec3", "vertex", _per_vertex_texture, lambda d: _cells(d).origin,
-             "PGL_LIGHT_TEXTURE, per vertex", "the box's low corner"),
-    _uniform("u_light_cell_scale", "vec3", "vertex", _per_vertex_texture, lambda d: _cells(d).scale,
-             "PGL_LIGHT_TEXTURE, per vertex", "cells per unit: eye-space P is in cell floor((P - origin) * scale)"),
     _uniform("u_object_id", "int", "fragment", lambda v: v.output_id, lambda d: d.object_id, "PGL_OUTPUT_ID",
              "object index + 1, written to o_id"),
 )
@@ -386,6 +360,12 @@ class ProgramInterface:
     attributes: frozenset[str]
     uniforms: frozenset[str]
     blocks: frozenset[str]
+
+
+def is_builtin(name: str) -> bool:
+    """Whether an active name a driver lists is a GL built-in input, none of the tables' (the
+    per-vertex light lists read ``gl_VertexID``): no name of ours starts with ``gl_``."""
+    return name.startswith("gl_")
 
 
 def interface_of(variant: ShaderVariant, needed_only: bool = False) -> ProgramInterface:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .clusters import cell_lists, cluster_lists
+from .clusters import cluster_lists, vertex_lists
 from .culling import LIGHT_EPSILON, back_faces_hidden, in_view, reaching_lights, strongest_lights
 from .float32 import gpu_float, spot_cos_cutoff
 from .interface import (
@@ -24,7 +24,6 @@ from .interface import (
     LIGHT_TEXTURE_LAYOUT,
     SAMPLERS,
     UNIFORMS,
-    CellGrid,
     ClusterGrid,
     DrawInputs,
     Sampler,
@@ -141,19 +140,18 @@ def light_texels(lights: tuple[Light, ...], view: np.ndarray) -> np.ndarray:
 
 def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidates: tuple[Light, ...],
                 view: np.ndarray, size: tuple[int, int], light_epsilon: float
-                ) -> tuple[np.ndarray | None, ClusterGrid | None, CellGrid | None]:
+                ) -> tuple[np.ndarray | None, ClusterGrid | None]:
     """The light list entries of a draw that reads the light texture (light indices in the scene's
-    order, of ``candidates``) and its grid: per fragment each view cluster's list, per vertex each
-    cell's of the object's eye-space box (``clusters``)."""
+    order, of ``candidates``) and its cluster grid: per fragment each view cluster's list, per
+    vertex each vertex's (no grid) (``clusters``)."""
     if not variant.light_texture:
-        return None, None, None
+        return None, None
     index = {id(light): i for i, light in enumerate(scene.lights)}
     indices = np.array([index[id(l)] for l in candidates], np.int64)
     if variant.shading == "vertex":
-        cells = cell_lists(scene, obj, candidates, indices, view, light_epsilon)
-        return cells.entries, None, cells.grid
+        return vertex_lists(scene, obj, candidates, indices, view, light_epsilon), None
     clusters = cluster_lists(scene, obj, candidates, indices, view, size, light_epsilon)
-    return clusters.entries, clusters.grid, None
+    return clusters.entries, clusters.grid
 
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
@@ -161,11 +159,11 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
           size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
-    light_list, clusters, cells = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
+    light_list, clusters = _light_list(scene, obj, variant, candidates, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
     inputs = DrawInputs(model_view, projection, materials[0], materials[-1], scene.global_ambient, index + 1,
-                        clusters, cells)
+                        clusters)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]

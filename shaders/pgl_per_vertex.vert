@@ -209,7 +209,7 @@ layout(std140) uniform pgl_LightBlock {
 };
 #endif
 // ---- end of pgl_parameters.glsl ------------------------------------------------------------
-// per vertex the object has one light list (pgl_light_list.glsl)
+// per vertex each vertex has its own light list (pgl_light_list.glsl)
 #define PGL_LIGHT_CLUSTERS 0
 // ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
 //
@@ -230,10 +230,10 @@ layout(std140) uniform pgl_LightBlock {
 //       of the view: a screen tile of u_light_tile_size pixels square times a slice of eye-space
 //       depth; u_light_clusters holds the counts (tiles across, tiles up, depth slices) and
 //       u_light_depths = (z0, s) with slice floor(s * log(depth / z0)). Per vertex there is one
-//       per cell of the object's eye-space box: u_light_cells cells along x, y, z, eye-space P in
-//       cell floor((P - u_light_cell_origin) * u_light_cell_scale). The host leaves a light out of
-//       a list only where it proved that the light cannot change a point of that cluster or cell
-//       by more than 1e-7, and all it leaves out by more than 4e-6 (pygl_lighting.clusters).
+//       per vertex of the object's vertex buffer, list gl_VertexID. The host leaves a light out
+//       of a list only where it proved that the light cannot change a point of that cluster (or
+//       that vertex) by more than 1e-7, and all it leaves out by more than 4e-6
+//       (pygl_lighting.clusters).
 
 #if PGL_LIGHT_TEXTURE
 #define PGL_LIGHT_TEXELS 5
@@ -247,10 +247,6 @@ uniform isampler2D u_light_list;
 uniform ivec3 u_light_clusters;
 uniform int u_light_tile_size;
 uniform vec2 u_light_depths;
-#else
-uniform ivec3 u_light_cells;
-uniform vec3 u_light_cell_origin;
-uniform vec3 u_light_cell_scale;
 #endif
 
 // Rows of powers of two, so that the texel coordinates are masks and shifts, not divisions.
@@ -290,7 +286,7 @@ pgl_LightSourceParameters pgl_fetch_light(int index)
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
-/// its cluster's per fragment, its cell's per vertex.
+/// its cluster's per fragment; per vertex, the vertex's own (P is not needed).
 ivec2 pgl_light_range(vec3 P)
 {
 #if PGL_LIGHT_CLUSTERS
@@ -300,9 +296,7 @@ ivec2 pgl_light_range(vec3 P)
     int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
     return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
 #else
-    ivec3 cell = clamp(ivec3(floor((P - u_light_cell_origin) * u_light_cell_scale)), ivec3(0), u_light_cells - 1);
-    int index = (cell.z * u_light_cells.y + cell.y) * u_light_cells.x + cell.x;
-    return ivec2(pgl_list_entry(index), pgl_list_entry(index + 1));
+    return ivec2(pgl_list_entry(gl_VertexID), pgl_list_entry(gl_VertexID + 1));
 #endif
 }
 #endif

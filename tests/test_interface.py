@@ -17,6 +17,7 @@ from pygl_lighting.interface import (
     UNIFORMS,
     defines,
     interface_of,
+    is_builtin,
     with_generated_tables,
 )
 from pygl_lighting.shaders import SHADER_PAIRS, SOURCE_DIR, read_shader, shader_dir, with_defines
@@ -33,7 +34,7 @@ def test_every_interface_the_host_can_produce_matches_the_tables(ctx):
     cache = ProgramCache(ctx)
     for variant in variants:
         program = cache.get(variant)
-        active = {kind: {n for n in program if type(program[n]).__name__ == kind}
+        active = {kind: {n for n in program if type(program[n]).__name__ == kind and not is_builtin(n)}
                   for kind in ("Attribute", "Uniform", "UniformBlock")}
         declared, needed = interface_of(variant), interface_of(variant, needed_only=True)
         assert needed.uniforms <= active["Uniform"], variant

@@ -1,4 +1,4 @@
-"""More lights than the light block holds: the light texture with per-object (per vertex) and
+"""More lights than the light block holds: the light texture with per-vertex (each vertex its own) and
 clustered (per fragment) light lists, proven by the oracle of every light."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ import pytest
 
 from pygl_lighting.clusters import (
     ClusterLists,
-    cell_boxes,
-    cell_lists,
     cluster_boxes,
     cluster_lists,
     light_list_entries,
+    list_of,
+    vertex_lists,
 )
 from pygl_lighting.culling import (
     LIGHT_EPSILON,
@@ -177,22 +177,27 @@ def test_exported_hosts_keep_the_light_block_and_refuse_more_lights():
         web_scene(lamp_grid_scene(9), SIZE)
 
 
-def test_every_vertex_lies_in_the_box_of_its_cell():
-    """Per vertex, the cell the vertex shader finds from the eye-space position holds it, and the
-    steep lamps leave most cells short lists."""
+def test_each_vertex_list_cuts_only_lights_below_epsilon_at_its_vertex():
+    """Per vertex, list i is vertex i's (the vertex shader's gl_VertexID): the lights it leaves out
+    are each at most epsilon at that vertex and sum to at most the tail, and the steep lamps leave
+    most vertices short lists."""
     scene = lamp_grid_scene(64, quadratic=STEEP, shading="vertex")
     ground = scene.objects[0]
     view = view_matrix(scene.camera)
     lights = active_lights(scene, ground)
-    cells = cell_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
-    positions = transform_points(view @ model_matrix(ground.transform), build_mesh(ground.mesh).positions)
-    counts, origin, scale = np.array(cells.grid.counts), np.array(cells.grid.origin), np.array(cells.grid.scale)
-    cell = np.clip(np.floor((positions - origin) * scale).astype(int), 0, counts - 1)
-    index = (cell[:, 2] * counts[1] + cell[:, 1]) * counts[0] + cell[:, 0]
-    lo, hi = cell_boxes(cells.grid)
-    assert np.all(lo[index] <= positions) and np.all(positions <= hi[index])
-    sizes = np.diff(cells.entries[:int(np.prod(counts)) + 1])[np.unique(index)]
-    assert sizes.max() > 0 and np.median(sizes) < len(lights) / 2
+    entries = vertex_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
+    positions = transform_points(model_matrix(ground.transform), build_mesh(ground.mesh).positions)
+    assert entries[0] == len(positions) + 1  # one list per vertex
+    at = np.array([l.vector for l in lights])
+    strength = light_strengths(scene, ground, lights)
+    sizes = []
+    for vertex, position in enumerate(positions):
+        cut = np.setdiff1d(np.arange(len(lights)), list_of(entries, vertex))
+        distance = np.linalg.norm(at[cut] - position, axis=1)
+        bounds = strength[cut] * attenuation_maxima(scene, attenuations(lights)[cut], distance)
+        assert bounds.max(initial=0.0) <= LIGHT_EPSILON and bounds.sum() <= MANY_LIGHTS_TAIL, vertex
+        sizes.append(len(cut))
+    assert min(sizes) > 0 and np.median(len(lights) - np.array(sizes)) < len(lights) / 4
 
 
 def test_the_light_texture_renders_what_the_block_does(renderer):

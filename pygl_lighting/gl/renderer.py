@@ -23,6 +23,7 @@ from ..interface import (
     MeshField,
     ProgramInterface,
     interface_of,
+    is_builtin,
 )
 from ..model import Attribute, MeshSource, Scene, TextureMap
 from ..plan import DrawItem, RenderPlan, plan_render
@@ -419,7 +420,7 @@ def check_interface(program: moderngl.Program, variant: ShaderVariant) -> frozen
     the variant, otherwise."""
     members = {name: program[name] for name in program}
     active = ProgramInterface(
-        frozenset(n for n, m in members.items() if isinstance(m, moderngl.Attribute)),
+        frozenset(n for n, m in members.items() if isinstance(m, moderngl.Attribute) and not is_builtin(n)),
         frozenset(n for n, m in members.items() if isinstance(m, moderngl.Uniform)),
         frozenset(n for n, m in members.items() if isinstance(m, moderngl.UniformBlock)),
     )

@@ -28,7 +28,7 @@
 #include "pgl_config.glsl"
 #define PGL_STAGE_TERMS PGL_ALL_TERMS
 #include "pgl_parameters.glsl"
-// per vertex the object has one light list (pgl_light_list.glsl)
+// per vertex each vertex has its own light list (pgl_light_list.glsl)
 #define PGL_LIGHT_CLUSTERS 0
 #include "pgl_light_list.glsl"
 #include "pgl_lighting.glsl"
