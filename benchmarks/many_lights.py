@@ -9,7 +9,8 @@ Measured (run as ``.venv/bin/python benchmarks/many_lights.py [--size 1920x1080]
    same scene keeping only the 8 strongest lights of each object (``plan_render(strongest=8)``,
    the light block), the four cases interleaved round by round; the ratio of medians is the cost
    of rendering every light. Planning (the lists) is timed once, apart.
-2. the lights the lists hold: per covered pixel of the ground, its cluster's list length.
+2. the lights the lists hold: per covered pixel, its cluster's list length (per fragment), and per
+   vertex of every object, its list's length (per vertex; the light block's count where it has one).
 3. the light texture against the light block where the block holds every light: the shipped
    8-light and 3-light bench scenes, per fragment and per vertex, as rendered (the block) and with
    every lit object reading the texture (``plan_render(block_lights=0)``), interleaved.
@@ -36,6 +37,7 @@ import numpy as np  # noqa: E402
 from pygl_lighting.arguments import parse_size  # noqa: E402
 from pygl_lighting.bench.timing import FrameStats, interleave, time_frames  # noqa: E402
 from pygl_lighting.clusters import ClusterLists  # noqa: E402
+from pygl_lighting.geometry import build_mesh  # noqa: E402
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.interface import ClusterGrid  # noqa: E402
 from pygl_lighting.oracle import _reaching, interpolate, reference_image  # noqa: E402
@@ -84,6 +86,18 @@ def list_lengths(plan: RenderPlan, ids: np.ndarray, depth: np.ndarray) -> np.nda
         sizes = np.diff(lists.entries[:nx * ny * slices + 1])
         lengths[mine] = sizes[cluster[mine]]
     return lengths
+
+
+def vertex_list_lengths(plan: RenderPlan) -> np.ndarray:
+    """Per vertex of each draw of a per-vertex ``plan``, the lights it loops over: its own list's
+    length with the light texture, the block's count otherwise."""
+    lengths = []
+    for item in plan.items:
+        if item.light_list is None:
+            lengths.append(np.full(len(build_mesh(item.mesh).positions), item.variant.num_lights))
+        else:
+            lengths.append(np.diff(item.light_list[:item.light_list[0]]))  # entries 0..n: the n lists' offsets
+    return np.concatenate(lengths)
 
 
 def eye_depth(scene, ids: np.ndarray) -> np.ndarray:
@@ -188,6 +202,10 @@ def main() -> None:
     covered = frame.ids[..., 0] > 0
     print(f"lights in a covered pixel's list: mean {lengths[covered].mean():.2f}, "
           f"99th percentile {np.percentile(lengths[covered], 99):.0f}, max {lengths.max()}")
+    for name in ("per vertex, every light", "per vertex, 8 strongest per object"):
+        per_vertex = vertex_list_lengths(plans[name])
+        print(f"lights a vertex loops over, {name.removeprefix('per vertex, ')}: mean {per_vertex.mean():.2f}, "
+              f"99th percentile {np.percentile(per_vertex, 99):.0f}, max {per_vertex.max()}")
     rate, per_pixel, pixels = oracle_rate(scene, renderer, args.oracle_size)
     print(f"oracle at {args.oracle_size[0]}x{args.oracle_size[1]}: {pixels} covered pixels, "
           f"{per_pixel:.2f} lights evaluated a pixel, {rate / 1e6:.2f} M pixel-lights/s (one core)")

@@ -69,9 +69,10 @@ KNOBS: tuple[Knob, ...] = (
     Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
     Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot,
          "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
-    Knob("PGL_LIGHT_TEXTURE", 0, lambda v: int(v.light_texture),
+    Knob("PGL_LIGHT_TEXTURE", 0, lambda v: (2 if v.point_lights_only else 1) if v.light_texture else 0,
          "1: any number of lights of any type from `u_light_texture`, through the light lists of "
-         "`u_light_list` (per vertex the vertex's, per fragment its view cluster's); the `PGL_NUM_*_LIGHTS` must be 0"),
+         "`u_light_list` (per vertex the vertex's, per fragment its view cluster's); 2: the same, every light "
+         "a point light (the loop's directional and cone paths compile away); the `PGL_NUM_*_LIGHTS` must be 0"),
     Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
          "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
     Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from typing import Literal
 
@@ -57,6 +57,7 @@ class ShaderVariant:
     num_point: int = 1
     num_spot: int = 0
     light_texture: bool = False  # the lights (any number) from the light texture, through light lists
+    point_lights_only: bool = False  # with light_texture: every light that can light the object is a point light
     emission_source: SourceKind | None = "object"
     ambient_source: SourceKind | None = "object"
     diffuse_source: SourceKind | None = "object"
@@ -126,7 +127,8 @@ class ShaderVariant:
 
 def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
-               modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False) -> ShaderVariant:
+               modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False,
+               point_lights_only: bool = False) -> ShaderVariant:
     """The variant for these settings with everything that cannot change the result left out:
     diffuse and specular need a light; lights need a term that uses them; shininess, the specular
     model and the viewer exist only with specular, the attenuation form only with positional
@@ -134,7 +136,8 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     clamp (the texture's modulation, or per-vertex clamping followed by interpolation); hybrid
     shading without a specular term is per-vertex shading.
     ``lights`` = (directional, point, spot) counts, all 0 with ``light_texture`` (any number of
-    lights of any type, from the light texture); ``sources`` a term's source or None (off)."""
+    lights of any type, from the light texture; with ``point_lights_only``, of point lights);
+    ``sources`` a term's source or None (off)."""
     on = dict(sources)
     if light_texture:
         if shading == "hybrid":
@@ -152,6 +155,7 @@ def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[Mat
     nd, np_, ns = lights
     return ShaderVariant(
         shading=shading, num_directional=nd, num_point=np_, num_spot=ns, light_texture=light_texture,
+        point_lights_only=light_texture and point_lights_only,
         **{f"{term}_source": on[term] for term in MATERIAL_TERMS},
         specular_model=specular_model if specular else None,
         attenuation_clamp=attenuation_clamp if np_ + ns or light_texture else None,
@@ -205,7 +209,8 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly, or under
     ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips): up to
     ``block_lights`` (at most MAX_LIGHTS) from the light block with compile-time counts (the
-    faster loops), more from the light texture."""
+    faster loops), more from the light texture (its point-light-only form where every light that can
+    light ``obj`` is a point light: the light lists draw from all of them)."""
     on = _terms(scene, obj)
     lights = active_lights(scene, obj) if lights is None else lights
     return normalized(
@@ -213,7 +218,8 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
-        light_texture=len(lights) > min(block_lights, MAX_LIGHTS))
+        light_texture=len(lights) > min(block_lights, MAX_LIGHTS),
+        point_lights_only=all(l.type == "positional" and not l.is_spot for l in active_lights(scene, obj)))
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
@@ -254,12 +260,13 @@ def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, 
 @cache
 def light_structure_variants() -> tuple[ShaderVariant, ...]:
     """Every light structure ``variant_for`` can return per fragment and per vertex, with every
-    material term from the object: all light counts of the block and the light texture, specular
-    models, viewers, attenuation forms and term subsets."""
+    material term from the object: all light counts of the block and both forms of the light
+    texture, specular models, viewers, attenuation forms and term subsets."""
     counts: list[tuple[int, int, int] | None] = [
         (nd, np_, ns) for nd, np_, ns in itertools.product(range(MAX_LIGHTS + 1), repeat=3)
         if nd + np_ + ns <= MAX_LIGHTS]
-    return _distinct(_structures(("fragment", "vertex"), [*counts, None]))
+    structures = _distinct(_structures(("fragment", "vertex"), [*counts, None]))
+    return structures + tuple(replace(v, point_lights_only=True) for v in structures if v.light_texture)
 
 
 @cache

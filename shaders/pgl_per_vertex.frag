@@ -23,7 +23,8 @@
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
 //   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
 //                              looping over a list of them in u_light_list (pgl_light_list.glsl);
-//                              the PGL_NUM_*_LIGHTS must then be 0
+//                              2: the same, every light a point light (faster loops); the
+//                              PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -120,8 +121,8 @@
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
-#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
-#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#if PGL_LIGHT_TEXTURE != 0 && ((PGL_LIGHT_TEXTURE != 1 && PGL_LIGHT_TEXTURE != 2) || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0, 1 or 2, and with 1 or 2 every PGL_NUM_*_LIGHTS must be 0"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"

@@ -33,7 +33,8 @@
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
 //   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
 //                              looping over a list of them in u_light_list (pgl_light_list.glsl);
-//                              the PGL_NUM_*_LIGHTS must then be 0
+//                              2: the same, every light a point light (faster loops); the
+//                              PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -130,8 +131,8 @@
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
-#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
-#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#if PGL_LIGHT_TEXTURE != 0 && ((PGL_LIGHT_TEXTURE != 1 && PGL_LIGHT_TEXTURE != 2) || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0, 1 or 2, and with 1 or 2 every PGL_NUM_*_LIGHTS must be 0"
 #endif
 #if PGL_SPECULAR_MODEL != PGL_PHONG && PGL_SPECULAR_MODEL != PGL_BLINN_PHONG
 #error "pygl_lighting: PGL_SPECULAR_MODEL must be PGL_PHONG or PGL_BLINN_PHONG"
@@ -213,7 +214,8 @@ layout(std140) uniform pgl_LightBlock {
 #define PGL_LIGHT_CLUSTERS 0
 // ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
 //
-// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop); otherwise the
+// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop; with 2 every light
+// is a point light, and the loop's paths for the other types compile away); otherwise the
 // lights are the uniform block's u_light[] (pgl_parameters.glsl), looped over with compile-time
 // counts. Textures, not a block or a buffer texture, because they work unchanged in GL 3.3 core
 // and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
@@ -275,14 +277,24 @@ pgl_LightSourceParameters pgl_fetch_light(int index)
     vec4 ambient = pgl_light_texel(index, 1);
     vec4 diffuse = pgl_light_texel(index, 2);
     vec4 specular = pgl_light_texel(index, 3);
-    bool directional = position.w > 1.0;
     vec4 spot = vec4(0.0);
+#if PGL_LIGHT_TEXTURE == 2
+    // Point lights only: position.w 1 and the cutoff's cosine -1 (180 degrees) as constants, so
+    // that the compiler drops the loop's directional and cone paths (llvmpipe runs both sides of
+    // a branch its lanes take apart) and this fetch of the spot texel.
+    float w = 1.0;
+    float cos_cutoff = -1.0;
+#else
+    bool directional = position.w > 1.0;
+    float w = directional ? 0.0 : 1.0;
+    float cos_cutoff = position.w;
     if (!directional && position.w >= 0.0) {
         spot = pgl_light_texel(index, 4);
     }
+#endif
     return pgl_LightSourceParameters(vec4(ambient.rgb, 1.0), vec4(diffuse.rgb, 1.0), vec4(specular.rgb, 1.0),
-                                     vec4(position.xyz, directional ? 0.0 : 1.0), spot.xyz, spot.w,
-                                     position.w, ambient.w, diffuse.w, specular.w);
+                                     vec4(position.xyz, w), spot.xyz, spot.w, cos_cutoff, ambient.w, diffuse.w,
+                                     specular.w);
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:

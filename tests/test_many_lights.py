@@ -33,6 +33,7 @@ from pygl_lighting.interface import (
     LIGHT_TEXTURE_LAYOUT,
     LIST_ROW,
     ClusterGrid,
+    defines,
 )
 from pygl_lighting.model import Light
 from pygl_lighting.oracle import interpolate, reference_image
@@ -61,6 +62,7 @@ def test_many_lights_pass_check_against_every_light(renderer, shading, count, qu
     assert plan is not None and plan.light_texels is not None
     ground = next(item for item in plan.items if item.name == "ground")
     assert ground.variant.light_texture and ground.variant.num_lights == 0 and ground.lights == b""
+    assert ground.variant.point_lights_only and defines(ground.variant)["PGL_LIGHT_TEXTURE"] == 2  # lamps only
     if quadratic == GENTLE:
         assert check.frame.color[..., :3].max() > 0.2  # the lamps light the ground
 
@@ -210,7 +212,8 @@ def test_the_light_texture_renders_what_the_block_does(renderer):
     scene = replace(lamps, lights=lights)
     block = renderer.render_plan(plan_render(scene, SIZE))
     texture_plan = plan_render(scene, SIZE, block_lights=0)
-    assert all(item.variant.light_texture for item in texture_plan.items)
+    assert all(item.variant.light_texture and not item.variant.point_lights_only for item in texture_plan.items)
+    assert {defines(item.variant)["PGL_LIGHT_TEXTURE"] for item in texture_plan.items} == {1}
     assert np.abs(renderer.render_plan(texture_plan).color - block.color).max() < 2e-5
 
 

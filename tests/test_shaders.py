@@ -75,10 +75,11 @@ def test_define_flags_as_a_foreign_app_would_pass_them(pair, pack):
     assert _validate(*(shader_dir() / f"{pack}{name}" for name in pair), defines=d) == ""
 
 
+@pytest.mark.parametrize("form", [1, 2], ids=("any-type", "point-lights"))
 @pytest.mark.parametrize("pack", PACKS, ids=("glsl330", "glsl300es"))
 @pytest.mark.parametrize("pair", PAIRS, ids=lambda pair: pair[0].split(".")[0])
-def test_the_light_texture_as_a_foreign_app_would_ask_for_it(pair, pack):
-    d = ("-DPGL_LIGHT_TEXTURE=1", "-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POINT_LIGHTS=0")
+def test_the_light_texture_as_a_foreign_app_would_ask_for_it(pair, pack, form):
+    d = (f"-DPGL_LIGHT_TEXTURE={form}", "-DPGL_NUM_DIRECTIONAL_LIGHTS=0", "-DPGL_NUM_POINT_LIGHTS=0")
     output = _validate(*(shader_dir() / f"{pack}{name}" for name in pair), defines=d)
     if pair == SHADER_PAIRS["hybrid"]:  # the hybrid pair reads the light block alone, and says so
         assert "the hybrid pair reads at most 8 lights" in output
@@ -107,7 +108,10 @@ def test_bad_knob_values_stop_compilation_with_a_message():
         out = _validate(shader_dir() / name, defines=("-DPGL_NUM_POINT_LIGHTS=8",))
         assert "at most 8 lights" in out, name
         out = _validate(shader_dir() / name, defines=("-DPGL_LIGHT_TEXTURE=1",))  # the default counts are 1, 1, 0
-        assert "with 1 every PGL_NUM_*_LIGHTS must be 0" in out, name
+        assert "with 1 or 2 every PGL_NUM_*_LIGHTS must be 0" in out, name
+        out = _validate(shader_dir() / name, defines=("-DPGL_LIGHT_TEXTURE=3", "-DPGL_NUM_DIRECTIONAL_LIGHTS=0",
+                                                      "-DPGL_NUM_POINT_LIGHTS=0"))
+        assert "PGL_LIGHT_TEXTURE must be 0, 1 or 2" in out, name
     for pack in PACKS:
         out = _validate(shader_dir() / f"{pack}pgl_per_fragment.frag", defines=("-DPGL_SPECULAR_MODEL=3",))
         assert "PGL_SPECULAR_MODEL must be" in out
@@ -127,12 +131,12 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant, pack: str = 
 def test_every_host_variant_compiles(tmp_path, pack, stride):
     """Each stage of every variant of the three families (every light structure; every material and
     texture configuration; the hybrid's spread), compiled by glslangValidator in batches (one
-    process compiles many files, each on its own), so that all 123,792 take about two minutes. The
+    process compiles many files, each on its own), so that all 124,400 take about two minutes. The
     ES files are the same text with a fixed head, so every 8th variant of each family stands for them."""
     variants = list(all_variants())
     # shaders/README.md quotes these counts.
     counts = (len(light_structure_variants()), len(material_variants()), len(hybrid_variants()))
-    assert counts == (97920, 17200, 8672)
+    assert counts == (98528, 17200, 8672)
     assert len(set(variants)) == len(variants) == sum(counts)
     variants = variants[::stride]
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]

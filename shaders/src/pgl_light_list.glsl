@@ -1,6 +1,7 @@
 // ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
 //
-// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop); otherwise the
+// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop; with 2 every light
+// is a point light, and the loop's paths for the other types compile away); otherwise the
 // lights are the uniform block's u_light[] (pgl_parameters.glsl), looped over with compile-time
 // counts. Textures, not a block or a buffer texture, because they work unchanged in GL 3.3 core
 // and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
@@ -62,14 +63,24 @@ pgl_LightSourceParameters pgl_fetch_light(int index)
     vec4 ambient = pgl_light_texel(index, 1);
     vec4 diffuse = pgl_light_texel(index, 2);
     vec4 specular = pgl_light_texel(index, 3);
-    bool directional = position.w > 1.0;
     vec4 spot = vec4(0.0);
+#if PGL_LIGHT_TEXTURE == 2
+    // Point lights only: position.w 1 and the cutoff's cosine -1 (180 degrees) as constants, so
+    // that the compiler drops the loop's directional and cone paths (llvmpipe runs both sides of
+    // a branch its lanes take apart) and this fetch of the spot texel.
+    float w = 1.0;
+    float cos_cutoff = -1.0;
+#else
+    bool directional = position.w > 1.0;
+    float w = directional ? 0.0 : 1.0;
+    float cos_cutoff = position.w;
     if (!directional && position.w >= 0.0) {
         spot = pgl_light_texel(index, 4);
     }
+#endif
     return pgl_LightSourceParameters(vec4(ambient.rgb, 1.0), vec4(diffuse.rgb, 1.0), vec4(specular.rgb, 1.0),
-                                     vec4(position.xyz, directional ? 0.0 : 1.0), spot.xyz, spot.w,
-                                     position.w, ambient.w, diffuse.w, specular.w);
+                                     vec4(position.xyz, w), spot.xyz, spot.w, cos_cutoff, ambient.w, diffuse.w,
+                                     specular.w);
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
