@@ -93,21 +93,12 @@ def attenuation_maxima(scene: Scene, c: np.ndarray, distance: np.ndarray) -> np.
         return np.where(denominator <= 0.0, np.inf, 1.0 / np.where(denominator <= 0.0, 1.0, denominator))
 
 
-def _spot_max(light: Light, to_centre: np.ndarray, distance: float, radius: float) -> float:
-    if not light.is_spot or distance <= radius:
-        return 1.0
-    axis = np.asarray(light.spot_direction, np.float64)
-    cosine = float(np.dot(to_centre, axis) / (distance * np.linalg.norm(axis)))
-    theta_min = max(0.0, math.acos(max(-1.0, min(1.0, cosine))) - math.asin(radius / distance) - _CONE_MARGIN_RAD)
-    if theta_min > math.radians(light.spot_cutoff_deg):
-        return 0.0
-    return max(math.cos(theta_min), 0.0) ** light.spot_exponent if light.spot_exponent else 1.0
-
-
 def cone_maxima(lights: tuple[Light, ...], space: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Per sphere (``centres`` (b, 3), ``radii`` (b,), in the space ``space`` (4, 4), a rigid motion,
     maps world space to) and light, the spot factor's largest value over the sphere (b, lights):
-    ``_spot_max`` for many spheres at once (1 without a cone, 0 where the sphere lies outside it)."""
+    cos(theta_min)^e, theta_min the smallest angle between the cone's axis and the sphere less
+    _CONE_MARGIN_RAD; 1 without a cone or where the sphere holds the light, 0 where the sphere
+    lies outside the cone."""
     maxima = np.ones((len(centres), len(lights)))
     spots = [i for i, light in enumerate(lights) if light.is_spot]
     if not spots:
@@ -153,11 +144,7 @@ def light_strengths(scene: Scene, obj: SceneObject, lights: tuple[Light, ...]) -
 def spot_maxima(obj: SceneObject, lights: tuple[Light, ...]) -> np.ndarray:
     """Per light, its spot factor's largest value over ``obj``'s bounding sphere (1 without a cone)."""
     centre, radius = bounding_sphere(obj)
-    maxima = np.ones(len(lights))
-    for i, light in enumerate(lights):
-        if light.is_spot:
-            to_centre = centre - np.asarray(light.vector, np.float64)
-            maxima[i] = _spot_max(light, to_centre, float(np.linalg.norm(to_centre)), radius)
+    maxima: np.ndarray = cone_maxima(lights, np.eye(4), centre[None], np.array([radius]))[0]
     return maxima
 
 

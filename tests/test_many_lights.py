@@ -241,9 +241,11 @@ def test_hybrid_shading_takes_at_most_eight_lights(tmp_path):
                    light_texture=True)
 
 
-def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
-    """culling.cone_maxima (clusters, the oracle) gives _spot_max's value sphere by sphere."""
-    from pygl_lighting.culling import _spot_max, cone_maxima
+def test_the_cone_bound_holds_over_each_sphere_and_is_nearly_reached():
+    """culling.cone_maxima (the lists, the oracle, an object's bound) against the spot factor at
+    points of each sphere (its centre and 4000 on its surface): never below it, and close to its
+    largest one (the angular margin and the sampling apart)."""
+    from pygl_lighting.culling import cone_maxima
 
     rng = np.random.default_rng(7)
     lights = tuple(Light(type="positional", vector=tuple(rng.uniform(-2, 2, 3)),
@@ -252,10 +254,19 @@ def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
     lights += (Light(type="positional", vector=(0.0, 1.0, 0.0)),)  # no cone: 1 everywhere
     centres, radii = rng.uniform(-3, 3, (40, 3)), rng.uniform(0.01, 1.5, 40)
     got = cone_maxima(lights, np.eye(4), centres, radii)
-    expected = [[_spot_max(l, c - np.asarray(l.vector), float(np.linalg.norm(c - np.asarray(l.vector))), r)
-                 for l in lights] for c, r in zip(centres, radii)]
-    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15)
-    assert (got == 0.0).any() and (got[:, :-1] == 1.0).any()  # the last light has no cone
+    surface = rng.normal(size=(4000, 3))
+    surface /= np.linalg.norm(surface, axis=1, keepdims=True)
+    sampled = np.ones_like(got)
+    for k, light in enumerate(lights[:-1]):
+        axis = np.asarray(light.spot_direction) / np.linalg.norm(light.spot_direction)
+        for b, (centre, radius) in enumerate(zip(centres, radii)):
+            to_points = np.concatenate([centre[None], centre + radius * surface]) - np.asarray(light.vector)
+            cosine = to_points @ axis / np.linalg.norm(to_points, axis=1)
+            inside = cosine >= np.cos(np.radians(light.spot_cutoff_deg))
+            sampled[b, k] = np.where(inside, np.maximum(cosine, 0.0) ** light.spot_exponent, 0.0).max()
+    assert np.all(got >= sampled - 1e-12)
+    assert np.median(got - sampled) < 0.01 and (got - sampled).max() < 0.05
+    assert (got == 0.0).any() and (got[:, :-1] == 1.0).any() and np.all(got[:, -1] == 1.0)
 
 
 @pytest.mark.parametrize("shading", ["fragment", "vertex"])
