@@ -57,7 +57,7 @@ class ShaderVariant:
     num_point: int = 1
     num_spot: int = 0
     light_texture: bool = False  # the lights (any number) from the light texture, through light lists
-    point_lights_only: bool = False  # with light_texture: every light that can light the object is a point light
+    point_lights_only: bool = False  # with light_texture: every light of the scene is a point light
     emission_source: SourceKind | None = "object"
     ambient_source: SourceKind | None = "object"
     diffuse_source: SourceKind | None = "object"
@@ -209,8 +209,8 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     """The smallest variant that renders ``obj`` under ``scene``'s lights exactly, or under
     ``lights`` (a subset of ``active_lights``, e.g. without the ones culling skips): up to
     ``block_lights`` (at most MAX_LIGHTS) from the light block with compile-time counts (the
-    faster loops), more from the light texture (its point-light-only form where every light that can
-    light ``obj`` is a point light: the light lists draw from all of them)."""
+    faster loops), more from the light texture (its point-light form where every light of the scene
+    is a point light: the light lists may hold any light that can light ``obj``, not only ``lights``)."""
     on = _terms(scene, obj)
     lights = active_lights(scene, obj) if lights is None else lights
     return normalized(
@@ -219,7 +219,7 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
         modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
         light_texture=len(lights) > min(block_lights, MAX_LIGHTS),
-        point_lights_only=all(l.type == "positional" and not l.is_spot for l in active_lights(scene, obj)))
+        point_lights_only=all(l.type == "positional" and not l.is_spot for l in scene.lights))
 
 
 def _distinct(variants: Iterable[ShaderVariant]) -> tuple[ShaderVariant, ...]:
