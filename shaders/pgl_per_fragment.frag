@@ -23,7 +23,8 @@
 //   PGL_NUM_SPOT_LIGHTS        [0]   0..8 spotlights (positional, with a cone); at most 8 lights in all
 //   PGL_LIGHT_TEXTURE [0]      1: any number of lights of any type from u_light_texture, each stage
 //                              looping over a list of them in u_light_list (pgl_light_list.glsl);
-//                              the PGL_NUM_*_LIGHTS must then be 0
+//                              2: the same, every light a point light (faster loops); the
+//                              PGL_NUM_*_LIGHTS must then be 0
 //   PGL_LOCAL_VIEWER [1]       1: V = normalize(eye - P) (the lecture); 0: V = (0, 0, 1) in eye
 //                              space, OpenGL's default viewer at infinity
 //   PGL_SPECULAR_MODEL  [PGL_BLINN_PHONG]   PGL_PHONG (1) or PGL_BLINN_PHONG (2)
@@ -143,8 +144,8 @@
 #if PGL_NUM_DIRECTIONAL_LIGHTS < 0 || PGL_NUM_POINT_LIGHTS < 0 || PGL_NUM_SPOT_LIGHTS < 0 || PGL_NUM_LIGHTS > 8
 #error "pygl_lighting: light counts must be >= 0 and at most 8 lights in all"
 #endif
-#if PGL_LIGHT_TEXTURE != 0 && (PGL_LIGHT_TEXTURE != 1 || PGL_NUM_LIGHTS > 0)
-#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0 or 1, and with 1 every PGL_NUM_*_LIGHTS must be 0"
+#if PGL_LIGHT_TEXTURE != 0 && ((PGL_LIGHT_TEXTURE != 1 && PGL_LIGHT_TEXTURE != 2) || PGL_NUM_LIGHTS > 0)
+#error "pygl_lighting: PGL_LIGHT_TEXTURE must be 0, 1 or 2, and with 1 or 2 every PGL_NUM_*_LIGHTS must be 0"
 #endif
 #if PGL_LIGHT_ATTENUATION < 0 || PGL_LIGHT_ATTENUATION > 2 || (PGL_LIGHT_ATTENUATION == 2 && PGL_LIGHT_TEXTURE)
 #error "pygl_lighting: PGL_LIGHT_ATTENUATION must be 0, 1 or 2, and 2 (one attenuation, from the light block) not with PGL_LIGHT_TEXTURE"
@@ -232,7 +233,8 @@ layout(std140) uniform pgl_LightBlock {
 #define PGL_LIGHT_CLUSTERS PGL_LIGHT_TEXTURE
 // ---- pgl_light_list.glsl: many lights, from a texture through light lists (pygl_lighting) ------
 //
-// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop); otherwise the
+// Only with PGL_LIGHT_TEXTURE (any number of lights, of any type, in one loop; with 2 every light
+// is a point light, and the loop's paths for the other types compile away); otherwise the
 // lights are the uniform block's u_light[] (pgl_parameters.glsl), looped over with compile-time
 // counts. Textures, not a block or a buffer texture, because they work unchanged in GL 3.3 core
 // and in WebGL2 (which has no texture buffers), and hold far more than a block's 16 KiB.
@@ -249,10 +251,10 @@ layout(std140) uniform pgl_LightBlock {
 //       of the view: a screen tile of u_light_tile_size pixels square times a slice of eye-space
 //       depth; u_light_clusters holds the counts (tiles across, tiles up, depth slices) and
 //       u_light_depths = (z0, s) with slice floor(s * log(depth / z0)). Per vertex there is one
-//       per cell of the object's eye-space box: u_light_cells cells along x, y, z, eye-space P in
-//       cell floor((P - u_light_cell_origin) * u_light_cell_scale). The host leaves a light out of
-//       a list only where it proved that the light cannot change a point of that cluster or cell
-//       by more than 1e-7, and all it leaves out by more than 4e-6 (pygl_lighting.clusters).
+//       per vertex of the object's vertex buffer, list gl_VertexID. The host leaves a light out
+//       of a list only where it proved that the light cannot change a point of that cluster (or
+//       that vertex) by more than 1e-7, and all it leaves out by more than 4e-6
+//       (pygl_lighting.clusters).
 
 #if PGL_LIGHT_TEXTURE
 #define PGL_LIGHT_TEXELS 5
@@ -266,10 +268,6 @@ uniform isampler2D u_light_list;
 uniform ivec3 u_light_clusters;
 uniform int u_light_tile_size;
 uniform vec2 u_light_depths;
-#else
-uniform ivec3 u_light_cells;
-uniform vec3 u_light_cell_origin;
-uniform vec3 u_light_cell_scale;
 #endif
 
 // Rows of powers of two, so that the texel coordinates are masks and shifts, not divisions.
@@ -298,18 +296,28 @@ pgl_LightSourceParameters pgl_fetch_light(int index)
     vec4 ambient = pgl_light_texel(index, 1);
     vec4 diffuse = pgl_light_texel(index, 2);
     vec4 specular = pgl_light_texel(index, 3);
-    bool directional = position.w > 1.0;
     vec4 spot = vec4(0.0);
+#if PGL_LIGHT_TEXTURE == 2
+    // Point lights only: position.w 1 and the cutoff's cosine -1 (180 degrees) as constants, so
+    // that the compiler drops the loop's directional and cone paths (llvmpipe runs both sides of
+    // a branch its lanes take apart) and this fetch of the spot texel.
+    float w = 1.0;
+    float cos_cutoff = -1.0;
+#else
+    bool directional = position.w > 1.0;
+    float w = directional ? 0.0 : 1.0;
+    float cos_cutoff = position.w;
     if (!directional && position.w >= 0.0) {
         spot = pgl_light_texel(index, 4);
     }
+#endif
     return pgl_LightSourceParameters(vec4(ambient.rgb, 1.0), vec4(diffuse.rgb, 1.0), vec4(specular.rgb, 1.0),
-                                     vec4(position.xyz, directional ? 0.0 : 1.0), spot.xyz, spot.w,
-                                     position.w, ambient.w, diffuse.w, specular.w);
+                                     vec4(position.xyz, w), spot.xyz, spot.w, cos_cutoff, ambient.w, diffuse.w,
+                                     specular.w);
 }
 
 /// The entries [x, y) of the list of lights that may reach the point at eye-space position P:
-/// its cluster's per fragment, its cell's per vertex.
+/// its cluster's per fragment; per vertex, the vertex's own (P is not needed).
 ivec2 pgl_light_range(vec3 P)
 {
 #if PGL_LIGHT_CLUSTERS
@@ -319,9 +327,7 @@ ivec2 pgl_light_range(vec3 P)
     int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
     return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
 #else
-    ivec3 cell = clamp(ivec3(floor((P - u_light_cell_origin) * u_light_cell_scale)), ivec3(0), u_light_cells - 1);
-    int index = (cell.z * u_light_cells.y + cell.y) * u_light_cells.x + cell.x;
-    return ivec2(pgl_list_entry(index), pgl_list_entry(index + 1));
+    return ivec2(pgl_list_entry(gl_VertexID), pgl_list_entry(gl_VertexID + 1));
 #endif
 }
 #endif

@@ -1,4 +1,4 @@
-"""More lights than the light block holds: the light texture with per-object (per vertex) and
+"""More lights than the light block holds: the light texture with per-vertex (each vertex its own) and
 clustered (per fragment) light lists, proven by the oracle of every light."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ import pytest
 
 from pygl_lighting.clusters import (
     ClusterLists,
-    cell_boxes,
-    cell_lists,
     cluster_boxes,
     cluster_lists,
     light_list_entries,
+    list_of,
+    vertex_lists,
 )
 from pygl_lighting.culling import (
     LIGHT_EPSILON,
@@ -33,6 +33,7 @@ from pygl_lighting.interface import (
     LIGHT_TEXTURE_LAYOUT,
     LIST_ROW,
     ClusterGrid,
+    defines,
 )
 from pygl_lighting.model import Light
 from pygl_lighting.oracle import interpolate, reference_image
@@ -61,6 +62,7 @@ def test_many_lights_pass_check_against_every_light(renderer, shading, count, qu
     assert plan is not None and plan.light_texels is not None
     ground = next(item for item in plan.items if item.name == "ground")
     assert ground.variant.light_texture and ground.variant.num_lights == 0 and ground.lights == b""
+    assert ground.variant.point_lights_only and defines(ground.variant)["PGL_LIGHT_TEXTURE"] == 2  # lamps only
     if quadratic == GENTLE:
         assert check.frame.color[..., :3].max() > 0.2  # the lamps light the ground
 
@@ -177,22 +179,27 @@ def test_exported_hosts_keep_the_light_block_and_refuse_more_lights():
         web_scene(lamp_grid_scene(9), SIZE)
 
 
-def test_every_vertex_lies_in_the_box_of_its_cell():
-    """Per vertex, the cell the vertex shader finds from the eye-space position holds it, and the
-    steep lamps leave most cells short lists."""
+def test_each_vertex_list_cuts_only_lights_below_epsilon_at_its_vertex():
+    """Per vertex, list i is vertex i's (the vertex shader's gl_VertexID): the lights it leaves out
+    are each at most epsilon at that vertex and sum to at most the tail, and the steep lamps leave
+    most vertices short lists."""
     scene = lamp_grid_scene(64, quadratic=STEEP, shading="vertex")
     ground = scene.objects[0]
     view = view_matrix(scene.camera)
     lights = active_lights(scene, ground)
-    cells = cell_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
-    positions = transform_points(view @ model_matrix(ground.transform), build_mesh(ground.mesh).positions)
-    counts, origin, scale = np.array(cells.grid.counts), np.array(cells.grid.origin), np.array(cells.grid.scale)
-    cell = np.clip(np.floor((positions - origin) * scale).astype(int), 0, counts - 1)
-    index = (cell[:, 2] * counts[1] + cell[:, 1]) * counts[0] + cell[:, 0]
-    lo, hi = cell_boxes(cells.grid)
-    assert np.all(lo[index] <= positions) and np.all(positions <= hi[index])
-    sizes = np.diff(cells.entries[:int(np.prod(counts)) + 1])[np.unique(index)]
-    assert sizes.max() > 0 and np.median(sizes) < len(lights) / 2
+    entries = vertex_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
+    positions = transform_points(model_matrix(ground.transform), build_mesh(ground.mesh).positions)
+    assert entries[0] == len(positions) + 1  # one list per vertex
+    at = np.array([l.vector for l in lights])
+    strength = light_strengths(scene, ground, lights)
+    sizes = []
+    for vertex, position in enumerate(positions):
+        cut = np.setdiff1d(np.arange(len(lights)), list_of(entries, vertex))
+        distance = np.linalg.norm(at[cut] - position, axis=1)
+        bounds = strength[cut] * attenuation_maxima(scene, attenuations(lights)[cut], distance)
+        assert bounds.max(initial=0.0) <= LIGHT_EPSILON and bounds.sum() <= MANY_LIGHTS_TAIL, vertex
+        sizes.append(len(cut))
+    assert min(sizes) > 0 and np.median(len(lights) - np.array(sizes)) < len(lights) / 4
 
 
 def test_the_light_texture_renders_what_the_block_does(renderer):
@@ -205,7 +212,8 @@ def test_the_light_texture_renders_what_the_block_does(renderer):
     scene = replace(lamps, lights=lights)
     block = renderer.render_plan(plan_render(scene, SIZE))
     texture_plan = plan_render(scene, SIZE, block_lights=0)
-    assert all(item.variant.light_texture for item in texture_plan.items)
+    assert all(item.variant.light_texture and not item.variant.point_lights_only for item in texture_plan.items)
+    assert {defines(item.variant)["PGL_LIGHT_TEXTURE"] for item in texture_plan.items} == {1}
     assert np.abs(renderer.render_plan(texture_plan).color - block.color).max() < 2e-5
 
 
@@ -233,9 +241,11 @@ def test_hybrid_shading_takes_at_most_eight_lights(tmp_path):
                    light_texture=True)
 
 
-def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
-    """culling.cone_maxima (clusters, the oracle) gives _spot_max's value sphere by sphere."""
-    from pygl_lighting.culling import _spot_max, cone_maxima
+def test_the_cone_bound_holds_over_each_sphere_and_is_nearly_reached():
+    """culling.cone_maxima (the lists, the oracle, an object's bound) against the spot factor at
+    points of each sphere (its centre and 4000 on its surface): never below it, and close to its
+    largest one (the angular margin and the sampling apart)."""
+    from pygl_lighting.culling import cone_maxima
 
     rng = np.random.default_rng(7)
     lights = tuple(Light(type="positional", vector=tuple(rng.uniform(-2, 2, 3)),
@@ -244,10 +254,19 @@ def test_the_cone_bound_of_many_spheres_is_the_cone_bound_of_each():
     lights += (Light(type="positional", vector=(0.0, 1.0, 0.0)),)  # no cone: 1 everywhere
     centres, radii = rng.uniform(-3, 3, (40, 3)), rng.uniform(0.01, 1.5, 40)
     got = cone_maxima(lights, np.eye(4), centres, radii)
-    expected = [[_spot_max(l, c - np.asarray(l.vector), float(np.linalg.norm(c - np.asarray(l.vector))), r)
-                 for l in lights] for c, r in zip(centres, radii)]
-    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15)
-    assert (got == 0.0).any() and (got[:, :-1] == 1.0).any()  # the last light has no cone
+    surface = rng.normal(size=(4000, 3))
+    surface /= np.linalg.norm(surface, axis=1, keepdims=True)
+    sampled = np.ones_like(got)
+    for k, light in enumerate(lights[:-1]):
+        axis = np.asarray(light.spot_direction) / np.linalg.norm(light.spot_direction)
+        for b, (centre, radius) in enumerate(zip(centres, radii)):
+            to_points = np.concatenate([centre[None], centre + radius * surface]) - np.asarray(light.vector)
+            cosine = to_points @ axis / np.linalg.norm(to_points, axis=1)
+            inside = cosine >= np.cos(np.radians(light.spot_cutoff_deg))
+            sampled[b, k] = np.where(inside, np.maximum(cosine, 0.0) ** light.spot_exponent, 0.0).max()
+    assert np.all(got >= sampled - 1e-12)
+    assert np.median(got - sampled) < 0.01 and (got - sampled).max() < 0.05
+    assert (got == 0.0).any() and (got[:, :-1] == 1.0).any() and np.all(got[:, -1] == 1.0)
 
 
 @pytest.mark.parametrize("shading", ["fragment", "vertex"])
