@@ -225,3 +225,30 @@ def test_the_shader_pack_a_b_runs_end_to_end_and_refuses_a_folder_without_the_pa
     assert result.stderr.strip().splitlines() == [
         "shader_ab.py: empty: not a shader pack (no pgl_per_fragment.vert, pgl_per_fragment.frag, pgl_per_vertex.vert, "
         "pgl_per_vertex.frag, pgl_hybrid.vert, pgl_hybrid.frag)"]
+
+
+def test_a_case_beyond_the_gl_limits_is_unsupported_not_an_abort(monkeypatch):
+    """A render the GL cannot hold (say, light lists past GL_MAX_TEXTURE_SIZE) makes that case
+    "unsupported" with the renderer's reason; the worker goes on serving the others."""
+    import multiprocessing
+
+    from pygl_lighting.bench import engines, workers
+    from pygl_lighting.errors import RenderError
+
+    class TooBig:
+        def info(self) -> str:
+            return "a renderer with small limits"
+
+        def unsupported(self, scene) -> str | None:
+            return None
+
+        def image(self, scene, size):
+            raise RenderError("object 0's light lists need a 1024x16658 texture, more than this GL's 16384")
+
+    monkeypatch.setattr(engines, "open_engine", lambda name: TooBig())
+    parent, child = multiprocessing.Pipe()
+    parent.send(("prepare", "key", load_scene(), (8, 8)))
+    parent.send(("stop",))
+    workers._serve(child, "ours")
+    assert parent.recv() == ("ready", "a renderer with small limits")
+    assert parent.recv() == ("unsupported", "object 0's light lists need a 1024x16658 texture, more than this GL's 16384")

@@ -147,6 +147,8 @@ def _prepare(scenes: list[BenchScene], cases: list[Case], processes: dict[str, E
                 result.status, result.reason = "unsupported", detail
             elif case.reproduces is None:
                 ours_images[case.name] = detail
+            elif case.reproduces not in ours_images:
+                result.status, result.reason = "unsupported", f"{case.reproduces} did not render"
             else:
                 ours, objects = ours_images[case.reproduces]
                 result.difference = image_difference(ours, objects, detail[0], scene.background)

@@ -15,7 +15,7 @@ from functools import partial
 from multiprocessing.connection import Connection
 from typing import Any
 
-from ..errors import PglError
+from ..errors import PglError, RenderError
 from ..model import Scene
 from . import BenchError
 from .timing import time_frames
@@ -96,7 +96,10 @@ def _serve(connection: Connection, engine_name: str) -> None:
                 _, key, scene, size = request
                 cases[key] = (scene, size)
                 reason = engine.unsupported(scene)
-                images = None if reason else (engine.image(scene, size), engine.objects(scene, size))
+                try:
+                    images = None if reason else (engine.image(scene, size), engine.objects(scene, size))
+                except RenderError as exc:  # beyond this GL's limits (e.g. the light lists' texture)
+                    reason, images = str(exc), None
                 connection.send(("unsupported", reason) if reason else ("image", images))
             else:
                 _, key, frames = request
