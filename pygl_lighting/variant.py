@@ -304,20 +304,19 @@ _HYBRID_LIGHT_COUNTS: tuple[tuple[int, int, int], ...] = (
     (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1), (2, 3, 3), (8, 0, 0), (0, 8, 0), (0, 0, 8))
 
 
-# What the lights need read, and whether as products (_structures' light_needs):
-# all of it; OpenGL's default lights (no ambient colour, no attenuation, specular = diffuse); all
-# of it as products.
+# What the lights need read, and whether as products (_structures' light_needs): all of it, as
+# the lights' own colours or as products.
 _GENERAL_LIGHTS = (LightNeeds(), False)
-_DEFAULT_LIGHTS = (LightNeeds(ambient=False, attenuation="none", one_color=True), False)
 _PRODUCT_LIGHTS = (LightNeeds(), True)
 
 
 def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, int] | None],
-                light_needs: Iterable[tuple[LightNeeds, bool]] = (_GENERAL_LIGHTS,)) -> Iterator[ShaderVariant]:
+                light_needs: Iterable[tuple[LightNeeds, bool]] = (_GENERAL_LIGHTS,),
+                local_viewers: tuple[bool, ...] = (True, False)) -> Iterator[ShaderVariant]:
     """Every light structure with these light ``counts`` (None: the light texture), with every
-    material term from the object: specular models, viewers, attenuation forms and term subsets,
-    per shading, sidedness and coverage output, and each of ``light_needs`` (light_ambient,
-    light_attenuation, light_one_color, light_products)."""
+    material term from the object: specular models, ``local_viewers``, attenuation forms and term
+    subsets, per shading, sidedness and coverage output, and each of ``light_needs`` (what the
+    lights need read, and whether as products)."""
     models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
     return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
                        clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
@@ -326,18 +325,18 @@ def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, 
             for shading, two_sided, lights, output_id, (needs, products) in itertools.product(
                 shadings, (False, True), counts, (False, True), light_needs)
             for terms in itertools.product((None, "object"), repeat=4)
-            for model, local, clamp in itertools.product(models, (True, False), (True, False)))
+            for model, local, clamp in itertools.product(models, local_viewers, (True, False)))
 
 
 def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, int], ...]) -> Iterator[ShaderVariant]:
     """Every combination of material sources and texture environment with these light sets, per
-    shading, sidedness and coverage output, with general lights, OpenGL's default ones and their
-    products."""
+    shading, sidedness and coverage output, with the lights' own colours and with products (the
+    material code reads its constants or leaves them to the products)."""
     return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
                        "blinn-phong", True, True, two_sided, modulate, separate, output_id,
                        needs=needs, light_products=products)
             for shading, two_sided, output_id, lights, (needs, products) in itertools.product(
-                shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _DEFAULT_LIGHTS, _PRODUCT_LIGHTS))
+                shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _PRODUCT_LIGHTS))
             for terms in itertools.product((None, *SOURCE_KINDS), repeat=4)
             for shininess, modulate, separate in itertools.product(SOURCE_KINDS, (False, True), (False, True)))
 
@@ -380,16 +379,17 @@ def hybrid_variants() -> tuple[ShaderVariant, ...]:
 @cache
 def light_need_variants() -> tuple[ShaderVariant, ...]:
     """What the lights need read (each of the 24 combinations of light_ambient, light_attenuation,
-    light_one_color and light_products) that the other families lack, over the light structures of one light of
-    each type, a mix of all three and the light texture, in each shading. These knobs change only the
-    lines of one light's term, the same in every loop, so a spread covers them."""
+    light_one_color and light_products) that the other families lack, over the light structures of
+    one light of each type, a mix of all three and the light texture, in each shading, with a local
+    viewer. These knobs change only the lines of one light's term, the same in every loop and for
+    either viewer, so a spread covers them."""
     others = set(light_structure_variants()) | set(material_variants()) | set(hybrid_variants())
     attenuations: tuple[AttenuationRead, ...] = ("none", "each", "shared")
     needs = tuple((LightNeeds(ambient, attenuation, one_color), products) for ambient, attenuation, one_color, products
                   in itertools.product((False, True), attenuations, (False, True), (False, True)))
     counts = ((1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 3, 3))
-    spread = itertools.chain(_structures(("fragment", "vertex"), (*counts, None), needs),
-                             _structures(("hybrid",), counts, needs))
+    spread = itertools.chain(_structures(("fragment", "vertex"), (*counts, None), needs, (True,)),
+                             _structures(("hybrid",), counts, needs, (True,)))
     return _distinct(v for v in spread if v not in others)
 
 

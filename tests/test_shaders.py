@@ -132,12 +132,12 @@ def _write_pair(directory: Path, stem: str, variant: ShaderVariant, pack: str = 
 def test_every_host_variant_compiles(tmp_path, pack, stride):
     """Each stage of every variant of the three families (every light structure; every material and
     texture configuration; the hybrid's spread), compiled by glslangValidator in batches (one
-    process compiles many files, each on its own), so that all 189,800 take about three minutes. The
+    process compiles many files, each on its own), so that all 152,184 take about three minutes. The
     ES files are the same text with a fixed head, so every 8th variant of each family stands for them."""
     variants = list(all_variants())
     # shaders/README.md quotes these counts.
     counts = (len(light_structure_variants()), len(material_variants()), len(hybrid_variants()), len(light_need_variants()))
-    assert counts == (98528, 42832, 19040, 29400)
+    assert counts == (98528, 25744, 12128, 15784)
     assert len(set(variants)) == len(variants) == sum(counts)
     variants = variants[::stride]
     batches = [variants[i:i + 500] for i in range(0, len(variants), 500)]
