@@ -15,6 +15,23 @@ def ball(index: int, radius: float, x: float, z: float, material: dict) -> dict:
             "material": material}
 
 
+def lamp_scene(camera: dict, global_ambient: list[float], lights: list[dict], ground_size: float, ground: dict,
+               balls: list[dict]) -> dict:
+    """The scene file's data: clamped attenuation, a dark background, a square ground of
+    ``ground_size`` (128 divisions) with material ``ground``, and ``balls``."""
+    return {
+        "format": "pygl_lighting/scene",
+        "version": 1,
+        "camera": camera,
+        "global_ambient": global_ambient,
+        "attenuation": "clamped",
+        "background": [0.01, 0.01, 0.02, 1.0],
+        "lights": lights,
+        "objects": [{"name": "ground", "mesh": {"primitive": "plane", "size": ground_size, "divisions": 128},
+                     "material": ground}, *balls],
+    }
+
+
 def write(data: dict, path: Path) -> None:
     """``data`` as a scene file at ``path``, a light or an object a line."""
     text = json.dumps(data, indent=None, separators=(", ", ": "))

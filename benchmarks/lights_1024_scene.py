@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from lamp_scenes import ball, write
+from lamp_scenes import ball, lamp_scene, write
 
 from pygl_lighting.culling import LIGHT_EPSILON
 
@@ -67,17 +67,8 @@ def scene() -> dict:
         angle = rng.uniform(0.0, 2.0 * np.pi)
         x, z = coords[i] + 0.012 * np.cos(angle), coords[j] + 0.012 * np.sin(angle)
         balls.append(ball(k, radius, x, z, BALL))
-    return {
-        "format": "pygl_lighting/scene",
-        "version": 1,
-        "camera": {"eye": eye, "target": target, "fov_y_deg": 60.0, "near": 0.002, "far": 400.0},
-        "global_ambient": [0.05, 0.05, 0.06],
-        "attenuation": "clamped",
-        "background": [0.01, 0.01, 0.02, 1.0],
-        "lights": lights,
-        "objects": [{"name": "ground", "mesh": {"primitive": "plane", "size": 2.0 * half + 2 * SPACING,
-                                                "divisions": 128}, "material": GROUND}, *balls],
-    }
+    camera = {"eye": eye, "target": target, "fov_y_deg": 60.0, "near": 0.002, "far": 400.0}
+    return lamp_scene(camera, [0.05, 0.05, 0.06], lights, 2.0 * half + 2 * SPACING, GROUND, balls)
 
 
 def most_lamps_reaching(data: dict, samples: int = 400) -> int:

@@ -15,7 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from lamp_scenes import ball, write
+from lamp_scenes import ball, lamp_scene, write
 
 GRID = 32  # lamps a side
 SPACING = 1.0
@@ -45,17 +45,8 @@ def scene() -> dict:
         radius = float(rng.uniform(0.15, 0.3))
         x, z = coords[i], coords[j]  # under a lamp
         balls.append(ball(k, radius, x, z, BALL))
-    return {
-        "format": "pygl_lighting/scene",
-        "version": 1,
-        "camera": {"eye": [0.0, 5.0, 14.0], "target": [0.0, 0.0, 2.0], "fov_y_deg": 50.0, "near": 0.5, "far": 80.0},
-        "global_ambient": [0.04, 0.04, 0.05],
-        "attenuation": "clamped",
-        "background": [0.01, 0.01, 0.02, 1.0],
-        "lights": lights,
-        "objects": [{"name": "ground", "mesh": {"primitive": "plane", "size": 2.0 * half + 2 * SPACING,
-                                                "divisions": 128}, "material": GROUND}, *balls],
-    }
+    camera = {"eye": [0.0, 5.0, 14.0], "target": [0.0, 0.0, 2.0], "fov_y_deg": 50.0, "near": 0.5, "far": 80.0}
+    return lamp_scene(camera, [0.04, 0.04, 0.05], lights, 2.0 * half + 2 * SPACING, GROUND, balls)
 
 
 def main() -> None:

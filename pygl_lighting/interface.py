@@ -66,6 +66,9 @@ def _use_knob(term: MaterialTerm) -> Knob:
                 f"0 removes the {term} term, and the attributes, varyings and uniforms only it needs")
 
 
+# PGL_LIGHT_ATTENUATION's value for each way of reading the attenuation (variant.AttenuationRead).
+_ATTENUATION_DEFINES = {"none": 0, "each": 1, "shared": 2}
+
 KNOBS: tuple[Knob, ...] = (
     Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "0–8 directional lights (w = 0)"),
     Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
@@ -82,7 +85,7 @@ KNOBS: tuple[Knob, ...] = (
          "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
     Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
          "1: `min(1, 1/(c0 + c1·d + c2·d²))` (the lecture); 0: OpenGL 2.1's unclamped form"),
-    Knob("PGL_LIGHT_ATTENUATION", 1, lambda v: {"none": 0, "shared": 2}.get(v.light_attenuation or "each", 1),
+    Knob("PGL_LIGHT_ATTENUATION", 1, lambda v: _ATTENUATION_DEFINES[v.light_attenuation or "each"],
          "0: every positional light has c = (1, 0, 0), so f_att = 1 and the attenuation is not read; 1: each "
          "light's own; 2: every positional light has the same, read once (the first positional light's; block only)"),
     Knob("PGL_LIGHT_AMBIENT", 1, lambda v: int(v.light_ambient is not False),

@@ -117,15 +117,15 @@ def pack_lights(lights: tuple[Light, ...], view: np.ndarray, products: Material 
     return block.tobytes()
 
 
-def model_ambient(scene: Scene, lights: tuple[Light, ...], material: Material, products: bool) -> Color:
-    """``u_light_model_ambient``: a_global, or with ``products`` (a_global + the directional
-    ``lights``' I_a) x k_a, in float64 (a directional light's f_att is 1, so its ambient term is
-    constant)."""
-    if not products:
+def model_ambient(scene: Scene, lights: tuple[Light, ...], products: Material | None) -> Color:
+    """``u_light_model_ambient``: a_global, or with ``products`` (PGL_LIGHT_PRODUCTS) (a_global +
+    the directional ``lights``' I_a) x that material's k_a, in float64 (a directional light's
+    f_att is 1, so its ambient term is constant)."""
+    if products is None:
         return scene.global_ambient
     total = np.add.reduce([np.asarray(scene.global_ambient[:3], np.float64),
                            *(np.asarray(l.ambient[:3], np.float64) for l in lights if l.type == "directional")])
-    return _times((*total.tolist(), 1.0), material.ambient)
+    return _times((*total.tolist(), 1.0), products.ambient)
 
 
 def _maps(obj: SceneObject, variant: ShaderVariant) -> list[tuple[Sampler, TextureMap]]:
@@ -205,7 +205,7 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     model_view = view @ model_matrix(obj.transform)
     products = materials[0] if variant.light_products else None
     inputs = DrawInputs(model_view, projection, materials[0], materials[-1],
-                        model_ambient(scene, lights, materials[0], products is not None), index + 1, clusters)
+                        model_ambient(scene, lights, products), index + 1, clusters)
     maps = _maps(obj, variant)
     uniforms = [(u.name, u.value(inputs)) for u in UNIFORMS if u.declared(variant)]
     uniforms += [(sampler.name, sampler.unit) for sampler, _ in maps]
