@@ -15,14 +15,14 @@ import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal, cast
+from typing import Any, Literal
 
 import numpy as np
 
 from .errors import PglError
 from .geometry import build_mesh, require
 from .interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, LIGHT_DTYPE, LIGHT_ORDER, SAMPLERS, UniformValue, defines
-from .model import MAX_LIGHTS, Attribute, Light, MeshPart, Scene, TextureMap
+from .model import MAX_LIGHTS, Light, MeshPart, Scene, TextureMap
 from .plan import DrawItem, RenderPlan, plan_render
 from .shaders import (
     ES_DIR,
@@ -205,7 +205,7 @@ def _web_attributes(item: DrawItem) -> list[dict[str, Any]]:
         if a.mesh_field in ("positions", "normals"):
             values = getattr(mesh, a.mesh_field)
         else:
-            values = require(item.mesh, cast(Attribute, a.mesh_field), f"object {item.name!r}'s material")
+            values = require(item.mesh, a.mesh_field, f"object {item.name!r}'s material")
         values = np.asarray(values, np.float64).reshape(len(mesh.positions), -1)[corners]
         rows.append({"name": a.name, "location": a.location, "components": values.shape[1],
                      "data": _base64(values, "<f4")})

@@ -913,8 +913,8 @@ def _side_colours(samples: SurfaceSamples, scene: Scene) -> Iterator[np.ndarray]
     offsets = np.cumsum(bits, axis=0) - bits
     for combination in range(2 ** int(pixel_counts.max())):
         states = np.right_shift(combination, offsets) & ((1 << bits) - 1)  # (3, k)
-        at = [by_state[states[j], :, :, corners[j]] for j in range(3)]  # each (k, side, c)
-        blended = sum(weights[j][:, None, None] * at[j] for j in range(3))
+        at = [weights[j][:, None, None] * by_state[states[j], :, :, corners[j]] for j in range(3)]  # each (k, side, c)
+        blended = at[0] + at[1] + at[2]  # sum()'s additions in its order, typed
         sides = np.moveaxis(blended, 0, -1)  # (side, c, k)
         yield sides[0] if len(sides) == 1 else np.where(samples.front, sides[0], sides[1])
 

@@ -125,7 +125,8 @@ def model_ambient(scene: Scene, lights: tuple[Light, ...], products: Material | 
         return scene.global_ambient
     total = np.add.reduce([np.asarray(scene.global_ambient[:3], np.float64),
                            *(np.asarray(l.ambient[:3], np.float64) for l in lights if l.type == "directional")])
-    return _times((*total.tolist(), 1.0), products.ambient)
+    r, g, b = (float(c) for c in total)
+    return _times((r, g, b, 1.0), products.ambient)
 
 
 def _maps(obj: SceneObject, variant: ShaderVariant) -> list[tuple[Sampler, TextureMap]]:
