@@ -1,67 +1,9 @@
-"""The lighting lab: a scene in a glfw window, with a panel to tune it and its error against the oracle.
+"""The lighting lab from a checkout: ``.venv/bin/python demos/lab.py [SCENE]`` is ``pygl-lighting lab [SCENE]``
+(``pygl_lighting.lab``; docs/lab.md)."""
 
-    .venv/bin/python demos/lab.py [SCENE] [--size 960x540] [--save OUT.json]
-
-Drag to orbit (or drag a light's gizmo to move it), wheel or +/- to zoom, 1-4 toggle the emission,
-ambient, diffuse and specular terms, [ ] shininess, P G A V T the light-model switches, C checks the
-frame against the oracle, R reloads, Ctrl+S saves, S saves a screenshot, H hides the panel, Esc
-quits; docs/lab.md has them all. With --frames N --screenshot OUT.png it draws N frames, saves the
-window and exits. Needs the `window` extra (glfw, imgui-bundle, PyOpenGL) and a display.
-"""
-
-from __future__ import annotations
-
-import argparse
 import sys
-from pathlib import Path
 
-from pygl_lighting.arguments import parse_size, whole_number
-from pygl_lighting.errors import PglError
-from pygl_lighting.scene_file import default_scene_path, load_scene
-
-PROG = "lab"
-
-
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
-    parser.add_argument("scene", nargs="?", type=Path, help="scene file (default: the built-in scene)")
-    parser.add_argument("--size", type=parse_size, default=(960, 540), metavar="WxH",
-                        help="the window's size at the start (default 960x540); it can be resized")
-    parser.add_argument("--save", type=Path, metavar="OUT.json",
-                        help="where Save writes (default: the scene file; scene.json for the built-in scene)")
-    parser.add_argument("--frames", type=whole_number(1), metavar="N", help="draw N frames, then exit")
-    parser.add_argument("--screenshot", type=Path, metavar="OUT.png", help="with --frames: save the window here")
-    parser.add_argument("--no-panel", action="store_true", help="start with the panel hidden (H shows it)")
-    parser.add_argument("--no-gizmos", action="store_true", help="start with the light gizmos hidden")
-    parser.add_argument("--continuous", action="store_true",
-                        help="draw every frame, not only on change (to compare idle costs)")
-    return parser
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = _parser()
-    args = parser.parse_args(argv)
-    if args.screenshot is not None and args.frames is None:
-        parser.error("--screenshot needs --frames")
-    scene_path = args.scene if args.scene is not None else default_scene_path()
-    try:
-        from lighting_lab.state import LabState
-        from lighting_lab.window import Lab, glfw_window
-    except ImportError as exc:
-        print(f"{PROG}: error: the lab needs the window extra (pip install -e '.[window]'): {exc}", file=sys.stderr)
-        return 2
-    save = args.save if args.save is not None else args.scene if args.scene is not None else Path("scene.json")
-    try:
-        scene = load_scene(scene_path)
-        with glfw_window(args.size, "pygl_lighting lab") as window:
-            lab = Lab(window, LabState(scene), scene_path, save, Path.cwd(), args.continuous)
-            lab.panel.visible, lab.panel.show_gizmos = not args.no_panel, not args.no_gizmos
-            lab.run(args.frames, args.screenshot)
-    except PglError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
-
+from pygl_lighting.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(["lab", *sys.argv[1:]]))

@@ -18,6 +18,7 @@ from .arguments import parse_size, whole_number
 from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
 from .errors import PglError
+from .lab import command as lab_command
 from .model import ErrorBudget, Scene
 from .shipped import shipped_dir
 from .tradeoff import command as tradeoff_command
@@ -107,13 +108,16 @@ def _parser() -> argparse.ArgumentParser:
     diff.add_argument("--allowed-bad-pixels", type=whole_number(0), default=None, metavar="N",
                       help="how many pixels may be over the threshold (default 0)")
 
-    examples = commands.add_parser("examples", help="copy the example scenes (and the files they read) to a folder",
-                                   description="Copy the example scene files that come with pygl_lighting, and the "
-                                               "mesh and map they read, into DIR; render or check them from there. "
+    examples = commands.add_parser("examples", help="copy the example scenes (and the files they read) and the example "
+                                                    "hosts to a folder",
+                                   description="Copy the example scene files that come with pygl_lighting, the "
+                                               "mesh and map they read, and the example host programs (hosts/) into "
+                                               "DIR; render or check them from there. "
                                                "Existing files are never replaced without --force.")
     examples.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     examples.add_argument("--force", action="store_true", help="replace files of the same name already in DIR")
     bench_command.add_parser(commands)
+    lab_command.add_parser(commands)
     tradeoff_command.add_parser(commands)
 
     export = commands.add_parser("export", help="write a scene's shader pairs with their defines, interface.json "
@@ -331,12 +335,13 @@ def _examples(args: argparse.Namespace) -> int:
     out: Path = args.output
     if out.exists() and not out.is_dir():
         raise UsageError(f"-o: {out}: is not a folder")
-    files = sorted(path for path in shipped_dir("examples").iterdir() if path.is_file())
-    existing = [path.name for path in files if (out / path.name).exists()]
+    shipped = shipped_dir("examples")
+    names = sorted(path.relative_to(shipped) for path in shipped.rglob("*") if path.is_file())  # hosts/ too
+    existing = [name.as_posix() for name in names if (out / name).exists()]
     if existing and not args.force:
         raise UsageError(f"-o: {out}: already holds {', '.join(existing)}; nothing was copied "
                          "(--force replaces them)")
-    _write([(out / path.name, "-o", partial(shutil.copyfile, path)) for path in files])
+    _write([(out / name, "-o", partial(shutil.copyfile, shipped / name)) for name in names])
     return 0
 
 
@@ -377,8 +382,8 @@ def _serve(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
-            "bench": bench_command.run, "tradeoff": tradeoff_command.run, "export": _export, "defines": _defines,
-            "shaders-dir": _shaders_dir, "serve": _serve}
+            "bench": bench_command.run, "lab": lab_command.run, "tradeoff": tradeoff_command.run, "export": _export,
+            "defines": _defines, "shaders-dir": _shaders_dir, "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,7 +2,7 @@
 
 Every rule a scene breaks is reported as a SceneError naming the field path and the rule, e.g.
 ``lights[2].attenuation: coefficients must be finite and >= 0, not all zero``. The format is
-documented in the README ("Scene format").
+documented in docs/scene-format.md.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Writing a Scene as a scene file (JSON, format "pygl_lighting/scene", version 1): exactly what
-``load_scene`` reads back, so a scene tuned in memory (in ``demos/lab.py``) is a file that
+``load_scene`` reads back, so a scene tuned in memory (in ``pygl-lighting lab``) is a file that
 ``pygl-lighting render`` and ``check`` accept.
 
 Every field is written explicitly (no profile default is relied on); mesh files and maps are

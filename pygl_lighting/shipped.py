@@ -1,5 +1,6 @@
 """Folders that live at the repository's top level, where people copy them from, and that the
-wheel carries inside the package (pyproject's force-include): ``shaders`` and ``examples``."""
+wheel carries inside the package (pyproject's force-include): ``shaders``, ``examples``, ``web`` and
+``benchmarks/scenes``."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Headless Chromium for the tests of the WebGL2 page and the JavaScript host (DESIGN.md §6)."""
+"""Headless Chromium (Debian's, driven by Playwright) for the tests of the WebGL2 page and the JavaScript host."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ from contextlib import contextmanager
 import pytest
 
 CHROMIUM = shutil.which("chromium")
-# WebGL2 on SwiftShader with nothing reaching the network.
+# WebGL2 on SwiftShader with nothing reaching the network (this machine has none: Chromium's background
+# connections would each be refused).
 CHROMIUM_ARGS = ["--no-sandbox", "--no-first-run", "--disable-background-networking", "--disable-component-update",
                  "--disable-sync", "--disable-quic"]
 

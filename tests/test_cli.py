@@ -219,7 +219,7 @@ def test_no_command_is_an_argparse_error(capsys):
 # Every tool that takes --size reads it with the one parser, pygl_lighting.arguments.parse_size.
 SIZE_TOOLS = {
     "cli": ["-m", "pygl_lighting", "render", "-o", "out.png"],
-    "lab": [str(REPO / "demos" / "lab.py")],
+    "lab": ["-m", "pygl_lighting", "lab"],
     "bench_frame": [str(REPO / "benchmarks" / "bench_frame.py")],
     "shader_ab": [str(REPO / "benchmarks" / "shader_ab.py"), str(REPO / "shaders"), str(REPO / "shaders")],
 }

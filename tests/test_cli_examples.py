@@ -1,5 +1,6 @@
 """``pygl-lighting examples -o DIR``: the shipped example scenes, with the mesh and map they read,
-copied where a user can render them; files already there are never replaced without --force."""
+copied where a user can render them, and the example hosts (``hosts/``) that draw an export; files
+already there are never replaced without --force."""
 
 from __future__ import annotations
 
@@ -14,7 +15,8 @@ from pygl_lighting.shipped import shipped_dir
 
 REPO = Path(__file__).resolve().parents[1]
 PREFIX = "pygl-lighting: error: "
-SHIPPED = sorted(path.name for path in (REPO / "examples").iterdir() if path.is_file())  # not hosts/
+SHIPPED = sorted(path.relative_to(REPO / "examples").as_posix() for path in (REPO / "examples").rglob("*")
+                 if path.is_file())
 
 
 def files_named(value: object) -> list[str]:
@@ -41,7 +43,8 @@ def test_the_examples_read_only_files_beside_them():
 def test_copies_every_example_and_the_files_they_read(tmp_path, capsys):
     out = tmp_path / "new" / "examples"
     assert main(["examples", "-o", str(out)]) == 0
-    assert sorted(path.name for path in out.iterdir()) == SHIPPED
+    assert sorted(path.relative_to(out).as_posix() for path in out.rglob("*") if path.is_file()) == SHIPPED
+    assert {"hosts/moderngl_host.py", "hosts/glfw_host.c", "hosts/webgl2_minimal.html"} < set(SHIPPED)
     for name in SHIPPED:
         copied = out / name
         assert not copied.is_symlink() and copied.read_bytes() == (REPO / "examples" / name).read_bytes()

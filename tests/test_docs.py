@@ -4,6 +4,7 @@ start block is the two lines `.ci/run` reads."""
 
 from __future__ import annotations
 
+import argparse
 import re
 from pathlib import Path
 
@@ -96,3 +97,61 @@ def test_quick_start_block_has_exactly_two_command_lines():
     assert block, "README.md has no ```sh block under a 'Quick start' heading"
     lines = block.group(1).splitlines()
     assert len(lines) == 2 and all(line.strip() for line in lines), lines
+
+
+SH_BLOCK = re.compile(r"^```sh\n(.*?)^```", re.S | re.M)
+COMMAND_LINE = re.compile(r"^(?:\.venv/bin/)?pygl-lighting\s+([a-z][\w|-]*)(.*)$")
+OPTION = re.compile(r"(?<![\w-])(--?[a-z][\w-]*)")
+
+
+def documented_command_lines(path: Path) -> list[tuple[str, set[str]]]:
+    """Each ``pygl-lighting COMMAND ...`` line of the page's sh blocks: (command, its options);
+    ``render|check`` is a line of each."""
+    lines = []
+    for block in SH_BLOCK.findall(path.read_text(encoding="utf-8")):
+        for line in block.splitlines():
+            match = COMMAND_LINE.match(line.split("  #")[0].strip())
+            if match:
+                options = set(OPTION.findall(match.group(2)))
+                lines += [(command, options) for command in match.group(1).split("|")]
+    return lines
+
+
+def cli_options() -> dict[str, list[tuple[str, ...]]]:
+    """Every subcommand of ``pygl-lighting`` and its options (each option's strings, e.g.
+    ``("-o", "--output")``), from the parser itself."""
+    from pygl_lighting.cli import _parser
+
+    (subparsers,) = [a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    return {name: [tuple(a.option_strings) for a in parser._actions
+                   if a.option_strings and not isinstance(a, argparse._HelpAction)]
+            for name, parser in subparsers.choices.items()}
+
+
+@pytest.mark.parametrize("path", DOCS, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_every_documented_command_line_names_real_commands_and_options(path):
+    commands = {name: {s for strings in options for s in strings} for name, options in cli_options().items()}
+    wrong = [f"{command} {sorted(options - commands.get(command, set()))}"
+             for command, options in documented_command_lines(path)
+             if command not in commands or options - commands[command]]
+    assert wrong == []
+
+
+def test_cli_page_documents_every_command_and_option():
+    """docs/cli.md says it holds every command and option: each subcommand has a synopsis there,
+    and its synopses together name every option the parser has (by one of its spellings)."""
+    documented: dict[str, set[str]] = {}
+    for command, options in documented_command_lines(ROOT / "docs" / "cli.md"):
+        documented.setdefault(command, set()).update(options)
+    missing = {command: [strings[-1] for strings in options if not documented.get(command, set()) & set(strings)]
+               for command, options in cli_options().items()}
+    assert {command: options for command, options in missing.items() if options or command not in documented} == {}
+
+
+def test_command_line_checks_find_a_wrong_option_and_an_unknown_command(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("```sh\npygl-lighting render|check [SCENE] --sise WxH\npygl-lighting rendr -o X\n```\n")
+    assert documented_command_lines(page) == [("render", {"--sise"}), ("check", {"--sise"}), ("rendr", {"-o"})]
+    commands = cli_options()
+    assert ("-o", "--output") in commands["render"] and "rendr" not in commands
+    assert not [strings for strings in commands["render"] if "--sise" in strings]

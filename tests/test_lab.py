@@ -11,12 +11,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from demos.lighting_lab import edits
-from demos.lighting_lab.edits import EditRefused
-from demos.lighting_lab.gizmos import PICK_RADIUS_PX, drag_changes, gizmos, pick
-from demos.lighting_lab.oracle_job import OracleJob
-from demos.lighting_lab.scene_watch import FileWatch
-from demos.lighting_lab.state import (
+from pygl_lighting.lab import edits
+from pygl_lighting.lab.edits import EditRefused
+from pygl_lighting.lab.gizmos import PICK_RADIUS_PX, drag_changes, gizmos, pick
+from pygl_lighting.lab.oracle_job import OracleJob
+from pygl_lighting.lab.scene_watch import FileWatch
+from pygl_lighting.lab.state import (
     LabState,
     reloaded,
     saved_scene,

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from demos.lighting_lab import edits
-from demos.lighting_lab.gizmos import drag_changes, gizmos, pick
 from pygl_lighting.gl import Renderer
+from pygl_lighting.lab import edits
+from pygl_lighting.lab.gizmos import drag_changes, gizmos, pick
 from pygl_lighting.model import Scene
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import default_scene_path, load_scene

@@ -1,8 +1,10 @@
 """A non-editable install (a built wheel) carries the shader pack, the default scene, the
-gallery's mesh and map, and the example scenes with the files they read."""
+gallery's mesh and map, the example scenes with the files they read and the example hosts, the
+bench set and the lab."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import zipfile
@@ -107,3 +109,21 @@ def test_the_generators_write_into_this_checkout_and_report_a_bad_source(capsys)
     assert regenerate("pygl_lighting.shaders", bad_source) == 2
     assert capsys.readouterr().err == (f"python -m pygl_lighting.shaders: error: {ROOT}/shaders/src/x.vert:1: "
                                        "the first line must be the #version directive\n")
+
+
+def test_installed_package_has_the_bench_set_the_hosts_and_the_lab(installed, tmp_path):
+    """`bench` without scenes, `examples` with the hosts and `lab` work from a wheel, not only a checkout."""
+    probe = (
+        "import sys; from pygl_lighting.bench.scenes import SET_FILE, load_set;"
+        "print(SET_FILE); print(len(load_set(size=(8, 8))));"
+        "from pygl_lighting.cli import main;"
+        "main(['examples', '-o', 'examples']) == 0 or sys.exit('examples failed');"
+        "main(['lab', '--help'])"
+    )
+    result = _run_installed(installed, ["-c", probe], tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+    set_file, count = result.stdout.splitlines()[:2]
+    shipped_set = json.loads((ROOT / "benchmarks" / "scenes" / "set.json").read_text(encoding="utf-8"))
+    assert Path(set_file).is_relative_to(installed) and int(count) == len(shipped_set["scenes"])
+    assert (tmp_path / "examples" / "hosts" / "glfw_host.c").is_file()
+    assert "usage: pygl-lighting lab" in result.stdout

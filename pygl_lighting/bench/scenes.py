@@ -1,8 +1,8 @@
 """The scenes a bench runs: the shipped benchmark set, or scene files given on the command line.
 
-The set is ``benchmarks/scenes/set.json`` in the source tree: a list of entries
-``{"name": ..., "file": SCENE.json or null for the built-in default scene, "size": "WIDTHxHEIGHT"}``,
-the files relative to the set file. Adding a scene is adding a file and an entry.
+The set is ``benchmarks/scenes/set.json`` (the wheel carries the folder inside the package): a list
+of entries ``{"name": ..., "file": SCENE.json or null for the built-in default scene, "size":
+"WIDTHxHEIGHT"}``, the files relative to the set file. Adding a scene is adding a file and an entry.
 """
 
 from __future__ import annotations
@@ -17,9 +17,10 @@ from ..errors import PglError
 from ..geometry import build_mesh
 from ..model import Scene
 from ..scene_file import load_scene
+from ..shipped import shipped_dir
 from . import BenchError
 
-SET_FILE = Path(__file__).resolve().parents[2] / "benchmarks" / "scenes" / "set.json"
+SET_FILE = shipped_dir("benchmarks/scenes") / "set.json"
 SET_FORMAT, SET_VERSION = "pygl_lighting/bench-set", 1
 DEFAULT_SIZE = (960, 540)
 _SIZE = re.compile(r"([1-9][0-9]{0,3})x([1-9][0-9]{0,3})")

@@ -165,7 +165,8 @@ class Lab:
     def _frame(self) -> bool:
         """Draw one frame; False when the window has no area (minimised)."""
         self.pending = max(self.pending - 1, 0)
-        size = tuple(glfw.get_framebuffer_size(self.window))
+        width, height = glfw.get_framebuffer_size(self.window)
+        size = (int(width), int(height))
         if 0 in size:
             return False
         start = time.perf_counter()
@@ -191,7 +192,7 @@ class Lab:
         self.ctx.screen.use()
         self.imgui.render(imgui.get_draw_data())
         if self.window_shot is not None:
-            self._save_window(size)
+            self._save_window(self.window_shot, size)
         glfw.swap_buffers(self.window)
         elapsed = (time.perf_counter() - start) * 1000.0
         self.frame_ms.append(elapsed)
@@ -245,7 +246,8 @@ class Lab:
             light = self.state.scene.lights[gizmo.light]
             on = gizmo.light not in self.state.lights_off
             rgb = np.clip(light.diffuse[:3], 0.0, 1.0) if on else (0.4, 0.4, 0.4)
-            fill = imgui.IM_COL32(*(int(round(255 * c)) for c in rgb), 255)  # noqa: RUF046 (NumPy 1.x rounds to float64)
+            red, green, blue = (int(round(255 * c)) for c in rgb)  # noqa: RUF046 (NumPy 1.x rounds to float64)
+            fill = imgui.IM_COL32(red, green, blue, 255)
             chosen = gizmo.light == selected
             outline = imgui.IM_COL32(255, 220, 0, 255) if chosen else imgui.IM_COL32(255, 255, 255, 220)
             for a, b in gizmo.segments:
@@ -284,11 +286,12 @@ class Lab:
         """Start the oracle on the frame on screen (its float32 render, coverage and RGBA8 image
         are rendered here, on the GL thread)."""
         shown = shown_scene(self.state)
-        size = tuple(glfw.get_framebuffer_size(self.window))
+        width, height = glfw.get_framebuffer_size(self.window)
+        size = (int(width), int(height))
         if self.job is not None or 0 in size:
             return
-        frame = self.renderer.render(shown, size, "f4", ids=True)  # type: ignore[arg-type]
-        frame8 = self.renderer.render(shown, size, "f1")  # type: ignore[arg-type]
+        frame = self.renderer.render(shown, size, "f4", ids=True)
+        frame8 = self.renderer.render(shown, size, "f1")
         assert frame.ids is not None
         self.job = OracleJob(shown, frame.color, frame.ids, frame8.color, glfw.post_empty_event)
         self.say("check: the oracle is computing this frame")
@@ -341,8 +344,8 @@ class Lab:
         self.benchmark_left, self.benchmark_ms = BENCHMARK_FRAMES, []
         self.say(f"benchmark: drawing {BENCHMARK_FRAMES} frames")
 
-    def _save_window(self, size: tuple[int, int]) -> None:
-        """The window's back buffer to ``window_shot``, through an offscreen copy: moderngl's
+    def _save_window(self, path: Path, size: tuple[int, int]) -> None:
+        """The window's back buffer to ``path``, through an offscreen copy: moderngl's
         ctx.screen.read sets glReadBuffer on the default framebuffer, GL_INVALID_OPERATION in a
         core context."""
         texture = self.ctx.texture(size, 4)
@@ -352,8 +355,8 @@ class Lab:
         copy.release()
         texture.release()
         self.ctx.screen.use()
-        Image.fromarray(pixels).save(self.window_shot)
-        self.say(f"wrote {self.window_shot}")
+        Image.fromarray(pixels).save(path)
+        self.say(f"wrote {path}")
         self.window_shot = None
 
     # ---- input ----------------------------------------------------------------------------

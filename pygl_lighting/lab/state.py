@@ -10,7 +10,7 @@ when asked for (``saved_scene``).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Any, Literal
 
 from pygl_lighting.model import Color, Light, Scene, SceneObject, map_materials
 
@@ -83,7 +83,8 @@ def _black(color: Color) -> Color:
 
 
 def _light_without(light: Light, hidden: frozenset[Term]) -> Light:
-    return replace(light, **{term: _black(getattr(light, term)) for term in hidden if term != "emission"})
+    changes: dict[str, Any] = {term: _black(getattr(light, term)) for term in hidden if term != "emission"}
+    return replace(light, **changes)
 
 
 def _without_emission(obj: SceneObject) -> SceneObject:

@@ -233,9 +233,9 @@ class Panel:
             if changed:
                 self._edit(edits.toggled, name)
         profiles = list(PROFILES)
-        changed, index = imgui.combo("profile", profiles.index(scene.profile), profiles)
+        changed, index = imgui.combo("profile", profiles.index(scene.profile), [str(p) for p in profiles])
         if changed:
-            self._edit(edits.set_profile, profiles[index])  # type: ignore[arg-type]
+            self._edit(edits.set_profile, profiles[index])
         colour = _color_edit("global ambient", scene.global_ambient, _HDR)
         if colour is not None:
             self._edit(edits.set_global_ambient, colour)
@@ -382,7 +382,7 @@ def _sources(obj: SceneObject) -> list[str]:
     """Where each term of ``obj`` comes from, when not its constant alone, and its texture."""
     lines = []
     for term in ("emission", "ambient", "diffuse", "specular", "shininess"):
-        source = obj.sources.of(term)  # type: ignore[arg-type]
+        source = obj.sources.of(term)
         if source == "vertex":
             lines.append(f"{term} x the vertex {'gloss' if term == 'shininess' else 'colour'}")
         elif source_kind(source) == "texture":

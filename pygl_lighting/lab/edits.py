@@ -10,8 +10,9 @@ allows. A value outside is clamped; an edit that the rules forbid outright raise
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import replace
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -96,7 +97,8 @@ def toggled(scene: Scene, switch: Literal["specular_model", "shading", "attenuat
         return replace(scene, shading="vertex" if scene.shading == "fragment" else "fragment")
     if switch == "attenuation":
         return set_attenuation(scene, "unclamped" if scene.attenuation == "clamped" else "clamped")
-    return replace(scene, **{switch: not getattr(scene, switch)})
+    changes: dict[str, Any] = {switch: not getattr(scene, switch)}
+    return replace(scene, **changes)
 
 
 def set_global_ambient(scene: Scene, color: Color) -> Scene:
@@ -230,7 +232,7 @@ def orbit(camera: Camera, yaw: float, pitch: float) -> Camera:
     turned = min(max(angle - pitch, _MIN_ELEVATION_RAD), math.pi - _MIN_ELEVATION_RAD)
     right = _unit(np.cross(up, offset))
     offset = _rotate(offset, right, turned - angle)  # about cross(up, offset), positive turns away from up
-    return replace(camera, eye=_vec3(tuple(float(v) for v in target + offset)))
+    return replace(camera, eye=_vec3(target + offset))
 
 
 def zoom(camera: Camera, factor: float) -> Camera:
@@ -239,7 +241,7 @@ def zoom(camera: Camera, factor: float) -> Camera:
     offset = np.asarray(camera.eye, np.float64) - target
     distance = float(np.linalg.norm(offset))
     wanted = min(max(distance * factor, _DISTANCE_RANGE[0]), _DISTANCE_RANGE[1])
-    return replace(camera, eye=_vec3(tuple(float(v) for v in target + offset * (wanted / distance))))
+    return replace(camera, eye=_vec3(target + offset * (wanted / distance)))
 
 
 def _rotate(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
@@ -259,7 +261,7 @@ def _color(color: Color, unit: bool = False) -> Color:
     return tuple(min(max(float(c), 0.0), top) for c in color)  # type: ignore[return-value]
 
 
-def _vec3(v: Vec3) -> Vec3:
+def _vec3(v: Iterable[float]) -> Vec3:
     return tuple(min(max(float(c), -MAX_MAGNITUDE), MAX_MAGNITUDE) for c in v)  # type: ignore[return-value]
 
 
