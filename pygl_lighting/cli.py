@@ -311,12 +311,13 @@ def _diff(args: argparse.Namespace) -> int:
 
 
 def _gallery(args: argparse.Namespace) -> int:
-
+    from .extras import require
     from .gallery import PANEL_SIZE, attenuation_plot, contact_sheet, frequency_panels, lecture_panels, rendered_panels
     from .gl import Renderer, create_context
 
     if args.output.exists() and not args.output.is_dir():
         raise UsageError(f"-o: {args.output}: is not a folder")
+    require("matplotlib", "plots", "gallery's attenuation plot")
     size = args.size or PANEL_SIZE
     _check_memory(size, CHECK_BYTES_PER_PIXEL + 8 * (len(lecture_panels()) + len(frequency_panels())))
     renderer = Renderer(create_context(args.backend))

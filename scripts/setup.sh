@@ -2,7 +2,7 @@
 # Everything pygl_lighting needs on a Debian machine, idempotent: the system packages (Mesa EGL,
 # OSMesa, glslangValidator, Xvfb for the windowed demo's test, Chromium for the WebGL2 page's test,
 # a C compiler with GLFW and libepoxy for the C example host) through apt where missing, then a
-# virtual environment in .venv with the package and its test, window and web extras, at the versions
+# virtual environment in .venv with the package and its test, window, web and plots extras, at the versions
 # constraints.txt pins (scripts/pin.sh writes it).
 set -eu
 cd "$(dirname "$0")/.."
@@ -23,4 +23,4 @@ if [ -n "$need" ]; then
 fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
-.venv/bin/python -m pip install -q --disable-pip-version-check -c constraints.txt -e ".[test,window,web]"
+.venv/bin/python -m pip install -q --disable-pip-version-check -c constraints.txt -e ".[test,window,web,plots]"

@@ -384,3 +384,14 @@ def test_a_bad_light_epsilon_is_a_usage_error(capsys, value):
         main(["check", "--light-epsilon", value])
     assert exit_.value.code == 2
     assert "--light-epsilon" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("command", "why"), [("gallery", "gallery's attenuation plot"),
+                                              ("tradeoff", "tradeoff's plot (tradeoff.png)"),
+                                              ("bench", "bench's chart (bench.png)")])
+def test_a_plot_without_the_plots_extra_is_one_line_before_any_work(tmp_path, capsys, monkeypatch, command, why):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # as if not installed: find_spec gives None
+    assert main([command, "-o", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err == (f"{PREFIX}{why} needs matplotlib, which is not installed: "
+                                       "pip install 'pygl_lighting[plots]'\n")
+    assert not (tmp_path / "out").exists()

@@ -1,6 +1,6 @@
 """constraints.txt pins exactly what README line 2 installs, and this environment is the pinned one.
 
-scripts/setup.sh installs the package with its test, window and web extras under ``-c constraints.txt``,
+scripts/setup.sh installs the package with its test, window, web and plots extras under ``-c constraints.txt``,
 so a new release on the registry cannot change what the suite runs with. The pins go stale when
 pyproject.toml gains, drops or narrows a dependency, or when the environment was installed without
 them; each test below names what to do: run ``sh scripts/pin.sh`` (on purpose), then the suite.
@@ -20,7 +20,7 @@ from packaging.utils import NormalizedName, canonicalize_name
 from packaging.version import Version
 
 ROOT = Path(__file__).resolve().parent.parent
-EXTRAS = ("test", "window", "web")  # what scripts/setup.sh and scripts/pin.sh install
+EXTRAS = ("test", "window", "web", "plots")  # what scripts/setup.sh and scripts/pin.sh install
 REPIN = "re-pin on purpose with `sh scripts/pin.sh`, then run the suite"
 PIN = re.compile(r"^([A-Za-z0-9][A-Za-z0-9._-]*)==(\S+)$")
 

@@ -36,6 +36,7 @@ def add_parser(commands: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the bench as ``args`` say; write the files; print the summary."""
+    from ..extras import require
     from . import BenchError
     from .report import summary_text, write_chart, write_json, write_markdown
     from .run import run_bench
@@ -43,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.output.exists() and not args.output.is_dir():
         raise BenchError(f"-o: {args.output}: is not a folder")
+    require("matplotlib", "plots", "bench's chart (bench.png)")
     scenes = from_files(args.scenes, args.size) if args.scenes else load_set(size=args.size)
     try:
         result = run_bench(scenes, args.frames, args.rounds, args.peers, _progress_bar(), args.skips)

@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from ..cli import CHECK_BYTES_PER_PIXEL, _check_memory
+    from ..extras import require
     from ..gl import Renderer, create_context
     from ..scene_file import load_scene
     from .report import table_text, write_heatmaps, write_json, write_markdown, write_plot
@@ -57,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.output
     if out.exists() and not out.is_dir():
         raise TradeoffError(f"-o: {out}: is not a folder")
+    require("matplotlib", "plots", "tradeoff's plot (tradeoff.png)")
     scene = load_scene(args.scene)
     variants = sweep_variants(scene, args.quick)
     _check_memory(args.size, CHECK_BYTES_PER_PIXEL + BYTES_PER_VARIANT_PIXEL * len(variants))
