@@ -37,6 +37,7 @@ from pygl_lighting.bench.timing import Sample, Stats, interleave, time_frames  #
 from pygl_lighting.gallery import data_file  # noqa: E402
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.interface import defines as variant_defines  # noqa: E402
+from pygl_lighting.knobs import NEEDS_NORMAL, NEEDS_POSITION  # noqa: E402
 from pygl_lighting.model import Material, MaterialSources, Scene, TextureMap  # noqa: E402
 from pygl_lighting.oracle import reference_image  # noqa: E402
 from pygl_lighting.scene_file import load_scene  # noqa: E402
@@ -80,12 +81,13 @@ def show_variants(label: str, scene: Scene, flat: bool = False) -> None:
     for obj in scene.objects:
         variant = variant_for(scene, obj)
         defines = variant_defines(variant)
-        print(f"  {label:8s} {obj.name:7s} {defines} normal={variant.needs_normal} position={variant.needs_position}")
+        normal, position = NEEDS_NORMAL.holds(variant), NEEDS_POSITION.holds(variant)
+        print(f"  {label:8s} {obj.name:7s} {defines} normal={normal} position={position}")
         if flat:
             for name in ("PGL_USE_AMBIENT", "PGL_USE_DIFFUSE", "PGL_USE_SPECULAR",
                          "PGL_NUM_DIRECTIONAL_LIGHTS", "PGL_NUM_POINT_LIGHTS"):
                 assert defines[name] == 0, (obj.name, name, defines[name])
-            assert defines["PGL_USE_EMISSION"] == 1 and not (variant.needs_normal or variant.needs_position)
+            assert defines["PGL_USE_EMISSION"] == 1 and not (normal or position)
 
 
 def interleaved(cases: dict[str, Callable[[], object]], rounds: int, frames: int) -> dict[str, Stats]:

@@ -23,95 +23,18 @@ import numpy as np
 
 from .errors import PglError
 from .float32 import gpu_float
+from .knobs import KNOBS, NEEDS_COLOR, NEEDS_GLOSS, NEEDS_NORMAL, NEEDS_TEXCOORD, Derived
+from .knobs import defines as defines  # the variant's #defines, where the tables are (re-exported)
 from .model import MATERIAL_TERMS, Color, Material, MaterialTerm
 from .shipped import regenerate
 from .transforms import normal_matrix
-from .variant import COLOR_TERMS, ShaderVariant, SourceKind
+from .variant import ShaderVariant
 
 Predicate = Callable[[ShaderVariant], bool]
-DefineValue = int | str
 
 
 def _always(variant: ShaderVariant) -> bool:
     return True
-
-
-# ---- knobs ---------------------------------------------------------------------------------
-
-SOURCE_DEFINES: dict[SourceKind, str] = {"object": "PGL_FROM_OBJECT", "vertex": "PGL_FROM_VERTEX",
-                                         "texture": "PGL_FROM_TEXTURE"}
-
-
-@dataclass(frozen=True)
-class Knob:
-    """A ``#define`` of the shader pack: its default in ``pgl_config.glsl`` and its value for a variant."""
-
-    define: str
-    default: DefineValue
-    value: Callable[[ShaderVariant], DefineValue]
-    doc: str
-
-
-def _source_knob(term: MaterialTerm) -> Knob:
-    return Knob(f"PGL_{term.upper()}_SOURCE", "PGL_FROM_OBJECT",
-                lambda v: SOURCE_DEFINES[v.source(term) or "object"],
-                f"where {term} comes from: `PGL_FROM_OBJECT` (0), `u_material`'s constant; `PGL_FROM_VERTEX` (1), "
-                + ("× `a_gloss`" if term == "shininess" else "× `a_color`")
-                + f"; `PGL_FROM_TEXTURE` (2), × the texel of `u_{term}_map`"
-                + (" (red channel)" if term == "shininess" else ""))
-
-
-def _use_knob(term: MaterialTerm) -> Knob:
-    return Knob(f"PGL_USE_{term.upper()}", 1, lambda v: int(v.uses(term)),
-                f"0 removes the {term} term, and the attributes, varyings and uniforms only it needs")
-
-
-# PGL_LIGHT_ATTENUATION's value for each way of reading the attenuation (variant.AttenuationRead).
-_ATTENUATION_DEFINES = {"none": 0, "each": 1, "shared": 2}
-
-KNOBS: tuple[Knob, ...] = (
-    Knob("PGL_NUM_DIRECTIONAL_LIGHTS", 1, lambda v: v.num_directional, "0–8 directional lights (w = 0)"),
-    Knob("PGL_NUM_POINT_LIGHTS", 1, lambda v: v.num_point, "0–8 point lights (positional, no cone)"),
-    Knob("PGL_NUM_SPOT_LIGHTS", 0, lambda v: v.num_spot,
-         "0–8 spotlights (positional, with a cone); at most 8 lights in all (`#error` otherwise)"),
-    Knob("PGL_LIGHT_TEXTURE", 0, lambda v: (2 if v.point_lights_only else 1) if v.light_texture else 0,
-         "1: any number of lights of any type from `u_light_texture`, through the light lists of "
-         "`u_light_list` (per vertex the vertex's, per fragment its view cluster's); 2: the same, every light "
-         "a point light (the loop's directional and cone paths compile away); the `PGL_NUM_*_LIGHTS` must be 0"),
-    Knob("PGL_LOCAL_VIEWER", 1, lambda v: int(v.local_viewer is not False),
-         "1: V = normalize(eye − P); 0: V = (0, 0, 1) in eye space, a viewer at infinity (OpenGL's default)"),
-    Knob("PGL_SPECULAR_MODEL", "PGL_BLINN_PHONG",
-         lambda v: "PGL_PHONG" if v.specular_model == "phong" else "PGL_BLINN_PHONG",
-         "`PGL_PHONG` (1) or `PGL_BLINN_PHONG` (2)"),
-    Knob("PGL_ATTENUATION_CLAMP", 1, lambda v: int(v.attenuation_clamp is not False),
-         "1: `min(1, 1/(c0 + c1·d + c2·d²))` (the lecture); 0: OpenGL 2.1's unclamped form"),
-    Knob("PGL_LIGHT_ATTENUATION", 1, lambda v: _ATTENUATION_DEFINES[v.light_attenuation or "each"],
-         "0: every positional light has c = (1, 0, 0), so f_att = 1 and the attenuation is not read; 1: each "
-         "light's own; 2: every positional light has the same, read once (the first positional light's; block only)"),
-    Knob("PGL_LIGHT_AMBIENT", 1, lambda v: int(v.light_ambient is not False),
-         "0: every light's ambient colour is 0: the lights' ambient term is left out (`u_light_model_ambient` stays)"),
-    Knob("PGL_LIGHT_ONE_COLOR", 0, lambda v: int(bool(v.light_one_color)),
-         "1: every light's specular colour equals its diffuse colour (OpenGL's defaults): one colour a light is read"),
-    Knob("PGL_LIGHT_PRODUCTS", 0, lambda v: int(bool(v.light_products)),
-         "1: the block's colours are light × material products (`gl_FrontLightProduct`) and `u_light_model_ambient` "
-         "is (a_global + the directional lights' I_a) × k_a; one-sided, light block only"),
-    *(_use_knob(term) for term in COLOR_TERMS),
-    Knob("PGL_TWO_SIDED", 0, lambda v: int(v.two_sided),
-         "1: back faces (`!gl_FrontFacing`) use `u_back_material` and the reversed normal"),
-    Knob("PGL_OUTPUT_ID", 0, lambda v: int(v.output_id),
-         "1 adds `layout(location = 1) out ivec2 o_id` = (`u_object_id`, `gl_PrimitiveID`), "
-         "the coverage the oracle reads"),
-    *(_source_knob(term) for term in MATERIAL_TERMS),
-    Knob("PGL_MODULATE_TEXTURE", 0, lambda v: int(v.modulate),
-         "1: `u_modulate_map` multiplies the lit colour (GL_MODULATE)"),
-    Knob("PGL_SEPARATE_SPECULAR", 0, lambda v: int(v.separate_specular),
-         "1: the specular sum is clamped on its own and added after the modulation (GL_SEPARATE_SPECULAR_COLOR)"),
-)
-
-
-def defines(variant: ShaderVariant) -> dict[str, DefineValue]:
-    """The #defines for both stages of ``variant``'s pair, every knob explicitly."""
-    return {knob.define: knob.value(variant) for knob in KNOBS}
 
 
 # ---- vertex attributes -----------------------------------------------------------------------
@@ -133,16 +56,20 @@ class VertexAttribute:
     doc: str
 
 
+def _attribute(name: str, location: int, glsl_type: str, mesh_field: MeshField, when: Derived | None,
+               doc: str) -> VertexAttribute:
+    """An attribute declared where ``when`` holds (always without one)."""
+    return VertexAttribute(name, location, glsl_type, f"{int(glsl_type[-1]) if glsl_type[-1].isdigit() else 1}f",
+                           mesh_field, when.holds if when else _always, when.define if when else "always", doc)
+
+
 ATTRIBUTES: tuple[VertexAttribute, ...] = (
-    VertexAttribute("a_position", 0, "vec3", "3f", "positions", _always, "always", "object-space position"),
-    VertexAttribute("a_normal", 1, "vec3", "3f", "normals", lambda v: v.needs_normal, "PGL_NEEDS_NORMAL",
-                    "object-space normal"),
-    VertexAttribute("a_color", 2, "vec4", "4f", "colors", lambda v: v.needs_color, "PGL_NEEDS_COLOR",
-                    "vertex colour (a colour term from the vertex)"),
-    VertexAttribute("a_texcoord", 3, "vec2", "2f", "texcoords", lambda v: v.needs_texcoord, "PGL_NEEDS_TEXCOORD",
-                    "texture coordinates, (0, 0) at the image's bottom left"),
-    VertexAttribute("a_gloss", 4, "float", "1f", "gloss", lambda v: v.needs_gloss, "PGL_NEEDS_GLOSS",
-                    "gloss in [0, 1], scales the shininess"),
+    _attribute("a_position", 0, "vec3", "positions", None, "object-space position"),
+    _attribute("a_normal", 1, "vec3", "normals", NEEDS_NORMAL, "object-space normal"),
+    _attribute("a_color", 2, "vec4", "colors", NEEDS_COLOR, "vertex colour (a colour term from the vertex)"),
+    _attribute("a_texcoord", 3, "vec2", "texcoords", NEEDS_TEXCOORD,
+               "texture coordinates, (0, 0) at the image's bottom left"),
+    _attribute("a_gloss", 4, "float", "gloss", NEEDS_GLOSS, "gloss in [0, 1], scales the shininess"),
 )
 
 
@@ -273,8 +200,8 @@ UNIFORMS: tuple[Uniform, ...] = (
              "object -> eye space"),
     _uniform("u_projection", "mat4", "vertex", _always, lambda d: matrix_bytes(d.projection), "always",
              "eye -> clip space"),
-    _uniform("u_normal_matrix", "mat3", "vertex", lambda v: v.needs_normal,
-             lambda d: matrix_bytes(normal_matrix(d.model_view)), "PGL_NEEDS_NORMAL",
+    _uniform("u_normal_matrix", "mat3", "vertex", NEEDS_NORMAL.holds,
+             lambda d: matrix_bytes(normal_matrix(d.model_view)), NEEDS_NORMAL.define,
              "inverse transpose of mat3(u_model_view)"),
     *_material_uniforms("u_material", "material", two_sided=False),
     *_material_uniforms("u_back_material", "back_material", two_sided=True),

@@ -12,6 +12,7 @@ from functools import cache
 from pathlib import Path
 
 from .errors import ShaderError
+from .knobs import CONFIG_FILE, config_glsl
 from .shipped import regenerate, shipped_dir
 
 # The shipped pairs, by shading frequency: (vertex stage, fragment stage).
@@ -139,7 +140,11 @@ def shipped_texts() -> dict[str, str]:
 
 
 def write_shipped(checkout: Path) -> None:
-    """Rewrite every shipped shader of the repository ``checkout`` from its sources."""
+    """Rewrite the repository ``checkout``'s generated source (``src/pgl_config.glsl``, from
+    ``knobs.py``), then every shipped shader from the sources."""
+    config = checkout / "shaders" / SOURCE_DIR / CONFIG_FILE
+    config.write_text(config_glsl(), encoding="utf-8")
+    print(f"wrote shaders/{SOURCE_DIR}/{CONFIG_FILE}")
     (checkout / "shaders" / ES_DIR).mkdir(exist_ok=True)
     for path, text in shipped_texts().items():
         (checkout / "shaders" / path).write_text(text, encoding="utf-8")

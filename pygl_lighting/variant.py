@@ -103,9 +103,6 @@ class ShaderVariant:
         """Whether ``term`` is part of the program."""
         return self.source(term) is not None
 
-    def _terms_from(self, kind: SourceKind, terms: Iterable[MaterialTerm] = MATERIAL_TERMS) -> bool:
-        return any(self.source(t) == kind for t in terms)
-
     @property
     def num_lights(self) -> int:
         """The light block's lights (0 with the light texture)."""
@@ -116,39 +113,8 @@ class ShaderVariant:
         """Whether any light is part of the program (from the block or the texture)."""
         return self.num_lights > 0 or self.light_texture
 
-    @property
-    def needs_color(self) -> bool:
-        """Whether a colour term comes from the vertex colour (attribute a_color)."""
-        return self._terms_from("vertex", COLOR_TERMS)
 
-    @property
-    def needs_gloss(self) -> bool:
-        """Whether shininess comes from the vertex's gloss (attribute a_gloss)."""
-        return self.shininess_source == "vertex"
-
-    @property
-    def needs_texcoord(self) -> bool:
-        """Whether a map is sampled (attribute a_texcoord)."""
-        return self.modulate or self._terms_from("texture")
-
-    @property
-    def needs_normal(self) -> bool:
-        """Whether the lighting reads the normal (attribute a_normal)."""
-        return self.uses("diffuse") or self.uses("specular")
-
-    @property
-    def needs_position(self) -> bool:
-        """Whether the lighting reads the eye-space position (per fragment: v_position)."""
-        return (bool(self.uses("specular") and self.local_viewer) or self.num_point + self.num_spot > 0
-                or self.light_texture)
-
-    @property
-    def split_specular(self) -> bool:
-        """Whether the specular sum is kept apart (GL_SEPARATE_SPECULAR_COLOR with specular on)."""
-        return self.separate_specular and self.uses("specular")
-
-
-def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None],
+def normalized(shading: Shading, lights: tuple[int, int, int], sources: dict[MaterialTerm, SourceKind | None], *,
                specular_model: SpecularModel, attenuation_clamp: bool, local_viewer: bool, two_sided: bool,
                modulate: bool, separate_specular: bool, output_id: bool, light_texture: bool = False,
                point_lights_only: bool = False, needs: LightNeeds = LightNeeds(),
@@ -255,8 +221,9 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
     return normalized(
         shading_of(scene, obj), light_counts(lights),
         {term: source_kind(obj.sources.of(term)) if on[term] else None for term in MATERIAL_TERMS},
-        specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
-        modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
+        specular_model=specular_model_of(scene, obj), attenuation_clamp=scene.attenuation == "clamped",
+        local_viewer=scene.local_viewer, two_sided=scene.two_sided, modulate=obj.texture is not None,
+        separate_specular=scene.separate_specular, output_id=output_id,
         light_texture=light_texture,
         point_lights_only=all(l.type == "positional" and not l.is_spot for l in scene.lights),
         # the light lists may hold any light that can light obj: what they need read is all of theirs
@@ -318,9 +285,9 @@ def _structures(shadings: tuple[Shading, ...], counts: Iterable[tuple[int, int, 
     subsets, per shading, sidedness and coverage output, and each of ``light_needs`` (what the
     lights need read, and whether as products)."""
     models: tuple[SpecularModel, ...] = ("phong", "blinn-phong")
-    return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"}, model,
-                       clamp, local, two_sided, modulate=False, separate_specular=False, output_id=output_id,
-                       light_texture=lights is None,
+    return (normalized(shading, lights or (0, 0, 0), {**dict(zip(COLOR_TERMS, terms)), "shininess": "object"},
+                       specular_model=model, attenuation_clamp=clamp, local_viewer=local, two_sided=two_sided,
+                       modulate=False, separate_specular=False, output_id=output_id, light_texture=lights is None,
                        needs=needs, light_products=products)
             for shading, two_sided, lights, output_id, (needs, products) in itertools.product(
                 shadings, (False, True), counts, (False, True), light_needs)
@@ -333,7 +300,8 @@ def _materials(shadings: tuple[Shading, ...], light_sets: tuple[tuple[int, int, 
     shading, sidedness and coverage output, with the lights' own colours and with products (the
     material code reads its constants or leaves them to the products)."""
     return (normalized(shading, lights, {**dict(zip(COLOR_TERMS, terms)), "shininess": shininess},
-                       "blinn-phong", True, True, two_sided, modulate, separate, output_id,
+                       specular_model="blinn-phong", attenuation_clamp=True, local_viewer=True, two_sided=two_sided,
+                       modulate=modulate, separate_specular=separate, output_id=output_id,
                        needs=needs, light_products=products)
             for shading, two_sided, output_id, lights, (needs, products) in itertools.product(
                 shadings, (False, True), (False, True), light_sets, (_GENERAL_LIGHTS, _PRODUCT_LIGHTS))

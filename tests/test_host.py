@@ -15,6 +15,7 @@ from pygl_lighting.errors import ShaderError
 from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import MAX_TARGETS, Renderer
 from pygl_lighting.interface import LIGHT_BLOCK, LIGHT_DTYPE
+from pygl_lighting.knobs import NEEDS_NORMAL, NEEDS_POSITION
 from pygl_lighting.model import (
     Camera,
     FileMesh,
@@ -61,7 +62,7 @@ def test_variant_leaves_out_zero_terms_and_unused_lights():
                                  ambient_source=None, diffuse_source=None, specular_source=None,
                                  shininess_source=None, light_ambient=None, light_attenuation=None,
                                  light_one_color=None, light_products=None)
-    assert not flat.needs_normal and not flat.needs_position
+    assert not NEEDS_NORMAL.holds(flat) and not NEEDS_POSITION.holds(flat)
     assert active_lights(emissive, emissive.objects[0]) == ()
 
 

@@ -11,7 +11,6 @@ from pygl_lighting.gl.programs import ProgramCache, compile_program
 from pygl_lighting.gl.renderer import check_interface
 from pygl_lighting.interface import (
     ATTRIBUTES,
-    KNOBS,
     README,
     SAMPLERS,
     UNIFORMS,
@@ -44,19 +43,6 @@ def test_every_interface_the_host_can_produce_matches_the_tables(ctx):
         assert active["Attribute"] == declared.attributes, variant
         assert active["UniformBlock"] == declared.blocks, variant
         assert check_interface(program, variant) == active["Uniform"]
-
-
-def _config_defaults() -> dict[str, str]:
-    text = (shader_dir() / SOURCE_DIR / "pgl_config.glsl").read_text()
-    return dict(re.findall(r"^#ifndef (PGL_\w+)\n#define \1 (\S+)\n#endif$", text, re.M))
-
-
-def test_knob_defaults_are_the_shader_defaults():
-    assert _config_defaults() == {knob.define: str(knob.default) for knob in KNOBS}
-
-
-def test_the_default_variant_is_the_shaders_default_form():
-    assert defines(ShaderVariant()) == {knob.define: knob.default for knob in KNOBS}
 
 
 def test_every_table_name_is_in_the_shader_sources():

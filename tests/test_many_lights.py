@@ -237,7 +237,8 @@ def test_hybrid_shading_takes_at_most_eight_lights(tmp_path):
     assert info.value.where == "objects[1].shading"
     assert "hybrid" in shadings_for(parse_scene(data | {"lights": [lamp] * 8}))
     with pytest.raises(ValueError, match="at most 8 lights"):
-        normalized("hybrid", (0, 0, 0), {"specular": "object"}, "phong", True, True, False, False, False, False,
+        normalized("hybrid", (0, 0, 0), {"specular": "object"}, specular_model="phong", attenuation_clamp=True,
+                   local_viewer=True, two_sided=False, modulate=False, separate_specular=False, output_id=False,
                    light_texture=True)
 
 
