@@ -1,6 +1,6 @@
 """The error budget: the render it picks is within the budget against the ideal, triangle by
 triangle, the choice follows the error as the size changes, a mesh split into parts renders as the
-whole, the measurement is cached and the cache follows the scene and the files it reads, and bad
+whole, the measurement is cached and follows the scene (tests/test_budget_cache.py: the cache itself), and bad
 budgets are one-line errors. Small sizes, on the session's GL context."""
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pygl_lighting.errors import MeshError, SceneError
 from pygl_lighting.export import ExportError, host_plan
 from pygl_lighting.geometry import build_mesh
 from pygl_lighting.model import ErrorBudget, MeshPart, Scene, Shading
-from pygl_lighting.scene_file import load_scene, parse_scene
+from pygl_lighting.scene_file import parse_scene
 from pygl_lighting.scene_writer import scene_json
 from pygl_lighting.tradeoff.budget import (
     COST_ORDER,
@@ -30,13 +30,7 @@ from pygl_lighting.tradeoff.budget import (
     unsplit_ids,
     within,
 )
-from pygl_lighting.tradeoff.cache import (
-    CandidateError,
-    Measurement,
-    load_measurement,
-    measurement_key,
-    store_measurement,
-)
+from pygl_lighting.tradeoff.cache import CACHE_ENV, CandidateError, Measurement
 from pygl_lighting.tradeoff.sweep import render_ideal
 from pygl_lighting.verify import check_scene
 
@@ -75,8 +69,8 @@ def candidate(shading: Shading, errors: list[list[float]], lsb: list[list[int]])
 @pytest.fixture
 def cache(tmp_path, monkeypatch) -> Path:
     folder = tmp_path / "cache"
-    monkeypatch.setenv("XDG_CACHE_HOME", str(folder))
-    return folder / "pygl_lighting" / "budget"
+    monkeypatch.setenv(CACHE_ENV, str(folder))
+    return folder
 
 
 def test_every_frequency_has_a_place_in_the_cost_order():
@@ -183,7 +177,7 @@ def test_the_second_run_uses_the_cache(tmp_path, cache, capsys):
     argv = ["render", str(scene), "--size", "16x16", "--budget", "1lsb", "-o", str(tmp_path / "out.png")]
     assert main(argv) == 0
     assert "budget     1lsb at 16x16: vertex for every object (measured now)" in capsys.readouterr().out
-    assert sorted(file.suffix for file in cache.iterdir()) == [".json", ".npz"]
+    assert [file.suffix for file in cache.iterdir()] == [".measurement"]
     assert main(argv) == 0
     assert "vertex for every object (from the cache)" in capsys.readouterr().out
 
@@ -199,52 +193,7 @@ def test_a_changed_scene_is_measured_again(tmp_path, cache, capsys):
     out = capsys.readouterr().out
     # the highlight's triangles need the per-fragment specular, the others not
     assert "1lsb at 16x16: per triangle (vertex " in out and " hybrid " in out and "(measured now)" in out, out
-    assert len(list(cache.glob("*.npz"))) == 2
-
-
-def test_the_cache_key_follows_a_mesh_file_and_the_size(tmp_path):
-    mesh = tmp_path / "quad.obj"
-    mesh.write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n")
-    data = sphere(16)
-    data["objects"][0]["mesh"] = {"file": "quad.obj"}
-    scene = load_scene(write_scene(tmp_path / "quad.json", data))
-    key = measurement_key(scene, (16, 16), "llvmpipe", 1e-7)
-    assert measurement_key(scene, (16, 16), "llvmpipe", 1e-7) == key
-    assert measurement_key(scene, (32, 16), "llvmpipe", 1e-7) != key
-    assert measurement_key(scene, (16, 16), "another GL", 1e-7) != key
-    parts = split(scene, 2)  # a part of the file reads it too
-    part_key = measurement_key(parts, (16, 16), "llvmpipe", 1e-7)
-    mesh.write_text(mesh.read_text().replace("v 1 1 0", "v 1 1.5 0"))
-    assert measurement_key(scene, (16, 16), "llvmpipe", 1e-7) != key
-    assert measurement_key(parts, (16, 16), "llvmpipe", 1e-7) != part_key
-
-
-@pytest.mark.parametrize(("suffix", "damage"), [(".json", "{not json"), (".npz", "not a zip"), (".npz", None)])
-def test_a_corrupt_or_missing_cache_file_is_measured_again(renderer, cache, suffix, damage):
-    scene = parse_scene(sphere(16))
-    choose_for(renderer, scene, (16, 16), ONE_LSB)
-    (file,) = cache.glob(f"*{suffix}")
-    if damage is None:
-        file.unlink()
-    else:
-        file.write_text(damage)
-    assert choose_for(renderer, scene, (16, 16), ONE_LSB)[1] == "measured now"
-    assert choose_for(renderer, scene, (16, 16), ONE_LSB)[1] == "from the cache"
-
-
-def test_the_cache_round_trips_the_per_triangle_errors(cache):
-    measurement = Measurement((8, 4), ("a", "b"), (
-        candidate("vertex", [[0.5, np.inf], [1e-9]], [[255, 3], [0]]),
-        candidate("fragment", [[0.0, 1e-3], [2e-7]], [[0, 1], [1]]),
-    ))
-    path = store_measurement("k", measurement)
-    assert json.loads(path.read_text())["triangles"] == [2, 1]
-    loaded = load_measurement("k")
-    assert loaded is not None and (loaded.size, loaded.objects) == ((8, 4), ("a", "b"))
-    for got, kept in zip(loaded.candidates, measurement.candidates):
-        assert got.shading == kept.shading
-        for values, expected in [*zip(got.triangle_abs, kept.triangle_abs), *zip(got.triangle_lsb, kept.triangle_lsb)]:
-            assert values.dtype == expected.dtype and values.tolist() == expected.tolist()
+    assert len(list(cache.glob("*.measurement"))) == 2
 
 
 def test_check_budget_exit_status(tmp_path, cache, capsys):

@@ -193,15 +193,29 @@ def unsplit_ids(scene: Scene, ids: np.ndarray) -> np.ndarray:
     return unsplit
 
 
+def _renderer_identity(renderer: Renderer) -> str:
+    """The GL implementation that renders: its vendor, renderer and version strings."""
+    info = renderer.ctx.info
+    return " / ".join(str(info[name]) for name in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION"))
+
+
+def _fits(measurement: Measurement, scene: Scene, size: tuple[int, int]) -> bool:
+    """Whether ``measurement`` is one of ``scene`` at ``size``: its size, objects, triangle counts and
+    frequencies (a kept entry that does not fit is measured again, as a missing one)."""
+    return (measurement.size == size and measurement.objects == tuple(obj.name for obj in scene.objects)
+            and measurement.triangles == triangle_counts(scene)
+            and tuple(c.shading for c in measurement.candidates) == candidates(scene))
+
+
 def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget,
                ideal: Ideal | None = None) -> tuple[Choice, str]:
     """The choice for ``scene`` at ``size``, and where its measurement came from: the cache, or
     measured now (against ``ideal`` when given, else the ideal computed here) and kept in the cache."""
     if budget.kind == "exact":
         return exact_choice(budget, triangle_counts(scene)), "nothing to measure"
-    key = measurement_key(scene, size, renderer.ctx.info["GL_RENDERER"], renderer.light_epsilon)
+    key = measurement_key(scene, size, _renderer_identity(renderer), renderer.light_epsilon)
     measurement = load_measurement(key)
-    if measurement is not None:
+    if measurement is not None and _fits(measurement, scene, size):
         return choose(measurement, budget), "from the cache"
     measurement = measure(renderer, scene, size, ideal or render_ideal(renderer, scene, size))
     try:
