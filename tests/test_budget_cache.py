@@ -263,7 +263,7 @@ DAMAGES = {
 def no_hang():
     """Fail a test that blocks (reading a FIFO would wait for a writer) instead of hanging the suite."""
     def fail(*_):
-        raise TimeoutError("blocked for 20 s")
+        pytest.fail("blocked for 20 s")  # not an OSError, which the reader would take for a miss
     previous = signal.signal(signal.SIGALRM, fail)
     signal.alarm(20)
     yield
