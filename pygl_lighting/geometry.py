@@ -152,7 +152,15 @@ def _cube(size: float) -> Mesh:
     Each face shows the whole image, upright seen from outside: u along ``u``, v along
     ``v = n x u``, so u x v = n.
     """
-    positions: list[np.ndarray] = []
+    corners, normals, texcoords, indices = _cube_faces()
+    return Mesh(corners * size / 2.0, normals, indices, texcoords)
+
+
+@lru_cache(maxsize=1)
+def _cube_faces() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The cube of side 2 (corners at +-1), its normals, texture coordinates and triangles: built
+    once, as a scene of many cubes of different sizes would otherwise build them per cube."""
+    corners: list[np.ndarray] = []
     normals: list[np.ndarray] = []
     texcoords: list[tuple[float, float]] = []
     indices: list[tuple[int, int, int]] = []
@@ -162,13 +170,16 @@ def _cube(size: float) -> Mesh:
             n[axis] = sign
             u = np.roll(n, 1) if sign > 0 else -np.roll(n, 1)
             v = np.cross(n, u)
-            base = len(positions)
+            base = len(corners)
             for du, dv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-                positions.append((n + du * u + dv * v) * size / 2.0)
+                corners.append(n + du * u + dv * v)
                 normals.append(n)
                 texcoords.append(((du + 1) / 2.0, (dv + 1) / 2.0))
             indices += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
-    return Mesh(np.array(positions), np.array(normals), np.array(indices, np.uint32), np.array(texcoords))
+    arrays = np.array(corners), np.array(normals), np.array(indices, np.uint32), np.array(texcoords)
+    for array in arrays:
+        array.flags.writeable = False  # shared by every cube
+    return arrays[0], arrays[1], arrays[3], arrays[2]
 
 
 def _load_file(path: Path) -> Mesh:

@@ -207,6 +207,6 @@ def test_a_thousand_renders_at_varying_sizes_and_scenes_stay_within_a_memory_bou
         renderer.render(scenes[i % len(scenes)], (24 + i % 400, 16 + (7 * i) % 300), "f1")
     grown = _rss_bytes() - start
     assert len(renderer._targets) <= 4 and len(renderer.programs) <= 2 and len(renderer._meshes) <= 8
-    assert len(renderer._vaos) <= 2 * 8
+    assert sum(len(gpu.vaos) for gpu in renderer._meshes.values()) <= 2 * 8
     assert grown < 64 * 2**20, f"grew by {grown / 2**20:.1f} MiB"
     renderer.release()

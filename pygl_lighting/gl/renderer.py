@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import ctypes
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import cast
 
 import moderngl
@@ -60,6 +60,14 @@ class Frame:
 class _GpuMesh:
     indices: moderngl.Buffer
     attributes: dict[MeshField, moderngl.Buffer]  # positions and normals; the others on first use
+    # The mesh's vertex array per program: kept with the mesh, so releasing a mesh touches only its own.
+    vaos: dict[ShaderVariant, moderngl.VertexArray] = field(default_factory=dict)
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        for buffer in (self.indices, *self.attributes.values()):
+            buffer.release()
 
 
 @dataclass
@@ -93,7 +101,6 @@ class Renderer:
         self.cull_back_faces = cull_back_faces
         self.programs = ProgramCache(ctx)
         self._meshes: OrderedDict[MeshSource, _GpuMesh] = OrderedDict()
-        self._vaos: dict[tuple[ShaderVariant, MeshSource], moderngl.VertexArray] = {}
         self._targets: OrderedDict[tuple[tuple[int, int], str, bool], _Target] = OrderedDict()
         self._textures: OrderedDict[TextureMap, tuple[np.ndarray, moderngl.Texture]] = OrderedDict()
         self._lights: moderngl.Buffer | None = None  # every draw's light block, at aligned offsets
@@ -205,31 +212,24 @@ class Renderer:
             self._light_data.pop(key)[1].release()
 
     def _trim(self) -> None:
-        """Release the least recently used programs, meshes and maps beyond their bounds (after a
-        draw, so that a plan needing more than the bounds still draws)."""
+        """Release the least recently used meshes (with their vertex arrays), programs and maps beyond
+        their bounds (after a draw, so that a plan needing more than the bounds still draws). Linear
+        in what is released: the meshes go first, so a program released looks through MAX_MESHES."""
+        while len(self._meshes) > MAX_MESHES:
+            self._meshes.popitem(last=False)[1].release()
         for variant in self.programs.trim(MAX_PROGRAMS):
             self._active.pop(variant, None)
-            self._release_vaos(0, variant)
-        while len(self._meshes) > MAX_MESHES:
-            source, gpu = self._meshes.popitem(last=False)
-            self._release_vaos(1, source)
-            for buffer in (gpu.indices, *gpu.attributes.values()):
-                buffer.release()
+            for gpu in self._meshes.values():
+                vao = gpu.vaos.pop(variant, None)
+                if vao is not None:
+                    vao.release()
         while len(self._textures) > MAX_TEXTURES:
             self._textures.popitem(last=False)[1][1].release()
 
-    def _release_vaos(self, part: int, value: ShaderVariant | MeshSource) -> None:
-        """Release the vertex arrays of a program (``part`` 0) or of a mesh (``part`` 1)."""
-        for key in [key for key in self._vaos if key[part] == value]:
-            self._vaos.pop(key).release()
-
     def release(self) -> None:
         """Free every GL object this renderer made (programs, meshes, maps, targets)."""
-        for vao in self._vaos.values():
-            vao.release()
         for gpu in self._meshes.values():
-            for buffer in (gpu.indices, *gpu.attributes.values()):
-                buffer.release()
+            gpu.release()
         for _, gl_texture in self._textures.values():
             gl_texture.release()
         self._bind_default_framebuffer()
@@ -241,7 +241,7 @@ class Renderer:
             texture.release()
         self._light_data.clear()
         self.programs.release()
-        for cache in (self._vaos, self._meshes, self._textures, self._targets):
+        for cache in (self._meshes, self._textures, self._targets):
             cache.clear()
         self._active.clear()
         self._lights = self._last_plan = None
@@ -321,13 +321,11 @@ class Renderer:
         return gpu
 
     def _vao(self, item: DrawItem, program: moderngl.Program) -> moderngl.VertexArray:
-        key = (item.variant, item.mesh)
-        vao = self._vaos.get(key)
+        gpu = self._mesh(item.mesh)
+        vao = gpu.vaos.get(item.variant)
         if vao is None:
-            gpu = self._mesh(item.mesh)
             content = [(self._attribute(gpu, item, a.mesh_field), a.format, a.name) for a in item.attributes]
-            vao = self.ctx.vertex_array(program, content, gpu.indices, index_element_size=4)
-            self._vaos[key] = vao
+            vao = gpu.vaos[item.variant] = self.ctx.vertex_array(program, content, gpu.indices, index_element_size=4)
         return vao
 
     def _attribute(self, gpu: _GpuMesh, item: DrawItem, field: MeshField) -> moderngl.Buffer:

@@ -179,17 +179,24 @@ def budget_scene(scene: Scene, choice: Choice) -> Scene:
 def unsplit_ids(scene: Scene, ids: np.ndarray) -> np.ndarray:
     """The coverage ``ids`` of a render of ``budget_scene``'s ``scene`` as the unsplit scene's
     render numbers them: a part's pixels as its object's (the first of its name: the objects of a
-    scene file have distinct names, and its parts keep theirs) and its base mesh's triangle."""
+    scene file have distinct names, and its parts keep theirs) and its base mesh's triangle. One
+    pass over the pixels: every part's triangle numbers lie in one array."""
     first_of: dict[str, int] = {}
     numbers = np.zeros(len(scene.objects) + 1, np.int32)
     for i, obj in enumerate(scene.objects):
         numbers[i + 1] = first_of.setdefault(obj.name, len(first_of)) + 1
     unsplit = ids.copy()
     unsplit[..., 0] = numbers[ids[..., 0]]
-    for i, obj in enumerate(scene.objects):
-        if isinstance(obj.mesh, MeshPart):
-            mine = ids[..., 0] == i + 1
-            unsplit[..., 1][mine] = np.frombuffer(obj.mesh.triangles, np.int32)[ids[..., 1][mine]]
+    parts = [(i + 1, np.frombuffer(obj.mesh.triangles, np.int32)) for i, obj in enumerate(scene.objects)
+             if isinstance(obj.mesh, MeshPart)]
+    if parts:
+        is_part, start = np.zeros(len(numbers), bool), np.zeros(len(numbers), np.int64)
+        numbered = [number for number, _ in parts]
+        is_part[numbered] = True
+        start[numbered] = np.cumsum([0] + [len(triangles) for _, triangles in parts[:-1]])
+        mine = is_part[ids[..., 0]]
+        base = np.concatenate([triangles for _, triangles in parts])
+        unsplit[..., 1][mine] = base[start[ids[..., 0][mine]] + ids[..., 1][mine]]
     return unsplit
 
 

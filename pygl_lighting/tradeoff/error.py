@@ -116,10 +116,12 @@ def error_stats(image: np.ndarray, ideal: Ideal, ids: np.ndarray) -> ErrorStats:
 def triangle_maxima(error: np.ndarray, ideal: Ideal, ids: np.ndarray, triangles: Sequence[int]) -> list[np.ndarray]:
     """Per object (index order), the largest of the per-pixel ``error`` (H, W) over each of its
     ``triangles[n]`` triangles' pixels, in the ideal's coverage or in ``ids``: (triangles[n],)
-    arrays of ``error``'s dtype, 0 for a triangle covering no pixel."""
-    maxima = [np.zeros(count, error.dtype) for count in triangles]
+    arrays of ``error``'s dtype, 0 for a triangle covering no pixel. One pass over the pixels for
+    all objects: each triangle has a place in one array of every object's triangles."""
+    starts = np.concatenate([[0], np.cumsum(triangles, dtype=np.int64)])
+    maxima = np.zeros(starts[-1], error.dtype)
     for coverage in (ideal.ids, ids):
-        for number, per_triangle in enumerate(maxima, start=1):
-            mine = coverage[..., 0] == number
-            np.maximum.at(per_triangle, coverage[..., 1][mine], error[mine])
-    return maxima
+        covered = coverage[..., 0] > 0
+        objects, triangle = coverage[..., 0][covered], coverage[..., 1][covered]
+        np.maximum.at(maxima, starts[objects - 1] + triangle, error[covered])
+    return np.split(maxima, starts[1:-1])
