@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
-from . import __version__
+from . import __version__, progress
 from .arguments import parse_size, whole_number
 from .bench import command as bench_command
 from .culling import LIGHT_EPSILON
@@ -383,6 +383,7 @@ COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _di
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    progress.start()
     try:
         return COMMANDS[args.command](args)
     except PglError as exc:
@@ -390,10 +391,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except MemoryError:  # within the budgets, which --size and each mesh are refused beyond
         where = f"{args.actual}, {args.expected}: out of memory comparing the images" if args.command == "diff" \
-            else "out of memory: the images and each mesh are within their budgets (MAX_IMAGE_BYTES, " \
-                 "MAX_MESH_BYTES), all together not within this machine's memory"
+            else "out of memory: the images and the scene are within their budgets (MAX_IMAGE_BYTES, " \
+                 "MAX_MESH_BYTES, scene_size's), all together not within this machine's memory"
         print(f"pygl-lighting: error: {where}", file=sys.stderr)
         return 2
+    finally:
+        progress.stop()
 
 
 if __name__ == "__main__":

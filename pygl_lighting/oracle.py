@@ -52,6 +52,7 @@ from .model import (
     shading_of,
     specular_model_of,
 )
+from .progress import report
 from .surface import PointAttributes, surface_material, texture_environment
 from .transforms import light_vector, model_matrix, normal_matrix, projection_matrix, transform_points, view_matrix
 
@@ -341,8 +342,12 @@ def interpolate(scene: Scene, ids: np.ndarray, pixels: np.ndarray | None = None,
     view = view_matrix(scene.camera)
     clip_from_world = projection_matrix(scene.camera, width / height) @ view
     to_space = view if space == "eye" else np.eye(4)
+    # Each object's pixels in their order, found by one stable sort, not a pass over them per object.
+    order = np.argsort(objects, kind="stable")
+    bounds = np.searchsorted(objects[order], np.arange(1, len(scene.objects) + 2))
     for index, obj in enumerate(scene.objects):
-        mine = pixels[objects == index + 1]
+        report("the oracle", index, len(scene.objects), "objects")
+        mine = pixels[order[bounds[index]:bounds[index + 1]]]
         if len(mine):
             model = model_matrix(obj.transform)
             yield from _object_samples(scene, index, mine, flat_ids[mine, 1], (width, height), space, view,

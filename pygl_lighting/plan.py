@@ -41,6 +41,7 @@ from .model import (
     TextureMap,
     lit_materials,
 )
+from .progress import report
 from .transforms import light_vector, model_matrix, projection_matrix, unit_vector, view_matrix
 from .variant import ShaderVariant, active_lights, variant_for
 
@@ -234,7 +235,8 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
     projection = projection_matrix(scene.camera, aspect)
     tables = _LightTables(scene, view)
     items, skipped_objects, lit_pairs, skipped_lights = [], [], 0, 0
-    for index in front_to_back(scene, view):
+    for planned, index in enumerate(front_to_back(scene, view)):
+        report("planning the draws", planned, len(scene.objects), "objects")
         obj = scene.objects[index]
         if cull_outside_view and not in_view(scene.camera, aspect, obj, view):
             skipped_objects.append(obj.name)

@@ -47,6 +47,7 @@ from .model import (
     Vec3,
     Wrap,
 )
+from .scene_size import MAX_OBJECTS, check_scene_size
 from .textures import load_texture
 
 FORMAT = "pygl_lighting/scene"
@@ -95,7 +96,8 @@ def default_scene_path() -> Path:
 
 
 def load_scene(path: str | Path | None = None) -> Scene:
-    """Read and validate a scene file; ``None`` loads the built-in default scene."""
+    """Read and validate a scene file, and check the whole scene is within its size limits
+    (``scene_size``: objects, triangles drawn, mesh bytes); ``None`` loads the built-in default scene."""
     path = Path(path) if path is not None else default_scene_path()
     try:
         check_regular_file(path, MAX_SCENE_BYTES)  # a FIFO would block the read, /dev/zero never end it
@@ -112,7 +114,9 @@ def load_scene(path: str | Path | None = None) -> Scene:
         raise SceneError("", f"invalid JSON: {exc}", str(path)) from None
     except RecursionError:
         raise SceneError("", "invalid JSON: nested too deeply", str(path)) from None
-    return parse_scene(data, base_dir=path.parent, source=str(path))
+    scene = parse_scene(data, base_dir=path.parent, source=str(path))
+    check_scene_size(scene)
+    return scene
 
 
 def parse_scene(data: Any, base_dir: Path = Path("."), source: str = "<memory>") -> Scene:
@@ -398,6 +402,9 @@ def _spot_cutoff(value: Any, where: str) -> float:
 def _objects(data: Any, where: str, base_dir: Path, profile: Profile) -> tuple[SceneObject, ...]:
     if not isinstance(data, list) or not data:
         raise SceneError(where, "must be a non-empty array of objects")
+    if len(data) > MAX_OBJECTS:  # before parsing them: 100,000 objects take seconds to parse
+        raise SceneError(where, f"{len(data):,} objects, more than the {MAX_OBJECTS:,} a scene may have "
+                         "(MAX_OBJECTS): use fewer objects")
     objects = tuple(_object(item, f"{where}[{i}]", base_dir, profile) for i, item in enumerate(data))
     seen: set[str] = set()
     for i, obj in enumerate(objects):

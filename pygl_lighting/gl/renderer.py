@@ -27,6 +27,7 @@ from ..interface import (
 )
 from ..model import Attribute, MeshSource, Scene, TextureMap
 from ..plan import DrawItem, RenderPlan, plan_render
+from ..progress import report
 from ..textures import load_texture
 from ..variant import ShaderVariant
 from .context import gl_function
@@ -157,7 +158,10 @@ class Renderer:
         attributes, maps, light blocks), then bind and draw item by item, so that no upload
         disturbs a binding a draw relies on. Returns the target's framebuffer."""
         programs = [self._program(item.variant) for item in plan.items]
-        vaos = [self._vao(item, program) for item, (program, _) in zip(plan.items, programs)]
+        vaos = []
+        for number, (item, (program, _)) in enumerate(zip(plan.items, programs)):
+            report("uploading the meshes", number, len(plan.items), "objects")
+            vaos.append(self._vao(item, program))
         textures = [[(unit, self._texture(texture)) for unit, texture in item.maps] for item in plan.items]
         light_ranges = self._upload_lights([item.lights for item in plan.items])
         light_texture = None if plan.light_texels is None else self._data_texture(None, plan.light_texels, "f4")

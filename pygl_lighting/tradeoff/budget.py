@@ -28,6 +28,7 @@ from ..geometry import build_mesh
 from ..gl import Renderer
 from ..model import ErrorBudget, MeshPart, Scene, SceneObject, Shading, with_shading
 from ..oracle_report import abs_error
+from ..progress import report
 from ..verdict import LABEL_WIDTH
 from .cache import CandidateError, Measurement, load_measurement, measurement_key, store_measurement
 from .error import ErrorStats, Ideal, error_stats, lsb_error, triangle_maxima
@@ -103,7 +104,8 @@ def measure(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Idea
     each triangle of each object against ``ideal``."""
     triangles = triangle_counts(scene)
     measured = []
-    for shading in candidates(scene):
+    for number, shading in enumerate(candidates(scene)):
+        report("measuring the budget", number, len(candidates(scene)), "frequencies")
         (f4, f4_ids), (f1, f1_ids) = _renders(renderer, with_shading(scene, shading), size)
         measured.append(CandidateError(
             shading,
