@@ -19,6 +19,7 @@ from pygl_lighting import scene_file
 from pygl_lighting.errors import SceneError
 from pygl_lighting.model import FileMesh, Light, Material, PrimitiveMesh, shading_of
 from pygl_lighting.scene_file import default_scene_path, load_scene, parse_scene
+from pygl_lighting.scene_size import MAX_OBJECTS
 from pygl_lighting.variant import variant_for
 
 SOURCE = "<test>"
@@ -975,9 +976,16 @@ def test_a_long_value_is_cut_short_in_the_message():
 
 def test_a_duplicate_name_among_many_objects_is_found(tmp_path):
     data = base()
-    data["objects"] = [{"name": f"o{i}", "mesh": {"primitive": "cube"}} for i in range(20_000)]
+    data["objects"] = [{"name": f"o{i}", "mesh": {"primitive": "cube"}} for i in range(MAX_OBJECTS - 1)]
     data["objects"].append({"name": "o123", "mesh": {"primitive": "cube"}})
-    assert_error(scene_error(data), "objects[20000].name", "duplicate object name 'o123'")
+    assert_error(scene_error(data), f"objects[{MAX_OBJECTS - 1}].name", "duplicate object name 'o123'")
+
+
+def test_more_objects_than_a_scene_may_have_are_refused_before_they_are_parsed():
+    data = base()
+    data["objects"] = [{"name": "same", "mesh": {"primitive": "cube"}}] * (MAX_OBJECTS + 1)  # duplicates: unparsed
+    assert_error(scene_error(data), "objects", f"{MAX_OBJECTS + 1:,} objects, more than the {MAX_OBJECTS:,} a scene "
+                 "may have (MAX_OBJECTS): use fewer objects")
 
 
 @pytest.mark.parametrize(("params", "where"), [
