@@ -246,6 +246,7 @@ DAMAGES = {
     "more triangles than kept": _rewrite_header(lambda h: h.update(triangles=[3])),
     "an object name not a string": _rewrite_header(lambda h: h.update(objects=[1])),
     "an unknown frequency": _rewrite_header(lambda h: h.update(shadings=["vertex", "flat"])),
+    "a frequency not a string": _rewrite_header(lambda h: h.update(shadings=[["vertex"]])),
     "a frequency twice": _rewrite_header(lambda h: h.update(shadings=["vertex", "vertex"])),
     "no frequency": _rewrite_header(lambda h: h.update(shadings=[])),
     "another version": _rewrite_header(lambda h: h.update(version=2)),

@@ -103,9 +103,9 @@ def measure(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Idea
     """Render ``scene`` with each candidate frequency into float32 and RGBA8 targets and measure
     each triangle of each object against ``ideal``."""
     triangles = triangle_counts(scene)
-    measured = []
-    for number, shading in enumerate(candidates(scene)):
-        report("measuring the budget", number, len(candidates(scene)), "frequencies")
+    measured, frequencies = [], candidates(scene)
+    for number, shading in enumerate(frequencies):
+        report("measuring the budget", number, len(frequencies), "frequencies")
         (f4, f4_ids), (f1, f1_ids) = _renders(renderer, with_shading(scene, shading), size)
         measured.append(CandidateError(
             shading,

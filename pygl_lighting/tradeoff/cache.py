@@ -204,8 +204,9 @@ def _decode(data: bytes, key: str) -> Measurement:
             and isinstance(objects, list) and all(isinstance(name, str) for name in objects)
             and isinstance(triangles, list) and len(triangles) == len(objects)
             and all(_is_count(count, 0) for count in triangles)
-            and isinstance(shadings, list) and shadings and len(set(shadings)) == len(shadings)
-            and all(shading in get_args(Shading) for shading in shadings)):
+            and isinstance(shadings, list) and shadings
+            and all(shading in get_args(Shading) for shading in shadings)  # before set(): a list is unhashable
+            and len(set(shadings)) == len(shadings)):
         raise ValueError("a field of the wrong type")
     total = sum(triangles)
     expected = len(shadings) * total * (_ABS.itemsize + _LSB.itemsize)
