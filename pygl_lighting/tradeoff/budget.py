@@ -28,6 +28,7 @@ from ..geometry import build_mesh
 from ..gl import Renderer
 from ..model import ErrorBudget, MeshPart, Scene, SceneObject, Shading, with_shading
 from ..oracle_report import abs_error
+from ..progress import report
 from ..verdict import LABEL_WIDTH
 from .cache import CandidateError, Measurement, load_measurement, measurement_key, store_measurement
 from .error import ErrorStats, Ideal, error_stats, lsb_error, triangle_maxima
@@ -102,8 +103,9 @@ def measure(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Idea
     """Render ``scene`` with each candidate frequency into float32 and RGBA8 targets and measure
     each triangle of each object against ``ideal``."""
     triangles = triangle_counts(scene)
-    measured = []
-    for shading in candidates(scene):
+    measured, frequencies = [], candidates(scene)
+    for number, shading in enumerate(frequencies):
+        report("measuring the budget", number, len(frequencies), "frequencies")
         (f4, f4_ids), (f1, f1_ids) = _renders(renderer, with_shading(scene, shading), size)
         measured.append(CandidateError(
             shading,
@@ -179,18 +181,39 @@ def budget_scene(scene: Scene, choice: Choice) -> Scene:
 def unsplit_ids(scene: Scene, ids: np.ndarray) -> np.ndarray:
     """The coverage ``ids`` of a render of ``budget_scene``'s ``scene`` as the unsplit scene's
     render numbers them: a part's pixels as its object's (the first of its name: the objects of a
-    scene file have distinct names, and its parts keep theirs) and its base mesh's triangle."""
+    scene file have distinct names, and its parts keep theirs) and its base mesh's triangle. One
+    pass over the pixels: every part's triangle numbers lie in one array."""
     first_of: dict[str, int] = {}
     numbers = np.zeros(len(scene.objects) + 1, np.int32)
     for i, obj in enumerate(scene.objects):
         numbers[i + 1] = first_of.setdefault(obj.name, len(first_of)) + 1
     unsplit = ids.copy()
     unsplit[..., 0] = numbers[ids[..., 0]]
-    for i, obj in enumerate(scene.objects):
-        if isinstance(obj.mesh, MeshPart):
-            mine = ids[..., 0] == i + 1
-            unsplit[..., 1][mine] = np.frombuffer(obj.mesh.triangles, np.int32)[ids[..., 1][mine]]
+    parts = [(i + 1, np.frombuffer(obj.mesh.triangles, np.int32)) for i, obj in enumerate(scene.objects)
+             if isinstance(obj.mesh, MeshPart)]
+    if parts:
+        is_part, start = np.zeros(len(numbers), bool), np.zeros(len(numbers), np.int64)
+        numbered = [number for number, _ in parts]
+        is_part[numbered] = True
+        start[numbered] = np.cumsum([0] + [len(triangles) for _, triangles in parts[:-1]])
+        mine = is_part[ids[..., 0]]
+        base = np.concatenate([triangles for _, triangles in parts])
+        unsplit[..., 1][mine] = base[start[ids[..., 0][mine]] + ids[..., 1][mine]]
     return unsplit
+
+
+def _renderer_identity(renderer: Renderer) -> str:
+    """The GL implementation that renders: its vendor, renderer and version strings."""
+    info = renderer.ctx.info
+    return " / ".join(str(info[name]) for name in ("GL_VENDOR", "GL_RENDERER", "GL_VERSION"))
+
+
+def _fits(measurement: Measurement, scene: Scene, size: tuple[int, int]) -> bool:
+    """Whether ``measurement`` is one of ``scene`` at ``size``: its size, objects, triangle counts and
+    frequencies (a kept entry that does not fit is measured again, as a missing one)."""
+    return (measurement.size == size and measurement.objects == tuple(obj.name for obj in scene.objects)
+            and measurement.triangles == triangle_counts(scene)
+            and tuple(c.shading for c in measurement.candidates) == candidates(scene))
 
 
 def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget,
@@ -199,9 +222,9 @@ def choose_for(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: 
     measured now (against ``ideal`` when given, else the ideal computed here) and kept in the cache."""
     if budget.kind == "exact":
         return exact_choice(budget, triangle_counts(scene)), "nothing to measure"
-    key = measurement_key(scene, size, renderer.ctx.info["GL_RENDERER"], renderer.light_epsilon)
+    key = measurement_key(scene, size, _renderer_identity(renderer), renderer.light_epsilon)
     measurement = load_measurement(key)
-    if measurement is not None:
+    if measurement is not None and _fits(measurement, scene, size):
         return choose(measurement, budget), "from the cache"
     measurement = measure(renderer, scene, size, ideal or render_ideal(renderer, scene, size))
     try:
