@@ -21,8 +21,32 @@ enters it (through a front face) before it leaves (through a back face), so each
 fragment lies behind a front-facing one and the depth test would reject it anyway. Culling those
 back faces before they are rasterised and shaded changes no pixel's coverage, only the time (on
 llvmpipe it halves the triangles of a closed mesh and the fragments shaded on it); where a back
-face would have won a depth tie against a nearly edge-on front face at a silhouette, the pixel now
-keeps the front face's triangle.
+face would have won a depth tie against a front face (at a silhouette, where the front face is
+nearly edge-on, or on a wall thinner than the depth buffer resolves), the pixel now keeps the front
+face's triangle. Nor is two-sided lighting needed there: every fragment drawn faces the eye, so the
+one-sided program gives each the same colour (``plan``).
+
+A mesh file is such a surface when ``encloses_outward`` proves it, in its object space:
+- Closed: with vertices at the same position taken as one, every edge belongs to exactly two
+  triangles, which run along it in opposite directions (trimesh's ``is_watertight`` and
+  ``is_winding_consistent``). The triangles then bound the solid whose density at a point p is the
+  surface's winding number w(p) around p; w changes by +1 where a line of sight enters through a
+  front face (wound counter-clockwise seen from the eye) and by -1 where it leaves through a back face.
+- Wound outward, with no part turned inside out: each connected piece has a positive signed volume
+  V (the winding points its faces outward), and every triangle of it, joined to the piece's
+  centroid c (the volume-weighted one), makes a tetrahedron of positive signed volume. The piece's
+  solid is then the sum of those tetrahedra, all counted positively, so w(p) >= 0 everywhere (a piece
+  that passes through itself, or a dent pushed out through the far side, can make w negative: its
+  pieces fail the test, though their total V is positive). A piece that is not star-shaped from its
+  centroid (a torus, most scans) fails too, and keeps its back faces: the test is sufficient, not
+  necessary.
+- The eye outside: w = 0 outside the mesh's bounding box (a ray from there to infinity crosses no
+  triangle), and the box lies wholly beyond the near plane (``back_faces_hidden``), which also keeps
+  any front face from being clipped away to open a view of the inside.
+Along a line of sight from the eye w starts at 0 and never drops below 0, so the first surface it
+meets raises w: a front face. The tests are on float64 positions, strict (a tetrahedron of zero
+volume fails); float32's rounding of the vertices moves a triangle by less than it moves the depth
+of a silhouette, the tie above.
 """
 
 from __future__ import annotations
@@ -36,6 +60,7 @@ import numpy as np
 from .geometry import build_mesh
 from .model import (
     Camera,
+    FileMesh,
     Light,
     MeshSource,
     PrimitiveMesh,
@@ -212,6 +237,39 @@ def in_view(camera: Camera, aspect: float, obj: SceneObject, view: np.ndarray) -
 
 
 @lru_cache(maxsize=64)
+def encloses_outward(source: PrimitiveMesh | FileMesh) -> bool:
+    """Whether the mesh is a closed surface wound outward with no part turned inside out, so that
+    an eye outside its bounding box sees none of its back faces (the proof is in the module's
+    docstring): a closed primitive, or a mesh file that passes the tests there. Computed once per
+    mesh (trimesh's edge grouping and a pass over the triangles: 0.8 s at 400k triangles here)."""
+    if isinstance(source, PrimitiveMesh):
+        return source.kind in CLOSED_PRIMITIVES
+    import trimesh  # only mesh files come here, and build_mesh has loaded it
+
+    mesh = build_mesh(source)
+    # The same position is the same point of the surface, whatever the file's vertex order or
+    # duplicates (UV seams): merged exactly, as trimesh's own merge would round them.
+    points, inverse = np.unique(mesh.positions, axis=0, return_inverse=True)
+    faces = inverse.reshape(-1)[mesh.indices.astype(np.int64)]
+    surface = trimesh.Trimesh(points, faces, process=False)
+    if not (surface.is_watertight and surface.is_winding_consistent):
+        return False
+    piece = trimesh.graph.connected_component_labels(surface.face_adjacency, node_count=len(faces))
+    corners = points[faces]  # (triangles, 3 corners, xyz)
+    pieces = int(piece.max()) + 1
+    # Each piece's volume and centroid from tetrahedra on a point near it (its first vertex): the
+    # sums do not depend on the point, and near it they lose the least to rounding.
+    anchor = corners[np.unique(piece, return_index=True)[1], 0]
+    volume = np.linalg.det(corners - anchor[piece][:, None]) / 6.0
+    piece_volume = np.bincount(piece, volume, pieces)
+    if not (piece_volume > 0.0).all():
+        return False
+    weighted = (corners.sum(axis=1) + anchor[piece]) / 4.0 * volume[:, None]
+    centroid = np.stack([np.bincount(piece, weighted[:, k], pieces) for k in range(3)], axis=1) / piece_volume[:, None]
+    return bool((np.linalg.det(corners - centroid[piece][:, None]) > 0.0).all())
+
+
+@lru_cache(maxsize=64)
 def box_corners(source: MeshSource) -> np.ndarray:
     """The 8 corners (8, 3) of the mesh's object-space bounding box."""
     positions = build_mesh(source).positions
@@ -220,13 +278,13 @@ def box_corners(source: MeshSource) -> np.ndarray:
 
 def back_faces_hidden(obj: SceneObject, model_view: np.ndarray, near: float) -> bool:
     """Whether every back face of ``obj`` is hidden behind a front face of it, so that culling
-    back faces leaves the image as it is: the mesh is a closed primitive, ``model_view`` keeps its
+    back faces leaves the image as it is: the mesh encloses a solid wound outward
+    (``encloses_outward``: a closed primitive, or a mesh file proven so), ``model_view`` keeps its
     winding (a mirroring transform turns front faces clockwise), and its whole bounding box lies
     beyond the near plane, so that the eye is outside it and no front face is clipped away to
-    open a view of the inside. File meshes are never culled (they may be open). A part of a mesh
-    counts as its base: the error budget draws every part of it, so the front faces are all there."""
-    base = base_mesh(obj.mesh)
-    if not (isinstance(base, PrimitiveMesh) and base.kind in CLOSED_PRIMITIVES):
+    open a view of the inside. A part of a mesh counts as its base: the error budget draws every
+    part of it, so the front faces are all there."""
+    if not encloses_outward(base_mesh(obj.mesh)):
         return False
     if np.linalg.det(model_view[:3, :3]) <= 0.0:
         return False

@@ -8,7 +8,7 @@ renderer executes it (uploads everything, then binds and draws). No OpenGL here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -196,14 +196,13 @@ def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidat
     return clusters.entries, clusters.grid
 
 
-def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
+def _item(scene: Scene, index: int, view: np.ndarray, model_view: np.ndarray, projection: np.ndarray, ids: bool,
           candidates: tuple[Light, ...], lights: tuple[Light, ...], tables: _LightTables,
-          cull_back_faces: bool, size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
+          culled: bool, size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
     obj = scene.objects[index]
     variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
     light_list, clusters = _light_list(scene, obj, variant, candidates, tables, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
-    model_view = view @ model_matrix(obj.transform)
     products = materials[0] if variant.light_products else None
     inputs = DrawInputs(model_view, projection, materials[0], materials[-1],
                         model_ambient(scene, lights, products), index + 1, clusters)
@@ -213,7 +212,7 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
     block = tables.block(lights, products) if variant.num_lights else b""
     return DrawItem(index, obj.name, variant, obj.mesh, tuple(a for a in ATTRIBUTES if a.needed(variant)),
                     tuple(uniforms), block, light_list, tuple((sampler.unit, texture) for sampler, texture in maps),
-                    cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near))
+                    culled)
 
 
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
@@ -224,7 +223,9 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
     light), objects wholly outside the view are not drawn unless ``cull_outside_view`` is False, and
-    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False. With
+    back faces hidden behind front ones are culled unless ``cull_back_faces`` is False; an object
+    whose back faces are culled is lit one-sided (every fragment drawn faces the eye, so two-sided
+    lighting would give each the same colour). With
     ``strongest`` an object keeps only that many of its lights, the strongest by culling's bound:
     an approximation (``check`` fails it), the baseline the many-lights benchmark times against.
     An object lit by more than ``block_lights`` (at most MAX_LIGHTS) reads them from the light
@@ -239,13 +240,16 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
         if cull_outside_view and not in_view(scene.camera, aspect, obj, view):
             skipped_objects.append(obj.name)
             continue
-        candidates = active_lights(scene, obj)
-        lights = reaching_lights(scene, obj, candidates, light_epsilon)
+        model_view = view @ model_matrix(obj.transform)
+        culled = cull_back_faces and back_faces_hidden(obj, model_view, scene.camera.near)
+        lit_as = replace(scene, two_sided=False) if culled and scene.two_sided else scene
+        candidates = active_lights(lit_as, obj)
+        lights = reaching_lights(lit_as, obj, candidates, light_epsilon)
         if strongest is not None:
-            lights = strongest_lights(scene, obj, lights, strongest)
+            lights = strongest_lights(lit_as, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
-        items.append(_item(scene, index, view, projection, ids, candidates, lights, tables, cull_back_faces,
+        items.append(_item(lit_as, index, view, model_view, projection, ids, candidates, lights, tables, culled,
                            size, light_epsilon, block_lights))
     texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,

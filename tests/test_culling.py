@@ -1,6 +1,6 @@
 """Culling with a proof: lights too weak to matter on an object, objects outside the view, and
-back faces only where they cannot change the image (closed primitives wholly beyond the near plane,
-with a transform that keeps the winding)."""
+back faces only where they cannot change the image (closed primitives and mesh files proven closed
+and wound outward, wholly beyond the near plane, with a transform that keeps the winding)."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 
 from pygl_lighting import plan as plan_module
 from pygl_lighting.culling import (
@@ -180,9 +181,78 @@ def test_a_closed_primitive_in_front_of_the_eye_is_culled():
     assert _hidden(PrimitiveMesh("cube"), Transform(rotate_deg=(30.0, 20.0, 0.0), scale=(2.0, 0.5, 1.0)))
 
 
-@pytest.mark.parametrize("mesh", [PrimitiveMesh("plane"), FileMesh(Path("any.obj"))], ids=["plane", "file"])
-def test_an_open_or_unknown_mesh_is_not_culled(mesh):
-    assert not _hidden(mesh)
+def test_an_open_primitive_is_not_culled():
+    assert not _hidden(PrimitiveMesh("plane"))
+
+
+def _ball() -> trimesh.Trimesh:
+    return trimesh.creation.icosphere(subdivisions=3)
+
+
+def _mesh_file(folder: Path, name: str, mesh: trimesh.Trimesh) -> FileMesh:
+    path = folder / name
+    mesh.export(path)
+    return FileMesh(path)
+
+
+@pytest.mark.parametrize("name", ["ball.ply", "ball.obj"])
+def test_a_closed_mesh_file_in_front_of_the_eye_is_culled(tmp_path, name):
+    assert _hidden(_mesh_file(tmp_path, name, _ball()))
+
+
+def _open() -> trimesh.Trimesh:
+    ball = _ball()
+    return trimesh.Trimesh(ball.vertices, ball.faces[:-3], process=False)
+
+
+def _one_face_flipped() -> trimesh.Trimesh:
+    ball = _ball()
+    faces = ball.faces.copy()
+    faces[0] = faces[0][::-1]
+    return trimesh.Trimesh(ball.vertices, faces, process=False)
+
+
+def _inside_out() -> trimesh.Trimesh:
+    ball = _ball()
+    ball.invert()
+    return ball
+
+
+def _inside_out_piece_beside() -> trimesh.Trimesh:
+    """An outward ball and a smaller inside-out one: the total signed volume is positive."""
+    small = _inside_out().apply_scale(0.4).apply_translation((1.6, 0.0, 0.0))
+    return trimesh.util.concatenate([_ball(), small])
+
+
+def _dent_pushed_through() -> trimesh.Trimesh:
+    """The ball's back cap pushed through its inside and out of its front: still closed, one piece
+    wound consistently with a positive volume, but the cap shows the camera its back faces."""
+    ball = _ball()
+    vertices = ball.vertices.copy()
+    vertices[vertices[:, 2] < -0.9, 2] += 2.6
+    return trimesh.Trimesh(vertices, ball.faces, process=False)
+
+
+SHOWS_BACK_FACES = {"open": _open, "one face flipped": _one_face_flipped, "inside out": _inside_out,
+                    "an inside-out piece beside": _inside_out_piece_beside, "a dent pushed through": _dent_pushed_through}
+
+
+@pytest.mark.parametrize("name", SHOWS_BACK_FACES)
+def test_a_mesh_file_that_may_show_a_back_face_is_not_culled(tmp_path, name):
+    mesh = SHOWS_BACK_FACES[name]()
+    assert not _hidden(_mesh_file(tmp_path, "mesh.ply", mesh))
+
+
+def test_the_pushed_through_dent_passes_trimeshs_own_checks():
+    """What ``encloses_outward`` adds to is_watertight, is_winding_consistent and the signed volume."""
+    for mesh in (_dent_pushed_through(), _inside_out_piece_beside()):
+        assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0.0
+
+
+def test_a_closed_mesh_file_with_the_eye_inside_is_not_culled(tmp_path):
+    ball = _mesh_file(tmp_path, "ball.ply", _ball())
+    assert _hidden(ball, camera=Camera(eye=(0.0, 0.0, 1.6), near=0.5))
+    assert not _hidden(ball, camera=Camera(eye=(0.0, 0.0, 0.5)))
 
 
 def test_a_mirrored_object_is_not_culled():
@@ -232,6 +302,39 @@ def test_culling_changes_no_pixel_but_a_depth_tie(renderer, monkeypatch, scene, 
     tie = frame.ids[..., 1] != drawn.ids[..., 1]
     assert tie.sum() <= 2
     assert np.array_equal(frame.color[~tie], drawn.color[~tie])
+
+
+def _file_sphere_scene(folder: Path, mesh: trimesh.Trimesh) -> Scene:
+    """A user's scene: a mesh file, attenuated point lights of their own colours, two-sided lighting."""
+    lamps = (replace(LAMP, diffuse=(0.9, 0.3, 0.2, 1.0), specular=(0.9, 0.5, 0.4, 1.0), attenuation=(1.0, 0.1, 0.05)),
+             replace(LAMP, vector=(-2.0, 0.5, 1.5), diffuse=(0.2, 0.5, 0.9, 1.0), attenuation=(1.0, 0.2, 0.1)))
+    ball = SceneObject("ball", _mesh_file(folder, "ball.ply", mesh), material=SHINY,
+                       back_material=replace(SHINY, diffuse=(0.1, 0.9, 0.1, 1.0)))
+    return sphere_scene(two_sided=True, lights=lamps, objects=(ball,))
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+def test_a_culled_mesh_file_is_lit_one_sided_and_changes_no_pixel_but_a_depth_tie(renderer, monkeypatch, tmp_path,
+                                                                                   shading):
+    scene = dataclasses.replace(_file_sphere_scene(tmp_path, _ball()), shading=shading)
+    (item,) = plan_module.plan_render(scene, SIZE).items
+    assert item.cull_back_faces and not item.variant.two_sided
+    report = check_scene(renderer, scene, SIZE).report
+    assert report.passed and report.covered_pixels > 1000, report.format()
+    frame = _render(renderer, scene, monkeypatch)
+    drawn = _render(renderer, scene, monkeypatch, cull=False)
+    assert np.array_equal(frame.ids[..., 0], drawn.ids[..., 0])
+    tie = frame.ids[..., 1] != drawn.ids[..., 1]
+    assert tie.sum() <= 2
+    assert np.array_equal(frame.color[~tie], drawn.color[~tie])
+
+
+def test_culling_the_pushed_through_dent_would_change_it(renderer, monkeypatch, tmp_path):
+    """The test of the dent can fail: culled, its cap's back faces, nearest the camera, vanish."""
+    scene = _file_sphere_scene(tmp_path, _dent_pushed_through())
+    culled = _render(renderer, scene, monkeypatch, cull=True)
+    drawn = _render(renderer, scene, monkeypatch, cull=False)
+    assert (culled.color != drawn.color).any(axis=-1).sum() > 100
 
 
 def test_culling_the_cut_sphere_would_change_it(renderer, monkeypatch):

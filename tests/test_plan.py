@@ -121,8 +121,8 @@ def test_lights_of_one_colour_keep_their_colours_and_say_what_they_need():
 
 def test_two_sided_lighting_and_the_light_texture_never_take_products():
     two_sided = sphere_scene(lights=(SUN,), two_sided=True)
-    (item,) = plan_render(two_sided, (32, 32)).items
-    assert item.variant.light_products is False
+    (item,) = plan_render(two_sided, (32, 32), cull_back_faces=False).items
+    assert item.variant.two_sided and item.variant.light_products is False
     (item,) = plan_render(sphere_scene(lights=(SUN,)), (32, 32), block_lights=0).items
     assert item.variant.light_texture and item.variant.light_products is False
 
@@ -146,3 +146,15 @@ def test_one_attenuation_for_every_positional_light_is_read_once_from_the_block_
     assert item.variant.light_attenuation == "shared"
     (item,) = plan_render(sphere_scene(lights=lamps), (32, 32), block_lights=0).items
     assert item.variant.light_texture and item.variant.light_attenuation == "each"
+
+
+def test_an_object_whose_back_faces_are_culled_is_lit_one_sided():
+    """No back face of the closed sphere is drawn: no gl_FrontFacing select, no back material
+    (and products again, as one-sided lighting takes them); with its back faces drawn, two-sided."""
+    scene = sphere_scene(lights=(SUN,), two_sided=True)
+    (culled,) = plan_render(scene, (32, 32)).items
+    (drawn,) = plan_render(scene, (32, 32), cull_back_faces=False).items
+    assert culled.cull_back_faces and not culled.variant.two_sided and culled.variant.light_products
+    assert not any(name.startswith("u_back_material") for name, _ in culled.uniforms)
+    assert not drawn.cull_back_faces and drawn.variant.two_sided
+    assert any(name.startswith("u_back_material") for name, _ in drawn.uniforms)
