@@ -66,14 +66,15 @@ def test_bench_runs_end_to_end_and_writes_its_files(tmp_path, capsys):
     machine = data["machine"]
     assert machine["cpu_count"] >= 1
     assert len(machine["load_average_before"]) == len(machine["load_average_after"]) == 3
-    assert {"ours", "fixed-function"} <= set(machine["renderers"])
+    assert {"ours", "fixed-function", "fixed-function, OSMesa"} <= set(machine["renderers"])
+    assert "via egl, compatibility profile" in machine["renderers"]["fixed-function"]
     triangles = len(build_mesh(load_scene(tmp_path / "tiny.json").objects[0].mesh).indices)
     assert data["scenes"] == [{"name": "tiny", "file": str(tmp_path / "tiny.json"), "size": [64, 48],
                                "triangles": triangles, "lights": 2}]
     cases = cases_by_name(data)
-    expected = ["ours, per vertex", "GL fixed function", "ours, per fragment"]
+    expected = ["ours, per vertex", "GL fixed function", "GL fixed function, OSMesa", "ours, per fragment"]
     if HAVE_VTK:
-        expected[3:] = ["VTK, Blinn-Phong", "ours, per fragment, Phong", "VTK, Phong"]
+        expected[4:] = ["VTK, Blinn-Phong", "ours, per fragment, Phong", "VTK, Phong"]
     else:
         assert "not installed" in data["unavailable"]["vtk"]
     assert list(cases) == expected
@@ -156,7 +157,8 @@ def test_without_vtk_the_bench_says_so_in_one_line_and_runs_the_rest(tmp_path, c
     (fake / "__init__.py").write_text("raise ImportError(\"No module named 'vtk'\", name='vtk')\n")
     monkeypatch.syspath_prepend(str(fake.parent))  # the renderers' processes inherit sys.path
     data, stdout = bench(tmp_path, SCENE, capsys)
-    assert list(cases_by_name(data)) == ["ours, per vertex", "GL fixed function", "ours, per fragment"]
+    assert list(cases_by_name(data)) == ["ours, per vertex", "GL fixed function", "GL fixed function, OSMesa",
+                                         "ours, per fragment"]
     why = "vtk is not installed; pip install 'pygl_lighting[bench]'"
     assert data["unavailable"] == {"vtk": why}
     assert [line for line in stdout.splitlines() if "VTK" in line] == [f"VTK: not run: {why}"]

@@ -87,24 +87,50 @@ SCENES |= {
 }
 
 
+def _scene_file(folder: Path, name: str) -> Path:
+    if SCENES[name] is None:
+        return ROOT / "examples" / "gl21_spotlights.json"
+    assets.coloured_sphere_ply(folder / "ball.ply", rings=24, segments=48)
+    assets.wide_uv_plane_obj(folder / "floor.obj", divisions=8)
+    assets.checker_image(folder / "checker.png", 4, 4, (250, 250, 250), (90, 160, 240))
+    assets.noise_image(folder / "noise.png", 9, 7)
+    path = folder / "scene.json"
+    path.write_text(json.dumps(SCENES[name]))
+    return path
+
+
+def _fixed_function(path: Path, backend: str) -> np.ndarray:
+    """Fixed-function OpenGL's image of the scene file, on a compatibility context of ``backend``."""
+    out = path.parent / f"fixed_{backend}.npy"
+    subprocess.run([sys.executable, "-m", "pygl_lighting.gl.fixed_function", str(path), f"{SIZE[0]}x{SIZE[1]}",
+                    str(out), backend], check=True, timeout=120,
+                   env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    return np.load(out)
+
+
 @pytest.mark.parametrize("name", SCENES)
 def test_gl21_per_vertex_matches_fixed_function_opengl(renderer, tmp_path, name):
-    if SCENES[name] is None:
-        path = ROOT / "examples" / "gl21_spotlights.json"
-    else:
-        assets.coloured_sphere_ply(tmp_path / "ball.ply", rings=24, segments=48)
-        assets.wide_uv_plane_obj(tmp_path / "floor.obj", divisions=8)
-        assets.checker_image(tmp_path / "checker.png", 4, 4, (250, 250, 250), (90, 160, 240))
-        assets.noise_image(tmp_path / "noise.png", 9, 7)
-        path = tmp_path / "scene.json"
-        path.write_text(json.dumps(SCENES[name]))
-    out = tmp_path / "fixed.npy"
-    subprocess.run([sys.executable, "-m", "pygl_lighting.gl.fixed_function", str(path), f"{SIZE[0]}x{SIZE[1]}",
-                    str(out)], check=True, timeout=120, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
-    fixed = np.load(out).astype(np.int16)
+    """On an EGL compatibility context, the path ours takes."""
+    path = _scene_file(tmp_path, name)
+    fixed = _fixed_function(path, "egl").astype(np.int16)
     scene = load_scene(path)
     assert scene.shading == "vertex" and scene.attenuation == "unclamped"
     ours = renderer.render(scene, SIZE, "f1").color.astype(np.int16)
     lit = (fixed[..., :3] != np.round(np.array(scene.background[:3]) * 255)).any(axis=-1)
     assert lit.mean() > 0.2, "the scene should cover much of the image"
     assert np.abs(ours - fixed).max() <= 1
+
+
+@pytest.mark.parametrize("name", ["two-sided, seen from below", "texture, separate specular, bilinear repeat"])
+def test_fixed_function_opengl_draws_the_same_image_on_osmesa(tmp_path, name):
+    path = _scene_file(tmp_path, name)
+    assert np.array_equal(_fixed_function(path, "osmesa"), _fixed_function(path, "egl"))
+
+
+@pytest.mark.parametrize("backend", ["egl", "osmesa"])
+def test_the_fixed_function_context_is_a_compatibility_profile(backend):
+    script = ("from pygl_lighting.gl.fixed_function import FixedFunctionRenderer; "
+              f"print(FixedFunctionRenderer({backend!r}).info)")
+    info = subprocess.run([sys.executable, "-c", script], check=True, timeout=60, capture_output=True, text=True,
+                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}).stdout
+    assert "Compatibility Profile" in info and info.strip().endswith(f"via {backend}"), info

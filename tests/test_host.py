@@ -138,6 +138,14 @@ def test_unknown_backend_is_a_clear_error():
         create_context("vulkan")
 
 
+def test_a_compatibility_profile_is_made_headless_only():
+    from pygl_lighting.errors import ContextError
+    from pygl_lighting.gl import create_context
+
+    with pytest.raises(ContextError, match="compatibility-profile context is made headless"):
+        create_context("current", "compatibility")
+
+
 def test_missing_libraries_name_what_to_install():
     script = textwrap.dedent(
         """

@@ -19,7 +19,7 @@ class Case:
     match that of the case named ``reproduces`` (ours), and its median is the ratio's divisor."""
 
     name: str
-    engine: str  # "ours", "fixed-function" or "vtk"
+    engine: str  # "ours", "fixed-function" (EGL), "fixed-function, OSMesa" or "vtk"
     shading: Shading
     specular_model: SpecularModel
     reproduces: str | None = None
@@ -34,6 +34,8 @@ OURS_VERTEX = Case("ours, per vertex", "ours", "vertex", "blinn-phong")
 OURS_FRAGMENT = Case("ours, per fragment", "ours", "fragment", "blinn-phong")
 OURS_PHONG = Case("ours, per fragment, Phong", "ours", "fragment", "phong")
 FIXED_FUNCTION = Case("GL fixed function", "fixed-function", "vertex", "blinn-phong", OURS_VERTEX.name)
+FIXED_FUNCTION_OSMESA = Case("GL fixed function, OSMesa", "fixed-function, OSMesa", "vertex", "blinn-phong",
+                             OURS_VERTEX.name)
 VTK_BLINN_PHONG = Case("VTK, Blinn-Phong", "vtk", "fragment", "blinn-phong", OURS_FRAGMENT.name)
 VTK_PHONG = Case("VTK, Phong", "vtk", "fragment", "phong", OURS_PHONG.name)
 
@@ -48,7 +50,8 @@ SKIP_CASES = (
 )
 
 # Table order: each of ours next to its peer, then the skips.
-ALL_CASES = (OURS_VERTEX, FIXED_FUNCTION, OURS_FRAGMENT, VTK_BLINN_PHONG, OURS_PHONG, VTK_PHONG, *SKIP_CASES)
+ALL_CASES = (OURS_VERTEX, FIXED_FUNCTION, FIXED_FUNCTION_OSMESA, OURS_FRAGMENT, VTK_BLINN_PHONG, OURS_PHONG, VTK_PHONG,
+             *SKIP_CASES)
 
 
 def select_cases(engines: set[str]) -> list[Case]:

@@ -19,8 +19,9 @@ def add_parser(commands: Any) -> None:
         description="Time frames (draw + glFinish, RGBA8, readback excluded) of each case on each scene, "
                     "the cases interleaved round by round; median and min per case. Without scenes: the "
                     "benchmark set in benchmarks/scenes/. With --peers, also real fixed-function OpenGL "
-                    "(OSMesa) and VTK (pip install 'pygl_lighting[bench]') on the same meshes and camera; "
-                    "a peer whose image is more than 1 LSB from ours is marked, not timed.")
+                    "(on EGL's compatibility profile, as ours, and on OSMesa's) and VTK (pip install "
+                    "'pygl_lighting[bench]') on the same meshes and camera; a peer whose image is more than "
+                    "1 LSB from ours is marked, not timed.")
     bench.add_argument("scenes", nargs="*", metavar="SCENE", help="scene files (default: the benchmark set)")
     bench.add_argument("--frames", type=whole_number(1), default=20, metavar="N",
                        help="timed frames per case per round (default 20)")

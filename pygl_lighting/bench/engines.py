@@ -74,15 +74,16 @@ class OursEngine:
 
 
 class FixedFunctionEngine:
-    """OpenGL's fixed-function lighting on a compatibility-profile OSMesa context."""
+    """OpenGL's fixed-function lighting on a compatibility-profile context of ``backend``: EGL, the
+    path ours takes, or OSMesa."""
 
-    def __init__(self) -> None:
+    def __init__(self, backend: str) -> None:
         from ..gl.fixed_function import FixedFunctionRenderer
 
-        self.renderer = FixedFunctionRenderer()
+        self.renderer = FixedFunctionRenderer(backend)
 
     def info(self) -> str:
-        return self.renderer.info + " via OSMesa, compatibility profile"
+        return self.renderer.info + ", compatibility profile"
 
     def unsupported(self, scene: Scene) -> str | None:
         from ..gl.fixed_function import unsupported
@@ -100,15 +101,19 @@ class FixedFunctionEngine:
         self.renderer.finish()
 
 
+# engine name -> the backend of its compatibility-profile context.
+FIXED_FUNCTION_ENGINES = {"fixed-function": "egl", "fixed-function, OSMesa": "osmesa"}
+
+
 def open_engine(name: str) -> Engine:
-    """The engine called ``name`` ("ours", one of SKIP_ENGINES, "fixed-function" or "vtk");
+    """The engine called ``name`` ("ours", one of SKIP_ENGINES or FIXED_FUNCTION_ENGINES, or "vtk");
     ImportError if VTK is missing."""
     if name == "ours":
         return OursEngine()
     if name in SKIP_ENGINES:
         return OursEngine(SKIP_ENGINES[name])
-    if name == "fixed-function":
-        return FixedFunctionEngine()
+    if name in FIXED_FUNCTION_ENGINES:
+        return FixedFunctionEngine(FIXED_FUNCTION_ENGINES[name])
     from .vtk_peer import VtkEngine
 
     return VtkEngine()

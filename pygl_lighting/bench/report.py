@@ -11,7 +11,8 @@ from .cases import ALL_CASES
 from .run import BenchResult, CaseResult
 
 FORMAT, VERSION = "pygl_lighting/bench", 1
-ENGINE_NAMES = {"ours": "ours", "fixed-function": "GL fixed function", "vtk": "VTK"}
+ENGINE_NAMES = {"ours": "ours", "fixed-function": "GL fixed function",
+                "fixed-function, OSMesa": "GL fixed function, OSMesa", "vtk": "VTK"}
 
 
 def to_json(result: BenchResult) -> dict:
@@ -124,7 +125,8 @@ def write_chart(result: BenchResult, path: Path) -> None:
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "vtk": "tab:green"}  # the skips: grey
+    colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "fixed-function, OSMesa": "tab:brown",
+              "vtk": "tab:green"}  # the skips: grey
     figure, axes = plt.subplots(1, len(result.scenes), figsize=(3.2 * len(result.scenes), 4.2), squeeze=False)
     for ax, scene in zip(axes[0], result.scenes):
         rows = [r for r in result.results if r.scene is scene]

@@ -20,7 +20,7 @@ from .scenes import BenchScene
 from .timing import FrameStats, Sample, interleave
 from .workers import EngineProcess, EngineUnavailable
 
-PEER_ENGINES = ("fixed-function", "vtk")
+PEER_ENGINES = ("fixed-function", "fixed-function, OSMesa", "vtk")
 
 
 class ProgressBar(Protocol):

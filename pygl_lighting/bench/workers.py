@@ -28,7 +28,7 @@ class EngineUnavailable(Exception):
 
 
 class EngineProcess:
-    """A worker process running one engine ("ours", "fixed-function" or "vtk")."""
+    """A worker process running one engine (``engines.open_engine``'s names)."""
 
     def __init__(self, engine: str) -> None:
         self.engine = engine

@@ -1,5 +1,6 @@
 """OpenGL's own fixed-function lighting (glLight, glMaterial, glLightModel) on a compatibility-profile
-OSMesa context: the reference the gl21 profile must match, and a peer the bench times ours against.
+context, EGL's (the path ours takes) or OSMesa's: the reference the gl21 profile must match, and a
+peer the bench times ours against.
 
 Fixed-function GL has no Phong (R.V) model, so scenes must use Blinn-Phong; it can take colour
 terms from the vertex colour only as GL_COLOR_MATERIAL does (one term, or ambient and diffuse), and
@@ -7,9 +8,9 @@ maps only as the texture environment (GL_MODULATE), with the texels uploaded as 
 Meshes live in vertex buffer objects and the image in a framebuffer object of RGBA8 and 24-bit depth,
 as our renderer's do, so a frame costs what a tuned fixed-function program's would.
 
-The context becomes the process's current one (it displaces another OSMesa context), hence the
+The context becomes the process's current one, and moderngl's (it displaces ours), hence the
 command line, run in a process of its own: ``python -m pygl_lighting.gl.fixed_function SCENE.json
-WIDTHxHEIGHT OUT.npy`` writes the RGBA8 image, top row first.
+WIDTHxHEIGHT OUT.npy [egl|osmesa]`` writes the RGBA8 image, top row first.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from ..model import (
 from ..scene_file import load_scene
 from ..textures import load_texture
 from ..transforms import model_matrix, projection_matrix, view_matrix
-from .context import osmesa_surface
+from .context import create_context, gl_function
 
 GL = {  # the enums used, from GL/gl.h and GL/glext.h
     "COLOR_BUFFER_BIT": 0x4000, "DEPTH_BUFFER_BIT": 0x100, "DEPTH_TEST": 0x0B71, "LIGHTING": 0x0B50,
@@ -55,7 +56,7 @@ GL = {  # the enums used, from GL/gl.h and GL/glext.h
     "TEXTURE_WRAP_T": 0x2803, "REPEAT": 0x2901, "CLAMP_TO_EDGE": 0x812F, "MIRRORED_REPEAT": 0x8370,
     "TEXTURE_ENV": 0x2300, "TEXTURE_ENV_MODE": 0x2200, "MODULATE": 0x2100,
     "LIGHT_MODEL_COLOR_CONTROL": 0x81F8, "SINGLE_COLOR": 0x81F9, "SEPARATE_SPECULAR_COLOR": 0x81FA,
-    "CLAMP_TO_BORDER": 0x812D, "TEXTURE_BORDER_COLOR": 0x1004, "RENDERER": 0x1F01, "VERSION": 0x1F02,
+    "CLAMP_TO_BORDER": 0x812D, "TEXTURE_BORDER_COLOR": 0x1004,
     "ARRAY_BUFFER": 0x8892, "ELEMENT_ARRAY_BUFFER": 0x8893, "STATIC_DRAW": 0x88E4,
     "FRAMEBUFFER": 0x8D40, "RENDERBUFFER": 0x8D41, "RGBA8": 0x8058, "DEPTH_COMPONENT24": 0x81A6,
     "COLOR_ATTACHMENT0": 0x8CE0, "DEPTH_ATTACHMENT": 0x8D00, "FRAMEBUFFER_COMPLETE": 0x8CD5,
@@ -77,7 +78,7 @@ _FUNCTIONS: dict[str, tuple[Any, list[Any]]] = {
     "glDrawElements": (None, [_u, _i, _u, _p]), "glReadPixels": (None, [_i, _i, _i, _i, _u, _u, _p]),
     "glGenTextures": (None, [_i, _p]), "glBindTexture": (None, [_u, _u]), "glTexEnvi": (None, [_u, _u, _i]),
     "glTexImage2D": (None, [_u, _i, _i, _i, _i, _i, _u, _u, _p]), "glTexParameteri": (None, [_u, _u, _i]),
-    "glTexParameterfv": (None, [_u, _u, _p]), "glGetString": (ctypes.c_char_p, [_u]),
+    "glTexParameterfv": (None, [_u, _u, _p]),
     "glGenBuffers": (None, [_i, _p]), "glBindBuffer": (None, [_u, _u]), "glBufferData": (None, [_u, _z, _p, _u]),
     "glGenFramebuffers": (None, [_i, _p]), "glBindFramebuffer": (None, [_u, _u]),
     "glGenRenderbuffers": (None, [_i, _p]), "glBindRenderbuffer": (None, [_u, _u]),
@@ -134,28 +135,22 @@ class _Buffers:
 
 
 class FixedFunctionRenderer:
-    """Renders scenes with fixed-function OpenGL on its own compatibility-profile OSMesa context,
-    made current on creation. Meshes, maps and targets are uploaded or created once and reused."""
+    """Renders scenes with fixed-function OpenGL on its own compatibility-profile context of
+    ``backend`` ("egl" or "osmesa", as ``create_context``), made current on creation. Meshes, maps
+    and targets are uploaded or created once and reused."""
 
-    def __init__(self) -> None:
-        self._osmesa = osmesa_surface((1, 1), version=(2, 1), compatibility=True)  # we draw into FBOs
-        self.gl: dict[str, Any] = {name: ctypes.CFUNCTYPE(result, *arguments)(self._proc(name))
-                   for name, (result, arguments) in _FUNCTIONS.items()}
+    def __init__(self, backend: str = "egl") -> None:
+        self.ctx = create_context(backend, "compatibility")  # we draw into FBOs
+        self.gl: dict[str, Any] = {name: gl_function(self.ctx, name, arguments, result)
+                                   for name, (result, arguments) in _FUNCTIONS.items()}
         self._targets: dict[tuple[int, int], int] = {}
         self._meshes: dict[MeshSource, _Buffers] = {}
         self._textures: dict[TextureMap, int] = {}
 
-    def _proc(self, name: str) -> int:
-        address = self._osmesa.proc(name)
-        if not address:
-            raise RenderError(f"the compatibility-profile OpenGL context has no {name}")
-        return address
-
     @property
     def info(self) -> str:
-        """The driver's GL_RENDERER and GL_VERSION."""
-        text = self.gl["glGetString"]
-        return f"{text(GL['RENDERER']).decode()}, OpenGL {text(GL['VERSION']).decode()}"
+        """The driver's GL_RENDERER and GL_VERSION, and the backend."""
+        return f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']} via {self.ctx.extra['backend']}"
 
     def render(self, scene: Scene, size: tuple[int, int]) -> np.ndarray:
         """Draw ``scene`` at ``size`` = (width, height) and read it back: RGBA8, top row first."""
@@ -307,6 +302,6 @@ class FixedFunctionRenderer:
 
 
 if __name__ == "__main__":
-    scene_file, size_text, out = sys.argv[1:4]
+    scene_file, size_text, out, *backend = sys.argv[1:]
     width, height = (int(v) for v in size_text.split("x"))
-    np.save(out, FixedFunctionRenderer().render(load_scene(scene_file), (width, height)))
+    np.save(out, FixedFunctionRenderer(*backend).render(load_scene(scene_file), (width, height)))
