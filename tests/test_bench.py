@@ -67,7 +67,8 @@ def test_bench_runs_end_to_end_and_writes_its_files(tmp_path, capsys):
     assert machine["cpu_count"] >= 1
     assert len(machine["load_average_before"]) == len(machine["load_average_after"]) == 3
     assert {"ours", "fixed-function", "fixed-function, OSMesa"} <= set(machine["renderers"])
-    assert "via egl, compatibility profile" in machine["renderers"]["fixed-function"]
+    assert "(Compatibility Profile)" in machine["renderers"]["fixed-function"]
+    assert machine["renderers"]["fixed-function"].endswith("via egl")
     triangles = len(build_mesh(load_scene(tmp_path / "tiny.json").objects[0].mesh).indices)
     assert data["scenes"] == [{"name": "tiny", "file": str(tmp_path / "tiny.json"), "size": [64, 48],
                                "triangles": triangles, "lights": 2}]
@@ -108,6 +109,22 @@ def test_a_peer_whose_image_differs_is_flagged_and_not_timed(tmp_path, capsys):
     # The name column is as wide as the longest case name, which depends on whether VTK is installed.
     assert re.search(r"GL fixed function +image differs", stdout)
     assert "image differs" in (tmp_path / "out" / "bench.md").read_text(encoding="utf-8")
+
+
+@pytest.mark.skipif(not HAVE_VTK, reason="VTK is in the bench extra")
+def test_vtk_lights_a_two_sided_scene_as_ours_back_material_included(tmp_path, capsys):
+    """A plane seen from below, two-sided with a back material: only its back faces show."""
+    scene = json.loads(json.dumps(SCENE))
+    scene |= {"two_sided": True, "camera": {"eye": [0.5, -3, 1.5], "target": [0, 0, 0], "near": 0.5, "far": 20}}
+    scene["lights"][1]["position"] = [1, -2, 1]
+    scene["objects"] = [{"name": "sheet", "mesh": {"primitive": "plane", "size": 3, "divisions": 6},
+                         "transform": {"rotate_deg": [20, 0, 10]}, "material": {"diffuse": [0.8, 0.2, 0.2]},
+                         "back_material": {"ambient": [0.1, 0.3, 0.1], "diffuse": [0.2, 0.8, 0.3],
+                                           "specular": [0.6, 0.6, 0.6], "shininess": 12}}]
+    data, _ = bench(tmp_path, scene, capsys)
+    for name in ("VTK, Blinn-Phong", "VTK, Phong"):
+        case = cases_by_name(data)[name]
+        assert case["status"] == "timed" and case["image"]["max_abs_lsb"] <= 1, case
 
 
 def test_the_shipped_set_has_the_issues_scenes_and_the_default_scene():

@@ -83,7 +83,7 @@ class FixedFunctionEngine:
         self.renderer = FixedFunctionRenderer(backend)
 
     def info(self) -> str:
-        return self.renderer.info + ", compatibility profile"
+        return self.renderer.info
 
     def unsupported(self, scene: Scene) -> str | None:
         from ..gl.fixed_function import unsupported

@@ -6,6 +6,9 @@ are given in eye space, so VTK's model-view matrix is ours, and its projection i
 explicit projection matrix. VTK's light model is narrower than ours (see ``unsupported``); what it
 can express it computes as we do: a local viewer, f_att = 1/(c0 + c1 d + c2 d^2) unclamped, and
 specular only where N.L > 0. Emission and the global ambient term become VTK's ambient colour.
+VTK's shaders light every back face two-sided, the normal reversed where ``gl_FrontFacing`` is false;
+a two-sided scene's back material becomes the actor's backface property, as a VTK user sets it
+(a one-sided scene that shows back faces therefore differs from ours there, and the bench says so).
 Offscreen without X through EGL (``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow``, set here unless
 already set).
 """
@@ -21,7 +24,7 @@ import vtk
 from vtkmodules.util import numpy_support
 
 from ..geometry import build_mesh
-from ..model import MATERIAL_TERMS, Light, Scene, SceneObject, specular_model_of
+from ..model import MATERIAL_TERMS, Light, Material, Scene, SceneObject, lit_materials, specular_model_of
 from ..transforms import light_vector, model_matrix, projection_matrix, view_matrix
 
 Size = tuple[int, int]
@@ -31,8 +34,6 @@ def unsupported(scene: Scene) -> str | None:
     """What in ``scene`` this mapping to VTK cannot express, or None."""
     if not scene.local_viewer:
         return "VTK always has a local viewer"
-    if scene.two_sided:
-        return "two-sided lighting is not mapped to VTK"
     for n, light in enumerate(scene.lights):
         if light.is_spot:
             return f"lights[{n}]: spotlights are not mapped to VTK"
@@ -43,7 +44,7 @@ def unsupported(scene: Scene) -> str | None:
     for obj in scene.objects:
         if obj.texture is not None or any(obj.sources.of(t) != "object" for t in MATERIAL_TERMS):
             return f"object {obj.name!r}: only per-object materials are mapped to VTK"
-        if obj.material.diffuse[3] != 1.0:
+        if any(material.diffuse[3] != 1.0 for material in lit_materials(scene, obj)):
             return f"object {obj.name!r}: VTK blends translucent actors"
     return None
 
@@ -186,9 +187,21 @@ def _actor(scene: Scene, obj: SceneObject, view: np.ndarray) -> vtk.vtkActor:
     actor = vtk.vtkActor()
     actor.SetMapper(mapper)
     actor.SetUserMatrix(_matrix(view @ model_matrix(obj.transform)))
-    material = obj.material
+    materials = lit_materials(scene, obj)
+    _set_material(actor.GetProperty(), scene, materials[0])
+    if len(materials) > 1:  # two-sided: the back material, on back faces only
+        back = vtk.vtkProperty()
+        _set_material(back, scene, materials[1])
+        actor.SetBackfaceProperty(back)
+    if specular_model_of(scene, obj) == "blinn-phong":
+        actor.GetShaderProperty().AddFragmentShaderReplacement(
+            "//VTK::Light::Impl", True, blinn_phong_light_code(scene.lights), False)
+    return actor
+
+
+def _set_material(prop: vtk.vtkProperty, scene: Scene, material: Material) -> None:
+    """``material`` as VTK's per-fragment property, emission and the global ambient term in its ambient colour."""
     ambient = np.add(material.emission[:3], np.multiply(scene.global_ambient[:3], material.ambient[:3]))
-    prop = actor.GetProperty()
     prop.SetInterpolationToPhong()
     prop.SetAmbient(1.0)
     prop.SetAmbientColor(*ambient)
@@ -197,7 +210,3 @@ def _actor(scene: Scene, obj: SceneObject, view: np.ndarray) -> vtk.vtkActor:
     prop.SetSpecular(1.0)
     prop.SetSpecularColor(*material.specular[:3])
     prop.SetSpecularPower(material.shininess)
-    if specular_model_of(scene, obj) == "blinn-phong":
-        actor.GetShaderProperty().AddFragmentShaderReplacement(
-            "//VTK::Light::Impl", True, blinn_phong_light_code(scene.lights), False)
-    return actor
