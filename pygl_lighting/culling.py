@@ -35,18 +35,20 @@ A mesh file is such a surface when ``encloses_outward`` proves it, in its object
 - Wound outward, with no part turned inside out: each connected piece has a positive signed volume
   V (the winding points its faces outward), and every triangle of it, joined to the piece's
   centroid c (the volume-weighted one), makes a tetrahedron of positive signed volume. The piece's
-  solid is then the sum of those tetrahedra, all counted positively, so w(p) >= 0 everywhere (a piece
-  that passes through itself, or a dent pushed out through the far side, can make w negative: its
-  pieces fail the test, though their total V is positive). A piece that is not star-shaped from its
-  centroid (a torus, most scans) fails too, and keeps its back faces: the test is sufficient, not
-  necessary.
-- The eye outside: w = 0 outside the mesh's bounding box (a ray from there to infinity crosses no
-  triangle), and the box lies wholly beyond the near plane (``back_faces_hidden``), which also keeps
-  any front face from being clipped away to open a view of the inside.
+  solid is then the sum of those tetrahedra, all counted positively, so w(p) >= 0 everywhere (where a
+  piece passes through itself so that w < 0 somewhere, as a dent pushed out through the far side
+  does, some tetrahedron is negative: it fails, though its V is positive). A piece that is not
+  star-shaped from its centroid (a torus, most scans) fails too, and keeps its back faces: the test
+  is sufficient, not necessary.
+- The eye outside: w = 0 outside the mesh's bounding box (some ray from there to infinity crosses
+  no triangle), and the box lies wholly beyond the near plane (``back_faces_hidden``), which puts
+  the eye outside it and keeps any front face from being clipped away to open a view of the inside.
+  A model-view matrix that keeps orientation (det > 0) keeps every tetrahedron's sign, so the
+  proof made in object space holds in eye space.
 Along a line of sight from the eye w starts at 0 and never drops below 0, so the first surface it
-meets raises w: a front face. The tests are on float64 positions, strict (a tetrahedron of zero
-volume fails); float32's rounding of the vertices moves a triangle by less than it moves the depth
-of a silhouette, the tie above.
+meets raises w: a front face. The tests are computed in float64 on the positions and strict (a
+tetrahedron of zero volume fails); the GPU rasterises their float32 roundings, where what rounding
+can change is the depth ties above, as for the primitives.
 """
 
 from __future__ import annotations
