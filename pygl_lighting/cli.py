@@ -124,9 +124,22 @@ def _parser() -> argparse.ArgumentParser:
     export.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     export.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                         help="the view's size, for the projection's aspect (default 960x540)")
+    export.add_argument("--form", choices=("tuned", "portable"), default="tuned",
+                        help="tuned (default): the knobs `render` uses, with the values this export gives for "
+                             "them; portable: the general contract of shaders/README.md (every light and term, "
+                             "no products), for a host that fills the block itself")
+    export.add_argument("--strip", action="store_true",
+                        help="write each pair preprocessed for its variant alone: its #if branches resolved, "
+                             "the functions, structs, uniforms and #defines it does not use removed")
 
-    defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs")
+    defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs, and what "
+                                                  "the host must fill for them")
     defines.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+    defines.add_argument("--form", choices=("portable", "tuned"), default="portable",
+                         help="portable (default): the general contract of shaders/README.md (every light of the "
+                              "scene and every term, each light's own values), safe to paste into a host that "
+                              "fills the block as that README says; tuned: the knobs `render` uses on llvmpipe, "
+                              "which change what the block holds")
     defines.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                          help="the view's size: objects outside the view are not drawn (default 960x540)")
 
@@ -344,19 +357,25 @@ def _export(args: argparse.Namespace) -> int:
     from .export import export_scene
     from .scene_file import load_scene
 
-    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size).files:
+    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size, args.form,
+                             args.strip).files:
         print(f"wrote {path}")
     return 0
 
 
 def _defines(args: argparse.Namespace) -> int:
-    from .export import defines_by_object
+    from .export import contract_lines, variants_by_object
+    from .interface import defines
     from .scene_file import load_scene
 
-    for name, values in defines_by_object(load_scene(args.scene), args.size):
+    print(f"// the {args.form} form: " + ("the general contract (shaders/README.md); safe to paste" if args.form ==
+          "portable" else "tuned for llvmpipe; fill the block and uniforms as the lines under each object say"))
+    for name, variant in variants_by_object(load_scene(args.scene), args.size, args.form):
         print(f"{name}:")
-        for key, value in values.items():
+        for key, value in defines(variant).items():
             print(f"  #define {key} {value}")
+        for line in contract_lines(variant):
+            print(f"  {line}")
     return 0
 
 

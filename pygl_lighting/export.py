@@ -21,7 +21,18 @@ import numpy as np
 
 from .errors import PglError
 from .geometry import build_mesh, require
-from .interface import LIGHT_BLOCK, LIGHT_BLOCK_BINDING, LIGHT_DTYPE, LIGHT_ORDER, SAMPLERS, UniformValue, defines
+from .interface import (
+    LIGHT_BLOCK,
+    LIGHT_BLOCK_BINDING,
+    LIGHT_DTYPE,
+    LIGHT_FIELDS,
+    LIGHT_ORDER,
+    SAMPLERS,
+    UNIFORMS,
+    UniformValue,
+    defines,
+    light_order,
+)
 from .model import MAX_LIGHTS, Light, MeshPart, Scene, TextureMap
 from .plan import DrawItem, RenderPlan, plan_render
 from .shaders import (
@@ -32,11 +43,15 @@ from .shaders import (
     read_shader,
     with_defines,
 )
+from .strip import strip_shader
 from .textures import load_texture
 from .transforms import model_matrix
 from .variant import ShaderVariant, active_lights
 
 Target = Literal["glsl330", "glsl300es"]
+# Which knobs: "portable", the general contract (shaders/README.md: every light and term, each
+# light's own values); "tuned", the render plan's (what `render` draws, tuned for llvmpipe).
+Form = Literal["portable", "tuned"]
 TARGET_DIRS: dict[Target, str] = {"glsl330": "", "glsl300es": f"{ES_DIR}/"}  # where each pack's pairs are
 INTERFACE_FORMAT = "pygl-lighting-interface/1"
 SCENE_DATA = "scene_data.json"  # what the example hosts (examples/hosts/) draw from
@@ -54,10 +69,22 @@ def variant_names(plan: RenderPlan) -> dict[ShaderVariant, str]:
     return names
 
 
-def shader_pair(variant: ShaderVariant, target: Target) -> dict[str, str]:
-    """The pair's text with ``variant``'s defines written in, by file suffix ("vert", "frag")."""
-    return {name.rsplit(".", 1)[1]: with_defines(read_shader(TARGET_DIRS[target] + name), defines(variant), name)
-            for name in SHADER_PAIRS[variant.shading]}
+def shader_pair(variant: ShaderVariant, target: Target, strip: bool = False) -> dict[str, str]:
+    """The pair's text with ``variant``'s defines written in, and what the host must fill for them
+    (``contract_lines``), by file suffix ("vert", "frag"); with ``strip``, preprocessed for this
+    variant alone (``strip.strip_shader``)."""
+    pair = {}
+    for name in SHADER_PAIRS[variant.shading]:
+        source = read_shader(TARGET_DIRS[target] + name)
+        if strip:
+            note = (f"// shaders/{TARGET_DIRS[target]}{name} for one variant, made by `pygl-lighting export --strip`: "
+                    "its #if branches resolved for these knobs, what it does not use removed.")
+            header = [note, *contract_lines(variant)]
+            text = strip_shader(with_defines(source, defines(variant), name), name, header)
+        else:
+            text = with_defines(source, defines(variant), name, contract_lines(variant))
+        pair[name.rsplit(".", 1)[1]] = text
+    return pair
 
 
 def uniform_json(value: UniformValue) -> Any:
@@ -79,6 +106,46 @@ def light_block_layout() -> dict[str, Any]:
                        "components": components})
     return {"block": LIGHT_BLOCK, "layout": "std140", "binding": LIGHT_BLOCK_BINDING, "array": "u_light",
             "stride": LIGHT_DTYPE.itemsize, "order": list(LIGHT_ORDER), "fields": fields}
+
+
+def host_contract(variant: ShaderVariant) -> dict[str, Any]:
+    """What a host must fill for ``variant``'s program, from the interface tables: the light
+    block (its lights' types in order; each field's offset, which lights' the program reads, and
+    what it must hold under these knobs), or the light texture; every uniform the result depends
+    on, with what it holds; the samplers and their units."""
+    layout = light_block_layout()
+    offsets = {f["name"]: f for f in layout["fields"]}
+    block = None
+    if variant.num_lights:
+        block = {"block": LIGHT_BLOCK, "binding": LIGHT_BLOCK_BINDING, "stride": layout["stride"],
+                 "lights": light_order(variant),
+                 "fields": [{"name": f.name, "offset": offsets[f.name]["offset"], "type": offsets[f.name]["type"],
+                             "read_for": f.read(variant), "holds": f.holds(variant)} for f in LIGHT_FIELDS]}
+    return {"light_block": block, "light_texture": variant.light_texture,
+            "uniforms": [{"name": u.name, "type": u.glsl_type, "holds": u.meaning(variant)}
+                         for u in UNIFORMS if u.needed(variant)],
+            "samplers": [{"name": s.name, "unit": s.unit, "map": s.map} for s in SAMPLERS if s.needed(variant)]}
+
+
+def contract_lines(variant: ShaderVariant) -> list[str]:
+    """``host_contract`` as GLSL comment lines, to paste beside the defines."""
+    contract = host_contract(variant)
+    lines = []
+    if block := contract["light_block"]:
+        lights = ", ".join(f"u_light[{i}] {kind}" for i, kind in enumerate(block["lights"]))
+        lines.append(f"// {block['block']} (std140, binding {block['binding']}), {block['stride']} bytes a light: "
+                     f"{lights}")
+        for f in block["fields"]:
+            read = f"read for {f['read_for']}" if f["read_for"] else "not read"
+            lines.append(f"//   {f['offset']:>2} {f['type']:<5} {f['name']:<21} {read}: {f['holds']}")
+    elif contract["light_texture"]:
+        lines.append("// the lights: u_light_texture and u_light_list (shaders/README.md, Light texture layout)")
+    else:
+        lines.append("// no lights: the program has no light block")
+    lines.append("// uniforms:")
+    lines += [f"//   {u['type']:<5} {u['name']:<26} {u['holds']}" for u in contract["uniforms"]]
+    lines += [f"//   unit {s['unit']} {s['name']:<21} the {s['map']} map" for s in contract["samplers"]]
+    return lines
 
 
 def lights_json(lights: bytes) -> list[dict[str, Any]]:
@@ -118,6 +185,7 @@ def interface_json(plan: RenderPlan, target: Target) -> dict[str, Any]:
             "uniforms": [uniform for uniform, _ in item.uniforms if uniform not in {s.name for s in SAMPLERS}],
             "samplers": [{"name": s.name, "unit": s.unit, "map": s.map} for s in SAMPLERS if s.needed(variant)],
             "light_block": bool(item.lights),
+            "host_fills": host_contract(variant),
         }
     objects = [{"name": item.name, "object_index": item.object_index, "variant": names[item.variant],
                 "cull_back_faces": item.cull_back_faces,
@@ -125,15 +193,31 @@ def interface_json(plan: RenderPlan, target: Target) -> dict[str, Any]:
                 "lights": lights_json(item.lights), "maps": _maps_json(item)} for item in plan.items]
     return {"format": INTERFACE_FORMAT, "target": target, "size": list(plan.size),
             "background": list(plan.background), "coordinate_space": "eye space: lights are already moved there "
-            "by the view matrix; u_model_view is view x model", "light_block": light_block_layout(),
+            "by the view matrix; u_model_view is view x model", "matrix_order": MATRIX_ORDER,
+            "light_block": light_block_layout(),
             "variants": variants, "objects": objects}
 
 
-def _readme(scene: Scene, plan: RenderPlan, target: Target) -> str:
+FORM_NOTES: dict[Form, str] = {
+    "portable": "Its knobs are the portable form, the general contract of the shader pack's README: every light "
+                "of the scene and every term, each light's own colours and attenuation. Fill the block and the "
+                "uniforms with the scene's values, as that README says.",
+    "tuned": "Its knobs are the tuned form, what `pygl-lighting render` draws (tuned for llvmpipe): they may "
+             "change what the light block and the uniforms hold (e.g. `PGL_LIGHT_PRODUCTS 1`: light x material "
+             "products), so fill them with the values this export gives, or export with `--form portable` to "
+             "fill them yourself as the shader pack's README says.",
+}
+
+
+def _readme(scene: Scene, plan: RenderPlan, target: Target, form: Form) -> str:
     names = variant_names(plan)
     lines = [f"# Shaders for {scene.source}", "",
-             f"Exported by `pygl-lighting export --target {target}` for a {plan.size[0]}x{plan.size[1]} view.",
-             "Each `variantN.vert`/`.frag` pair is standalone, its `#define`s written in after `#version`.",
+             f"Exported by `pygl-lighting export --target {target} --form {form}` for a "
+             f"{plan.size[0]}x{plan.size[1]} view.",
+             "Each `variantN.vert`/`.frag` pair is standalone, its `#define`s written in after `#version`, "
+             "followed by comments saying what the host must fill: the light block's lights and, field by field, "
+             "what each holds under these knobs, and the uniforms (also `host_fills` in `interface.json`).",
+             FORM_NOTES[form],
              "`interface.json` lists, per variant, the attributes (location, mesh field), uniforms, samplers "
              "(texture unit) and whether it reads the light block; per object, every uniform's value "
              "(matrices column-major), its lights as the std140 block's fields (eye space) and its maps.",
@@ -155,18 +239,20 @@ class Export:
     files: tuple[Path, ...]
 
 
-def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int]) -> Export:
-    """Write the scene's shader pairs, ``interface.json`` and ``README.md`` into folder ``out``."""
+def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int], form: Form = "tuned",
+                 strip: bool = False) -> Export:
+    """Write the scene's shader pairs, ``interface.json`` and ``README.md`` into folder ``out``,
+    with the knobs of ``form``; with ``strip`` each pair preprocessed for its variant alone."""
     if out.exists() and not out.is_dir():
         raise ExportError(f"-o: {out}: is not a folder")
-    plan = host_plan(scene, size)
+    plan = host_plan(scene, size, form=form)
     names = variant_names(plan)
     texts = {f"{name}.{suffix}": text for variant, name in names.items()
-             for suffix, text in shader_pair(variant, target).items()}
+             for suffix, text in shader_pair(variant, target, strip).items()}
     texts["interface.json"] = json.dumps(interface_json(plan, target), indent=1) + "\n"
     files = {variant: {suffix: f"{name}.{suffix}" for suffix in ("vert", "frag")} for variant, name in names.items()}
     texts[SCENE_DATA] = json.dumps(scene_data(scene, plan, target, files)) + "\n"
-    texts["README.md"] = _readme(scene, plan, target)
+    texts["README.md"] = _readme(scene, plan, target, form)
     written = []
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -178,9 +264,9 @@ def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int])
     return Export(tuple(written))
 
 
-def defines_by_object(scene: Scene, size: tuple[int, int]) -> list[tuple[str, dict[str, int | str]]]:
-    """Each drawn object's name and the #defines its pair is compiled with, in draw order."""
-    return [(item.name, defines(item.variant)) for item in host_plan(scene, size).items]
+def variants_by_object(scene: Scene, size: tuple[int, int], form: Form) -> list[tuple[str, ShaderVariant]]:
+    """Each object's name and the variant of ``form`` its pair is compiled as, in draw order."""
+    return [(item.name, item.variant) for item in host_plan(scene, size, form=form).items]
 
 
 # ---- scene data: what a host draws from (the WebGL2 page, examples/hosts/) -------------------
@@ -190,6 +276,16 @@ SCENE_DATA_FORMAT = "pygl-lighting-scene-data/1"
 VIEW_UNIFORMS = ("u_model_view", "u_projection", "u_normal_matrix")
 # The GL names of the wraps; WebGL2 (ES 3.0) has no CLAMP_TO_BORDER.
 _GL_WRAPS = {"repeat": "REPEAT", "clamp": "CLAMP_TO_EDGE", "mirror": "MIRRORED_REPEAT", "border": "CLAMP_TO_BORDER"}
+
+
+MATRIX_ORDER = ("column-major: a matrix is its columns one after another (16 floats a mat4, 9 a mat3), as "
+                "glUniformMatrix*fv reads them with transpose = GL_FALSE")
+LIGHTS_NOTE = ("each light's 'vector' (the direction towards a directional light, a positional light's position) "
+               "and 'spot_direction' are world space: the host moves them to eye space with the view matrix; "
+               "'fields' holds the block's other fields. A light without a cone (a point light or a directional "
+               "one) has spotCosCutoff -1 (cos 180 degrees) and the scene's spot_direction and spotExponent "
+               "(default (0, 0, -1) and 0; 'fields' has the direction in eye space), none of which a shader reads: "
+               "only the spotlights, the block's last PGL_NUM_SPOT_LIGHTS, do")
 
 
 def _base64(array: np.ndarray, dtype: str) -> str:
@@ -229,16 +325,17 @@ def _web_light(light: Light, fields: dict[str, Any]) -> dict[str, Any]:
             "fields": fields}
 
 
-def host_plan(scene: Scene, size: tuple[int, int], ids: bool = False) -> RenderPlan:
+def host_plan(scene: Scene, size: tuple[int, int], ids: bool = False, form: Form = "tuned") -> RenderPlan:
     """The plan another host draws from: no light or object culled (its camera may move, and it
-    knows nothing of our culling), so every object is there with every light that can light it;
-    back faces are culled where they are hidden from the scene's camera, as ``render`` does.
+    knows nothing of our culling), so every object is there with every light that can light it
+    (``form`` "portable": every light of the scene, with the general contract's knobs); back faces
+    are culled where they are hidden from the scene's camera, as ``render`` does.
     ExportError for an object drawn from a part of a mesh (the error budget's split: not a scene's)."""
     for n, obj in enumerate(scene.objects):
         if isinstance(obj.mesh, MeshPart):
             raise ExportError(f"objects[{n}] {obj.name!r}: its mesh is a part of another (the error budget's "
                               "split); export the scene as written, not the budget's render of it")
-    return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False)
+    return plan_render(scene, size, ids=ids, light_epsilon=0.0, cull_outside_view=False, portable=form == "portable")
 
 
 def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dict[ShaderVariant, dict[str, str]]
@@ -269,7 +366,7 @@ def scene_data(scene: Scene, plan: RenderPlan, target: Target, shader_files: dic
         })
     camera = scene.camera
     return {"format": SCENE_DATA_FORMAT, "target": target, "source": scene.source,
-            "background": list(scene.background),
+            "matrix_order": MATRIX_ORDER, "lights_note": LIGHTS_NOTE, "background": list(scene.background),
             "camera": {"eye": list(camera.eye), "target": list(camera.target), "up": list(camera.up),
                        "fov_y_deg": camera.fov_y_deg, "near": camera.near, "far": camera.far},
             "light_block": light_block_layout(), "objects": objects}

@@ -202,12 +202,17 @@ class Uniform:
     value: Callable[[DrawInputs], UniformValue]
     condition: str
     doc: str
+    holds: Callable[[ShaderVariant], str] | None = None  # what it holds where that depends on the knobs
+
+    def meaning(self, variant: ShaderVariant) -> str:
+        """What the host puts in this uniform for ``variant``'s program."""
+        return self.doc if self.holds is None else self.holds(variant)
 
 
 def _uniform(name: str, glsl_type: str, stage: Stage, needed: Predicate, value: Callable[[DrawInputs], UniformValue],
-             condition: str, doc: str) -> Uniform:
+             condition: str, doc: str, holds: Callable[[ShaderVariant], str] | None = None) -> Uniform:
     """A uniform that is declared exactly where it is needed."""
-    return Uniform(name, glsl_type, stage, needed, needed, value, condition, doc)
+    return Uniform(name, glsl_type, stage, needed, needed, value, condition, doc, holds)
 
 
 # The members of pgl_MaterialParameters: (field, GLSL type, when the shader reads it).
@@ -281,7 +286,9 @@ UNIFORMS: tuple[Uniform, ...] = (
     _uniform("u_light_model_ambient", "vec4", "lighting", lambda v: v.uses("ambient"),
              lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT",
              "a_global (GL_LIGHT_MODEL_AMBIENT); with PGL_LIGHT_PRODUCTS "
-             "(a_global + the directional lights' I_a) × k_a"),
+             "(a_global + the directional lights' I_a) × k_a",
+             lambda v: "(a_global + the directional lights' I_a) × k_a" if v.light_products
+             else "a_global (GL_LIGHT_MODEL_AMBIENT)"),
     _uniform("u_light_texture", "sampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_TEXTURE_UNIT,
              "PGL_LIGHT_TEXTURE", "the unit of the light texture ([layout](#light-texture-layout))"),
     _uniform("u_light_list", "isampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_LIST_UNIT,
@@ -370,6 +377,65 @@ LIGHT_FIELD_DOCS: dict[str, str] = {
 
 def light_block_needed(variant: ShaderVariant) -> bool:
     return variant.num_lights > 0
+
+
+@dataclass(frozen=True)
+class LightField:
+    """What a variant's program reads of one field of ``u_light[i]`` (``read``: for which lights
+    of the block, "every light", "the spotlights", "the first positional light", or None: not
+    read) and what the host must put in it (``holds``)."""
+
+    name: str
+    read: Callable[[ShaderVariant], str | None]
+    holds: Callable[[ShaderVariant], str]
+
+
+def _product(light: str, material: str) -> Callable[[ShaderVariant], str]:
+    return lambda v: f"{light} × {material} (the light × material product)" if v.light_products else light
+
+
+def _attenuation_read(v: ShaderVariant) -> str | None:
+    if v.num_point + v.num_spot == 0 or v.light_attenuation == "none":
+        return None  # every positional light then has c = (1, 0, 0)
+    return "the first positional light (one for all)" if v.light_attenuation == "shared" else "the positional lights"
+
+
+def _always_read(v: ShaderVariant) -> str | None:
+    return "every light"
+
+
+def _spot_read(v: ShaderVariant) -> str | None:
+    return "the spotlights" if v.num_spot else None
+
+
+def _fixed(holds: str) -> Callable[[ShaderVariant], str]:
+    return lambda v: holds
+
+
+LIGHT_FIELDS: tuple[LightField, ...] = (
+    LightField("ambient", lambda v: "every light" if v.uses("ambient") and v.light_ambient else None,
+               lambda v: "I_a × k_a for a positional light, 0 for a directional one (its I_a × k_a is in "
+                         "u_light_model_ambient)" if v.light_products else "I_a"),
+    LightField("diffuse", lambda v: "every light" if v.uses("diffuse") or (v.uses("specular") and v.light_one_color)
+               else None,
+               lambda v: "I_d, which is also I_s (one colour a light)" if v.light_one_color
+               else _product("I_d", "k_d")(v)),
+    LightField("specular", lambda v: "every light" if v.uses("specular") and not v.light_one_color else None,
+               _product("I_s", "k_s")),
+    LightField("position", _always_read, lambda v: "eye space: w = 0 the direction towards a directional light, "
+                                                   "w = 1 a positional light's position"),
+    *(LightField(name, _spot_read, _fixed(holds)) for name, holds in (
+        ("spotDirection", "D, eye space (normalised by the shader)"), ("spotExponent", "e"),
+        ("spotCosCutoff", "cos(cutoff)"))),
+    *(LightField(name, _attenuation_read, _fixed(holds)) for name, holds in (
+        ("constantAttenuation", "c0"), ("linearAttenuation", "c1"), ("quadraticAttenuation", "c2"))),
+)
+
+
+def light_order(variant: ShaderVariant) -> list[str]:
+    """The type of each ``u_light[i]`` of ``variant``'s block, in order."""
+    return (["directional"] * variant.num_directional + ["point"] * variant.num_point
+            + ["spot"] * variant.num_spot)
 
 
 # ---- a variant's whole interface ------------------------------------------------------------

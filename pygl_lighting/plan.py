@@ -42,7 +42,7 @@ from .model import (
     lit_materials,
 )
 from .transforms import light_vector, model_matrix, projection_matrix, unit_vector, view_matrix
-from .variant import ShaderVariant, active_lights, variant_for
+from .variant import ShaderVariant, active_lights, in_shader_order, portable_variant, variant_for
 
 
 @dataclass(frozen=True)
@@ -198,9 +198,11 @@ def _light_list(scene: Scene, obj: SceneObject, variant: ShaderVariant, candidat
 
 def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, ids: bool,
           candidates: tuple[Light, ...], lights: tuple[Light, ...], tables: _LightTables,
-          cull_back_faces: bool, size: tuple[int, int], light_epsilon: float, block_lights: int) -> DrawItem:
+          cull_back_faces: bool, size: tuple[int, int], light_epsilon: float, block_lights: int,
+          portable: bool) -> DrawItem:
     obj = scene.objects[index]
-    variant = variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights)
+    variant = (portable_variant(scene, obj, output_id=ids) if portable
+               else variant_for(scene, obj, output_id=ids, lights=lights, block_lights=block_lights))
     light_list, clusters = _light_list(scene, obj, variant, candidates, tables, view, size, light_epsilon)
     materials = lit_materials(scene, obj)
     model_view = view @ model_matrix(obj.transform)
@@ -219,7 +221,7 @@ def _item(scene: Scene, index: int, view: np.ndarray, projection: np.ndarray, id
 def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: bool = False,
                 light_epsilon: float = LIGHT_EPSILON, cull_outside_view: bool = True,
                 cull_back_faces: bool = True, strongest: int | None = None,
-                block_lights: int = MAX_LIGHTS) -> RenderPlan:
+                block_lights: int = MAX_LIGHTS, portable: bool = False) -> RenderPlan:
     """The plan for rendering ``scene`` at ``size`` = (width, height) into an RGBA ``dtype`` target
     ("f4" float32, "f1" 8-bit), with the coverage output when ``ids``. Each object gets the lights
     that can reach it above ``light_epsilon`` in all (``culling.reaching_lights``; 0 keeps every
@@ -228,7 +230,9 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
     ``strongest`` an object keeps only that many of its lights, the strongest by culling's bound:
     an approximation (``check`` fails it), the baseline the many-lights benchmark times against.
     An object lit by more than ``block_lights`` (at most MAX_LIGHTS) reads them from the light
-    texture; fewer (0: every lit object) only to measure the two against each other."""
+    texture; fewer (0: every lit object) only to measure the two against each other. ``portable``
+    draws each object with ``variant.portable_variant`` (the general contract: every light of the
+    scene, none culled, every term, no products) instead of the tuned ``variant_for``."""
     view = view_matrix(scene.camera)
     aspect = size[0] / size[1]
     projection = projection_matrix(scene.camera, aspect)
@@ -239,14 +243,14 @@ def plan_render(scene: Scene, size: tuple[int, int], dtype: str = "f4", ids: boo
         if cull_outside_view and not in_view(scene.camera, aspect, obj, view):
             skipped_objects.append(obj.name)
             continue
-        candidates = active_lights(scene, obj)
-        lights = reaching_lights(scene, obj, candidates, light_epsilon)
+        candidates = in_shader_order(scene.lights) if portable else active_lights(scene, obj)
+        lights = candidates if portable else reaching_lights(scene, obj, candidates, light_epsilon)
         if strongest is not None:
             lights = strongest_lights(scene, obj, lights, strongest)
         lit_pairs += len(candidates)
         skipped_lights += len(candidates) - len(lights)
         items.append(_item(scene, index, view, projection, ids, candidates, lights, tables, cull_back_faces,
-                           size, light_epsilon, block_lights))
+                           size, light_epsilon, block_lights, portable))
     texels = light_texels(scene.lights, view) if any(item.light_list is not None for item in items) else None
     return RenderPlan(size, dtype, ids, scene.background, tuple(items), texels, lit_pairs, skipped_lights,
                       tuple(skipped_objects))

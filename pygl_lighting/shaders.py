@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 import sys
+from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
 
@@ -40,12 +41,14 @@ def read_shader(name: str) -> str:
         raise ShaderError(f"{path}: cannot read shader ({exc.strerror})") from None
 
 
-def with_defines(source: str, defines: dict[str, int | str], name: str = "<shader>") -> str:
-    """``source`` with ``#define NAME VALUE`` lines inserted after its ``#version`` line."""
+def with_defines(source: str, defines: dict[str, int | str], name: str = "<shader>",
+                 comments: Sequence[str] = ()) -> str:
+    """``source`` with ``#define NAME VALUE`` lines (then the ``comments`` lines, which must be
+    GLSL comments) inserted after its ``#version`` line."""
     first, _, rest = source.partition("\n")
     if not first.startswith("#version"):
         raise ShaderError(f"{name}:1: the first line must be the #version directive")
-    lines = [first] + [f"#define {key} {value}" for key, value in defines.items()] + ["#line 2", rest]
+    lines = [first] + [f"#define {key} {value}" for key, value in defines.items()] + [*comments, "#line 2", rest]
     return "\n".join(lines)
 
 

@@ -223,10 +223,15 @@ def active_lights(scene: Scene, obj: SceneObject) -> tuple[Light, ...]:
     def contributes(light: Light) -> bool:
         return any(on[term] and _nonzero(getattr(light, term)) for term in ("ambient", "diffuse", "specular"))
 
-    used = [l for l in scene.lights if contributes(l)]
-    return (tuple(l for l in used if l.type == "directional")
-            + tuple(l for l in used if l.type == "positional" and not l.is_spot)
-            + tuple(l for l in used if l.is_spot))
+    return in_shader_order([l for l in scene.lights if contributes(l)])
+
+
+def in_shader_order(lights: Iterable[Light]) -> tuple[Light, ...]:
+    """``lights`` in the light block's order: directional, point, spot (each in the given order)."""
+    lights = tuple(lights)
+    return (tuple(l for l in lights if l.type == "directional")
+            + tuple(l for l in lights if l.type == "positional" and not l.is_spot)
+            + tuple(l for l in lights if l.is_spot))
 
 
 def source_kind(source: Source) -> SourceKind:
@@ -261,6 +266,21 @@ def variant_for(scene: Scene, obj: SceneObject, output_id: bool = False,
         point_lights_only=all(l.type == "positional" and not l.is_spot for l in scene.lights),
         # the light lists may hold any light that can light obj: what they need read is all of theirs
         needs=light_needs(active_lights(scene, obj) if light_texture else lights, products), light_products=products)
+
+
+def portable_variant(scene: Scene, obj: SceneObject, output_id: bool = False) -> ShaderVariant:
+    """The variant of the general contract (shaders/README.md) for ``obj``: every light of the scene
+    (``in_shader_order``; past MAX_LIGHTS the light texture, every type) and every term, each light's
+    own colours and attenuation read, no products. A host that fills the block and the material
+    with the scene's values, as the README says, draws it right; ``variant_for``'s knobs are tuned
+    for llvmpipe and change what the block must hold."""
+    lights = in_shader_order(scene.lights)
+    return normalized(
+        shading_of(scene, obj), light_counts(lights),
+        {term: source_kind(obj.sources.of(term)) for term in MATERIAL_TERMS},
+        specular_model_of(scene, obj), scene.attenuation == "clamped", scene.local_viewer, scene.two_sided,
+        modulate=obj.texture is not None, separate_specular=scene.separate_specular, output_id=output_id,
+        light_texture=len(lights) > MAX_LIGHTS)
 
 
 def light_needs(lights: tuple[Light, ...], products: bool = False) -> LightNeeds:

@@ -54,13 +54,17 @@ class ProgramCache:
         if program is not None:
             self._programs.move_to_end(variant)
         else:
-            names = SHADER_PAIRS[variant.shading]
-            read = self._read or read_shader
-            vertex, fragment = (with_defines(read(name), defines(variant), name) for name in names)
-            program = compile_program(self.ctx, vertex, fragment, names)
+            vertex, fragment = self.sources(variant)
+            program = compile_program(self.ctx, vertex, fragment, SHADER_PAIRS[variant.shading])
             self._programs[variant] = program
             self.compilations += 1
         return program
+
+    def sources(self, variant: ShaderVariant) -> tuple[str, str]:
+        """The (vertex, fragment) texts ``variant`` compiles from: the files with its defines written in."""
+        read = self._read or read_shader
+        vertex, fragment = (with_defines(read(name), defines(variant), name) for name in SHADER_PAIRS[variant.shading])
+        return vertex, fragment
 
     def trim(self, keep: int) -> list[ShaderVariant]:
         """Release the least recently used programs beyond ``keep``; the variants released."""
