@@ -4,9 +4,11 @@
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import sys
 import time
+from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
@@ -51,13 +53,14 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"pygl-lighting: error: {message} ({' '.join(self.format_usage().split())})\n")
 
 
-def _check_memory(size: tuple[int, int], bytes_per_pixel: int) -> None:
-    """Refuse a --size whose images would take more than MAX_IMAGE_BYTES."""
+def _check_memory(size: tuple[int, int], bytes_per_pixel: int) -> int:
+    """The bytes a --size's images take; UsageError when more than MAX_IMAGE_BYTES."""
     needed = size[0] * size[1] * bytes_per_pixel
     if needed > MAX_IMAGE_BYTES:
         raise UsageError(f"--size {size[0]}x{size[1]}: the images take about {needed / 2**30:.1f} GiB "
                          f"({bytes_per_pixel} bytes a pixel), more than the {MAX_IMAGE_BYTES / 2**30:g} GiB allowed "
                          "(MAX_IMAGE_BYTES): try a smaller size")
+    return needed
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -82,10 +85,14 @@ def _parser() -> argparse.ArgumentParser:
     render = commands.add_parser("render", help="render a scene to an RGBA8 PNG (and float32 .npy)")
     common(render)
     render.add_argument("-o", "--output", required=True, type=Path, help="output PNG (RGBA8)")
-    render.add_argument("--float", dest="float_output", type=Path, help="also write float32 RGBA as .npy")
+    render.add_argument("--float", dest="float_outputs", type=Path, action="append", default=[], metavar="OUT",
+                        help="also write the float32 RGBA image: OUT.npy (NumPy) or OUT.tif (a 32-bit float TIFF, "
+                             "one page a channel, R G B A); give it twice for both")
 
     check = commands.add_parser("check", help="render, recompute every pixel with the oracle, report the error")
     common(check)
+    check.add_argument("--json", action="store_true",
+                       help="print the report as JSON (docs/cli.md lists its keys) instead of text")
 
     gallery = commands.add_parser("gallery", help="render the lecture's figures as a labelled contact sheet")
     gallery.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
@@ -189,22 +196,27 @@ def _budget(text: str) -> ErrorBudget:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
+def _print_lines(lines: list[str]) -> None:
+    print("\n".join(lines))
+
+
 def _budgeted(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget | None,
-              ideal: Ideal | None = None) -> Scene:
-    """``scene`` as ``budget`` (else the scene's own) renders it, having said what it chose and why."""
+              ideal: Ideal | None = None, say: Callable[[list[str]], None] = _print_lines) -> Scene:
+    """``scene`` as ``budget`` (else the scene's own) renders it, having said (``say``) what it chose and why."""
     from .tradeoff.budget import budget_scene, choice_lines, choose_for
 
     budget = budget or scene.budget
     if budget is None:
         return scene
     choice, source = choose_for(renderer, scene, size, budget, ideal)
-    print("\n".join(choice_lines(choice, size, source)))
+    say(choice_lines(choice, size, source))
     return budget_scene(scene, choice)
 
 
-def _output(path: Path, suffix: str, option: str) -> Path:
-    if path.suffix.lower() != suffix:
-        raise UsageError(f"{option}: {path}: the file name must end in {suffix}")
+def _output(path: Path, suffix: str | tuple[str, ...], option: str) -> Path:
+    suffixes = (suffix,) if isinstance(suffix, str) else suffix
+    if path.suffix.lower() not in suffixes:
+        raise UsageError(f"{option}: {path}: the file name must end in {' or '.join(suffixes)}")
     if path.is_dir():
         raise UsageError(f"{option}: {path}: is a directory")
     return path
@@ -235,13 +247,28 @@ def _save_png(image: np.ndarray, path: Path) -> None:
     Image.fromarray(image, "RGBA").save(path)
 
 
+FLOAT_SUFFIXES = (".npy", ".tif", ".tiff")
+
+
+def _save_float(image: np.ndarray, path: Path) -> None:
+    """The float32 RGBA image as ``.npy`` or as a float TIFF: Pillow writes 32-bit float pixels one
+    channel an image (mode F), so the TIFF holds four pages, R, G, B and A, each top row first."""
+    if path.suffix.lower() == ".npy":
+        np.save(path, image)
+        return
+    from PIL import Image
+
+    red, *others = (Image.fromarray(np.ascontiguousarray(image[..., c], np.float32), "F") for c in range(4))
+    red.save(path, format="TIFF", save_all=True, append_images=others)
+
+
 def _render(args: argparse.Namespace) -> int:
 
     from .gl import Renderer, create_context
     from .scene_file import load_scene
 
     png = _output(args.output, ".png", "-o")
-    npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
+    floats = [_output(path, FLOAT_SUFFIXES, "--float") for path in args.float_outputs]
     _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     if args.budget or scene.budget:  # measuring a budget computes the ideal, as check does
@@ -250,52 +277,95 @@ def _render(args: argparse.Namespace) -> int:
     scene = _budgeted(renderer, scene, args.size, args.budget)
     color8 = renderer.render(scene, args.size, "f1").color
     files: list[tuple[Path, str, Save]] = [(png, "-o", partial(_save_png, color8))]
-    if npy is not None:
+    if floats:
         color = renderer.render(scene, args.size, "f4").color
-        files.append((npy, "--float", lambda path: np.save(path, color)))
+        files += [(path, "--float", partial(_save_float, color)) for path in floats]
     _write(files)
     return 0
+
+
+CHECK_FORMAT = "pygl-lighting-check/1"  # check --json's "format": its keys are docs/cli.md's
 
 
 def _check(args: argparse.Namespace) -> int:
     from .gl import Renderer, create_context
     from .scene_file import load_scene
-    from .verify import check_scene
+    from .stage_progress import StageProgress
+    from .verify import CHECK_STAGES, check_scene
 
-    _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
+    memory = _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     scene = load_scene(args.scene)
     ctx = create_context(args.backend)
     width, height = args.size
-    print(f"scene      {scene.source}")
-    print(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
+    out = _CheckOutput(args.json, {"format": CHECK_FORMAT, "scene": scene.source,
+                                   "renderer": ctx.info["GL_RENDERER"], "backend": ctx.extra["backend"],
+                                   "size": [width, height], "memory_estimate_bytes": memory})
+    memory_note = f"about {memory / 1e9:.2f} GB" if memory >= 1e8 else f"about {memory / 1e6:.0f} MB"
+    out.line(f"scene      {scene.source}")
+    out.line(f"renderer   {ctx.info['GL_RENDERER']} via {ctx.extra['backend']}, {width}x{height}")
+    out.line(f"memory     {memory_note} for the images ({CHECK_BYTES_PER_PIXEL} bytes a pixel)")
+    memory_note += " of memory"
     start = time.perf_counter()
     renderer = Renderer(ctx, light_epsilon=args.light_epsilon)
     budget = args.budget or scene.budget
     if budget is not None and budget.kind != "exact":
-        return _check_budget(renderer, scene, args.size, budget, start)
-    result = check_scene(renderer, _budgeted(renderer, scene, args.size, budget), args.size)
-    seconds = time.perf_counter() - start
-    assert renderer.last_plan is not None
-    print(f"culling    {renderer.last_plan.culling_summary()} "
-          "(the oracle keeps every light, past 8 all but those below 1e-7)")
-    print(f"time       {seconds:.2f} s (render, oracle, comparison)")
-    print(result.report.format())
-    return 0 if result.report.passed else 1
+        return _check_budget(renderer, scene, args.size, budget, start, out)
+    scene = _budgeted(renderer, scene, args.size, budget, say=out.budget)
+    with StageProgress(CHECK_STAGES, memory_note) as progress:
+        result = check_scene(renderer, scene, args.size, progress=progress)
+    return out.finish(renderer, "oracle", time.perf_counter() - start, "render, oracle, comparison",
+                      result.report.format(), result.report.to_dict(), result.report.passed)
 
 
-def _check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget, start: float) -> int:
+class _CheckOutput:
+    """What ``check`` says: its lines as text, or (``as_json``) one JSON object of the same figures."""
+
+    def __init__(self, as_json: bool, data: dict[str, object]) -> None:
+        self.as_json = as_json
+        self.data = {**data, "budget_choice": []}
+
+    def line(self, text: str) -> None:
+        if not self.as_json:
+            print(text)
+
+    def budget(self, lines: list[str]) -> None:
+        """What a budget chose, and why."""
+        self.data["budget_choice"] = lines
+        self.line("\n".join(lines))
+
+    def finish(self, renderer: Renderer, judge: str, seconds: float, stages: str, report: str,
+               report_data: dict[str, object], passed: bool) -> int:
+        """Print the rest (culling, time, the report against ``judge``, "oracle" or "ideal") and
+        return the exit status."""
+        plan = renderer.last_plan
+        assert plan is not None  # the check rendered
+        if self.as_json:
+            from .verdict import json_safe
+
+            culling = {"lit_pairs": plan.lit_pairs, "skipped_lights": plan.skipped_lights,
+                       "skipped_objects": list(plan.skipped_objects)}
+            self.data.update(compared_with=judge, culling=culling,
+                             seconds=round(seconds, 3), report=report_data, passed=passed)
+            print(json.dumps(json_safe(self.data), indent=2, allow_nan=False))
+        else:
+            print(f"culling    {plan.culling_summary()} "
+                  f"(the {judge} keeps every light, past 8 all but those below 1e-7)")
+            print(f"time       {seconds:.2f} s ({stages})")
+            print(report)
+        return 0 if passed else 1
+
+
+def _check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget, start: float,
+                  out: _CheckOutput) -> int:
     """``check --budget`` for a budget other than exact: the chosen render against the ideal, within the budget."""
     from .tradeoff.budget import check_budget
     from .tradeoff.sweep import render_ideal
 
     ideal = render_ideal(renderer, scene, size)
-    result = check_budget(renderer, _budgeted(renderer, scene, size, budget, ideal), size, ideal, budget)
-    assert renderer.last_plan is not None
-    print(f"culling    {renderer.last_plan.culling_summary()} "
-          "(the ideal keeps every light, past 8 all but those below 1e-7)")
-    print(f"time       {time.perf_counter() - start:.2f} s (ideal, choice, render, comparison)")
-    print(result.format())
-    return 0 if result.passed else 1
+    result = check_budget(renderer, _budgeted(renderer, scene, size, budget, ideal, say=out.budget), size, ideal,
+                          budget)
+    return out.finish(renderer, "ideal", time.perf_counter() - start, "ideal, choice, render, comparison",
+                      result.format(), result.to_dict(), result.passed)
 
 
 def _diff(args: argparse.Namespace) -> int:

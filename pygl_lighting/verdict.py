@@ -118,7 +118,7 @@ class Report(ABC):
 
     def to_json(self, indent: int | None = 2) -> str:
         """The report as strict JSON: non-finite numbers become the strings "inf", "-inf", "nan"."""
-        return json.dumps(_json_safe(self.to_dict()), indent=indent, allow_nan=False)
+        return json.dumps(json_safe(self.to_dict()), indent=indent, allow_nan=False)
 
 
 def format_values(values: tuple[float, ...]) -> str:
@@ -126,11 +126,12 @@ def format_values(values: tuple[float, ...]) -> str:
     return "(" + ", ".join(f"{v:.6f}" for v in values) + ")"
 
 
-def _json_safe(value: Any) -> Any:
+def json_safe(value: Any) -> Any:
+    """``value`` (plain data) with non-finite floats as the strings "inf", "-inf", "nan", as strict JSON needs."""
     if isinstance(value, float) and not math.isfinite(value):
         return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
     if isinstance(value, dict):
-        return {key: _json_safe(item) for key, item in value.items()}
+        return {key: json_safe(item) for key, item in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_json_safe(item) for item in value]
+        return [json_safe(item) for item in value]
     return value

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -26,15 +27,24 @@ class Check:
     reference: np.ndarray  # the oracle's float64 image
 
 
-def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], tolerance: Tolerance = Tolerance()) -> Check:
+# The stages of check_scene, in order, as it names them to its ``progress``.
+CHECK_STAGES = ("render", "oracle", "comparison")
+
+
+def check_scene(renderer: Renderer, scene: Scene, size: tuple[int, int], tolerance: Tolerance = Tolerance(),
+                progress: Callable[[str], None] | None = None) -> Check:
     """Render ``scene`` to float32 (with coverage) and RGBA8, recompute it with the oracle, and
     compare. What float32 may make of a pixel (``oracle.float32_reach``: the allowance, and the
     sides of the switches within reach) is computed only where a render is off the reference by
-    more than the tolerance."""
+    more than the tolerance. ``progress`` is called with each of CHECK_STAGES as it begins."""
+    say = progress or (lambda stage: None)
+    say("render")
     frame = renderer.render(scene, size, "f4", ids=True)
     frame8 = renderer.render(scene, size, "f1")
     assert frame.ids is not None  # rendered with ids=True
+    say("oracle")
     reference = reference_image(scene, frame.ids)
+    say("comparison")
     return Check(judge(scene, frame.color, frame8.color, frame.ids, reference, tolerance), frame, reference)
 
 

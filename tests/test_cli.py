@@ -191,7 +191,7 @@ def test_output_must_be_png(tmp_path):
 def test_output_png_suffix_is_case_insensitive_but_npy_is_checked(tmp_path, capsys):
     assert main(["render", "-o", str(tmp_path / "a.PNG"), "--float", str(tmp_path / "a.txt"), "--size", "8x8"]) == 2
     line = assert_one_error_line(capsys.readouterr().err, "--float", "a.txt")
-    assert line.endswith("the file name must end in .npy")
+    assert line.endswith("the file name must end in .npy or .tif or .tiff")
     assert not (tmp_path / "a.PNG").exists()
 
 

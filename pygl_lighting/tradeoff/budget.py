@@ -248,6 +248,11 @@ class BudgetCheck:
         lines = [f"{label:<{LABEL_WIDTH}}{value}" for label, value in rows]
         return "\n".join([*lines, "PASS" if self.passed else "FAIL"])
 
+    def to_dict(self) -> dict[str, object]:
+        """The same figures as plain data (``check --json``'s report)."""
+        return {"budget": str(self.budget), "float32": dataclasses.asdict(self.float32),
+                "rgba8": dataclasses.asdict(self.rgba8), "passed": self.passed}
+
 
 def check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], ideal: Ideal,
                  budget: ErrorBudget) -> BudgetCheck:
