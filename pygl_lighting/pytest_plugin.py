@@ -10,16 +10,25 @@ Installed with pygl_lighting (entry point ``pytest11``), so any test run in the 
 
 ``check(name, image, *, directory=None, tolerance=Tolerance(), scene=None, renderer=None, size=None)``
 compares ``image`` with the golden ``directory / f"{name}.png"`` using
-:func:`pygl_lighting.testing.compare_images`. ``directory`` defaults to ``goldens/`` beside the
-test's file (as pytest-mpl defaults its baseline directory). ``image`` is an (H, W, 4) RGBA array,
+:func:`pygl_lighting.testing.compare_images`. ``check(image, ...)`` names the golden after the
+test, as pytest-regressions and pytest-mpl do: ``default_name``, the test's id without its folder
+(``tests/test_x.py::test_y[a]`` gives ``test_x_test_y_a``), once a test (a second unnamed check
+is a ValueError). ``directory`` defaults to ``--pgl-baseline-dir DIR`` (or the ini option
+``pgl_baseline_dir``; relative to the rootdir), else ``goldens/`` beside the test's file (as
+pytest-mpl defaults its baseline directory). ``image`` is an (H, W, 4) RGBA array,
 uint8 or float in [0, 1] (a float render is compared as it is, and written to the golden rounded
 to 8 bits as GL rounds; a golden cannot be written from NaN or Inf). ``tolerance`` is the
 :class:`pygl_lighting.Tolerance` that ``pygl-lighting check`` and ``diff`` take too: the golden
 comparison reads its ``threshold`` and ``allowed_bad_pixels``, the oracle comparison (below) all of it.
 
 **Options.** ``--pgl-update-goldens`` writes (or rewrites) the goldens instead of comparing them;
-the files written are listed at the end of the run. ``--pgl-artifacts DIR`` is where failures leave
-their evidence (default ``artifacts/pgl`` under the pytest rootdir): one folder per check,
+``--pgl-write-missing`` writes only the goldens that do not exist yet (those checks pass) and
+compares the others; the files written are listed at the end of the run. Without either, a
+missing golden fails its check. ``--pgl-generate-summary=html`` writes ``summary.html`` in the
+artifacts folder at the end of the run: each failed check's test, golden, message and images,
+linked relative to the page (the failures of every xdist worker gathered). ``--pgl-artifacts DIR``
+is where failures leave their evidence (default ``artifacts/pgl`` under the pytest rootdir): one
+folder per check,
 ``<node id>/<name>/`` (both sanitised, so two checks in one test keep theirs apart), holding
 ``actual.png``, ``expected.png``, ``diff.png`` (the signed heatmap), ``triptych.png``
 (actual | expected | diff, each panel captioned) and ``report.json``; a size mismatch writes only
@@ -63,13 +72,14 @@ beside the test's would break the test's later renders with its own context.
 from __future__ import annotations
 
 import hashlib
+import html
 import re
 import shutil
 from collections import Counter
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn, overload
 
 import pytest
 
@@ -87,9 +97,12 @@ __all__ = ["GoldenChecker", "GoldenOutcome", "renderer_is_reference"]
 
 REFERENCE_RENDERER = "llvmpipe"
 UPDATE_OPTION = "--pgl-update-goldens"
+WRITE_MISSING_OPTION = "--pgl-write-missing"
+SUMMARY_FILE = "summary.html"  # --pgl-generate-summary=html, in the artifacts folder
 ARTIFACT_FILES = ("actual.png", "expected.png", "diff.png", "triptych.png", "report.json")
 GOLDENS_DIR = "goldens"  # the default directory, beside the test's file
 _WORKER_OUTPUT = "pgl_written"  # an xdist worker's written goldens, sent to the controller
+_WORKER_FAILURES = "pgl_failures"  # and its failed checks, for the summary
 
 
 def renderer_is_reference(ctx: moderngl.Context) -> bool:
@@ -108,14 +121,62 @@ class GoldenOutcome:
     report: Report | None = None
 
 
+@dataclass(frozen=True)
+class Failure:
+    """A failed check, for the HTML summary: the test, the check's name, its golden, what it said,
+    and its evidence (files in the artifacts folder; none when the golden is missing)."""
+
+    nodeid: str
+    name: str
+    golden: str
+    message: str
+    files: tuple[str, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        return {"nodeid": self.nodeid, "name": self.name, "golden": self.golden, "message": self.message,
+                "files": list(self.files)}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Failure:
+        return cls(data["nodeid"], data["name"], data["golden"], data["message"], tuple(data["files"]))
+
+
+def write_summary(artifacts: Path, failures: list[Failure]) -> Path:
+    """``artifacts / SUMMARY_FILE``: a page with each failed check's test, golden, message and
+    images (linked relative to the page, so the folder can be published as it is)."""
+    def link(file: str) -> str:
+        relative = html.escape(Path(file).relative_to(artifacts).as_posix()) if Path(file).is_relative_to(
+            artifacts) else html.escape(Path(file).as_uri())
+        name = html.escape(Path(file).name)
+        if file.endswith("triptych.png"):
+            return f'<a href="{relative}"><img src="{relative}" alt="{name}" style="max-width:100%"></a>'
+        return f'<a href="{relative}">{name}</a>'
+
+    sections = [f"<section><h2>{html.escape(f.nodeid)} &mdash; {html.escape(f.name)}</h2>"
+                f"<p>golden <code>{html.escape(f.golden)}</code></p><pre>{html.escape(f.message)}</pre>"
+                f"<p>{' '.join(link(file) for file in f.files)}</p></section>" for f in failures]
+    page = ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pgl_golden: failed checks</title></head>"
+            f"<body><h1>pgl_golden: {len(failures)} failed check(s)</h1>{''.join(sections) or '<p>none</p>'}"
+            "</body></html>\n")
+    path = artifacts / SUMMARY_FILE
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, lambda temporary: temporary.write_text(page, encoding="utf-8"))
+    return path
+
+
 class _SessionState:
     """Per-run state, kept in the config's stash."""
 
     def __init__(self, config: pytest.Config) -> None:
         self.update: bool = bool(config.getoption("pgl_update_goldens"))
+        self.write_missing: bool = bool(config.getoption("pgl_write_missing"))
         option = config.getoption("pgl_artifacts")
         self.artifacts: Path = Path(option).absolute() if option else config.rootpath / "artifacts" / "pgl"
+        baseline = config.getoption("pgl_baseline_dir") or config.getini("pgl_baseline_dir")
+        self.baseline: Path | None = config.rootpath / baseline if baseline else None  # absolute stays absolute
+        self.summary: str | None = config.getoption("pgl_generate_summary")
         self.written: list[tuple[Path, str]] = []  # (golden, node id of the test that wrote it)
+        self.failures: list[Failure] = []
         self._ctx: Any = None
 
     def context(self, renderer: Any) -> moderngl.Context:
@@ -142,9 +203,19 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     group = parser.getgroup("pygl_lighting", "pygl_lighting golden images")
     group.addoption(UPDATE_OPTION, action="store_true", dest="pgl_update_goldens", default=False,
                     help="write (or rewrite) the pgl_golden goldens instead of comparing with them")
+    group.addoption(WRITE_MISSING_OPTION, action="store_true", dest="pgl_write_missing", default=False,
+                    help="write the pgl_golden goldens that do not exist yet (and pass those checks); compare the "
+                         "others as usual")
     group.addoption("--pgl-artifacts", dest="pgl_artifacts", default=None, metavar="DIR",
                     help="where failed pgl_golden checks write their images and report "
                          "(default: artifacts/pgl under the rootdir)")
+    group.addoption("--pgl-baseline-dir", dest="pgl_baseline_dir", default=None, metavar="DIR",
+                    help="where the goldens are (relative to the rootdir), instead of goldens/ beside each test "
+                         "file; a check's directory= still wins (ini: pgl_baseline_dir)")
+    group.addoption("--pgl-generate-summary", dest="pgl_generate_summary", choices=("html",), default=None,
+                    help=f"html: write {SUMMARY_FILE} in the artifacts folder, a page of every failed check with "
+                         "its images and report")
+    parser.addini("pgl_baseline_dir", "where the pgl_golden goldens are (relative to the rootdir)", default="")
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -157,6 +228,7 @@ def pytest_sessionfinish(session: pytest.Session) -> None:
     state = session.config.stash.get(_STATE, None)
     if workeroutput is not None and state is not None:
         workeroutput[_WORKER_OUTPUT] = [(str(path), nodeid) for path, nodeid in state.written]
+        workeroutput[_WORKER_FAILURES] = [failure.to_json() for failure in state.failures]
 
 
 @pytest.hookimpl(optionalhook=True)  # an xdist hook: known only where pytest-xdist is installed
@@ -165,11 +237,18 @@ def pytest_testnodedown(node: Any, error: Any) -> None:
     output = getattr(node, "workeroutput", {})  # a worker that crashed sent nothing
     if state is not None:
         state.written += [(Path(path), nodeid) for path, nodeid in output.get(_WORKER_OUTPUT, [])]
+        state.failures += [Failure.from_json(data) for data in output.get(_WORKER_FAILURES, [])]
 
 
 def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
     state = config.stash.get(_STATE, None)
-    if state is None or not state.written:
+    if state is None or getattr(config, "workerinput", None) is not None:  # the controller reports for all
+        return
+    if state.summary == "html":
+        page = write_summary(state.artifacts, state.failures)
+        terminalreporter.section("pgl_golden")
+        terminalreporter.write_line(f"summary of {len(state.failures)} failed check(s): {page}")
+    if not state.written:
         return
     writes = Counter(path for path, _ in state.written)
     terminalreporter.section("pgl_golden")
@@ -195,7 +274,10 @@ class GoldenChecker:
     def __init__(self, state: _SessionState, nodeid: str, test_file: Path) -> None:
         self._state = state
         self.nodeid = nodeid
-        self.default_directory = test_file.parent / GOLDENS_DIR
+        self.default_directory = state.baseline or test_file.parent / GOLDENS_DIR
+        # the test's id without its folder: unique among the tests whose goldens share a folder
+        self.default_name = _sanitise(f"{test_file.stem}::{nodeid.split('::', 1)[-1]}")
+        self._default_name_used = False
 
     @property
     def update(self) -> bool:
@@ -220,10 +302,20 @@ class GoldenChecker:
             if folder.is_dir() and not any(folder.iterdir()):
                 folder.rmdir()
 
+    @overload
+    def check(self, name: str, image: np.ndarray, *, directory: str | Path | None = None,
+              tolerance: Tolerance | None = None, scene: Scene | None = None, renderer: Renderer | None = None,
+              size: tuple[int, int] | None = None) -> GoldenOutcome: ...
+
+    @overload
+    def check(self, name: np.ndarray, image: None = None, *, directory: str | Path | None = None,
+              tolerance: Tolerance | None = None, scene: Scene | None = None, renderer: Renderer | None = None,
+              size: tuple[int, int] | None = None) -> GoldenOutcome: ...
+
     def check(
         self,
-        name: str,
-        image: np.ndarray,
+        name: str | np.ndarray,
+        image: np.ndarray | None = None,
         *,
         directory: str | Path | None = None,
         tolerance: Tolerance | None = None,
@@ -233,11 +325,21 @@ class GoldenChecker:
     ) -> GoldenOutcome:
         """Check ``image`` (RGBA, uint8 or float) against ``directory / f"{name}.png"`` (or the
         oracle); fails the test with the report and the artifact paths when they differ.
-        ``directory`` defaults to ``goldens/`` beside the test's file, ``tolerance`` to
-        ``Tolerance()`` (1 LSB, no bad pixel)."""
+        ``check(image)`` names the golden ``default_name`` (from the test's id; once a test).
+        ``directory`` defaults to --pgl-baseline-dir, else ``goldens/`` beside the test's file,
+        ``tolerance`` to ``Tolerance()`` (1 LSB, no bad pixel)."""
         import numpy as np
 
         from .verdict import Tolerance
+
+        if image is None and not isinstance(name, str):
+            if self._default_name_used:
+                raise ValueError(f"pgl_golden.check: a second check(image) in {self.nodeid} would reuse the golden "
+                                 f"{self.default_name!r}: name the checks, check(name, image)")
+            self._default_name_used = True
+            image, name = name, self.default_name
+        if not isinstance(name, str):
+            raise ValueError(f"pgl_golden.check: name must be a str, got {type(name).__name__}")
 
         tolerance = Tolerance() if tolerance is None else tolerance
         if not (isinstance(image, np.ndarray) and (image.dtype == np.uint8 or image.dtype.kind == "f")
@@ -251,7 +353,7 @@ class GoldenChecker:
         renderer_name = str(ctx.info.get("GL_RENDERER", "?"))
         reference = renderer_is_reference(ctx)
 
-        if self.update:
+        if self.update or (self._state.write_missing and not golden.is_file()):
             if not reference:
                 pytest.fail(f"pgl_golden: refusing to write {golden} on renderer {renderer_name!r}: goldens "
                             f"are made on {REFERENCE_RENDERER} (Mesa: LIBGL_ALWAYS_SOFTWARE=1)", pytrace=False)
@@ -265,12 +367,17 @@ class GoldenChecker:
                 pytest.skip(f"pgl_golden {name!r}: renderer {renderer_name!r} is not {REFERENCE_RENDERER}, "
                             "where goldens differ in the last bit; pass scene=, renderer= and size= to "
                             "check against the oracle instead")
-            return self._oracle(golden, scene, renderer, size, tolerance)
+            return self._oracle(name, golden, scene, renderer, size, tolerance)
 
         if not golden.is_file():
-            pytest.fail(f"pgl_golden: golden {golden} does not exist; run pytest with {UPDATE_OPTION} "
-                        "to create it", pytrace=False)
+            self._fail(name, golden, f"pgl_golden: golden {golden} does not exist; run pytest with {UPDATE_OPTION} "
+                       f"or {WRITE_MISSING_OPTION} to create it")
         return self._compare(name, golden, image, tolerance)
+
+    def _fail(self, name: str, golden: Path, message: str, files: tuple[Path, ...] = ()) -> NoReturn:
+        """Fail the test with ``message``, kept for the HTML summary with the evidence ``files``."""
+        self._state.failures.append(Failure(self.nodeid, name, str(golden), message, tuple(map(str, files))))
+        pytest.fail(message, pytrace=False)
 
     # ----------------------------------------------------------------------------------------
 
@@ -280,15 +387,15 @@ class GoldenChecker:
         self._state.written.append((golden, self.nodeid))
         return GoldenOutcome("written", golden)
 
-    def _oracle(self, golden: Path, scene: Scene, renderer: Renderer, size: tuple[int, int],
+    def _oracle(self, name: str, golden: Path, scene: Scene, renderer: Renderer, size: tuple[int, int],
                 tolerance: Tolerance) -> GoldenOutcome:
         from .verify import check_scene
 
         report = check_scene(renderer, scene, size, tolerance).report
         if not report.passed:
-            pytest.fail(f"pgl_golden {golden.stem!r}: the render differs from the oracle "
-                        f"(renderer {renderer.ctx.info.get('GL_RENDERER', '?')!r}, golden comparison "
-                        f"replaced by the oracle)\n{report.format()}", pytrace=False)
+            self._fail(name, golden, f"pgl_golden {golden.stem!r}: the render differs from the oracle "
+                       f"(renderer {renderer.ctx.info.get('GL_RENDERER', '?')!r}, golden comparison "
+                       f"replaced by the oracle)\n{report.format()}")
         return GoldenOutcome("oracle", golden, report)
 
     def _compare(self, name: str, golden: Path, image: np.ndarray, tolerance: Tolerance) -> GoldenOutcome:
@@ -302,9 +409,9 @@ class GoldenChecker:
             out.mkdir(parents=True, exist_ok=True)
             _save_rgba8(out / "actual.png", image)
             shutil.copyfile(golden, out / "expected.png")
-            pytest.fail(f"pgl_golden {golden.stem!r}: {exc}; run pytest with {UPDATE_OPTION} if the new "
-                        f"size is intended\nartifacts:\n  {out / 'actual.png'}\n  {out / 'expected.png'}",
-                        pytrace=False)
+            self._fail(name, golden, f"pgl_golden {golden.stem!r}: {exc}; run pytest with {UPDATE_OPTION} if the "
+                       f"new size is intended\nartifacts:\n  {out / 'actual.png'}\n  {out / 'expected.png'}",
+                       (out / "actual.png", out / "expected.png"))
         if report.passed:
             return GoldenOutcome("golden", golden, report)
         out.mkdir(parents=True, exist_ok=True)
@@ -315,8 +422,8 @@ class GoldenChecker:
         write_triptych(paths["triptych"], image, golden, tolerance)
         write_atomically(paths["report"], lambda path: path.write_text(report.to_json() + "\n", encoding="utf-8"))
         listing = "\n".join(f"  {key:<9} {path}" for key, path in paths.items())
-        pytest.fail(f"pgl_golden {golden.stem!r}: the render differs from the golden {golden}\n"
-                    f"{report.format()}\nartifacts:\n{listing}", pytrace=False)
+        self._fail(name, golden, f"pgl_golden {golden.stem!r}: the render differs from the golden {golden}\n"
+                   f"{report.format()}\nartifacts:\n{listing}", tuple(paths.values()))
 
 
 def _save_rgba8(path: Path, image: np.ndarray) -> None:

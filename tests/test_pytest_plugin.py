@@ -421,8 +421,11 @@ def test_parallel_workers_keep_their_contexts_goldens_and_artifacts_apart(pytest
     assert not (pytester.path / "artifacts").exists()
 
     monkeypatch.setenv("PGL_FLIP_BITS", "16")
-    pytester.runpytest_subprocess("-n", "2").assert_outcomes(failed=4)
+    pytester.runpytest_subprocess("-n", "2", "--pgl-generate-summary=html").assert_outcomes(failed=4)
+    summary = (pytester.path / "artifacts" / "pgl" / "summary.html").read_text()
+    assert "4 failed check(s)" in summary  # gathered from both workers
     for (width, height), name in zip(sizes, names):
+        assert f"test_parallel.py::test_render[{width}x{height}]" in summary
         folder = pytester.path / "artifacts" / "pgl" / f"test_parallel.py_test_render_{width}x{height}" / name
         assert sorted(path.name for path in folder.iterdir()) == sorted(ARTIFACTS), name
         report = json.loads((folder / "report.json").read_text())
@@ -452,3 +455,76 @@ def test_sanitise() -> None:
 def test_check_rejects_what_is_not_rgba(pgl_golden: pytest_plugin.GoldenChecker, tmp_path: Path, image: object) -> None:
     with pytest.raises(ValueError, match=r"\(H, W, 4\) RGBA array, uint8 or float"):
         pgl_golden.check("x", image, directory=tmp_path)  # type: ignore[arg-type]
+
+
+# pytest-regressions' and pytest-mpl's conventions: an unnamed check takes the test's id.
+CONVENTIONS = '''
+import os
+
+import numpy as np
+import pytest
+
+VALUE = int(os.environ.get("PGL_VALUE", "200"))
+
+
+@pytest.mark.parametrize("size", [(4, 6)])
+def test_unnamed(pgl_golden, size):
+    pgl_golden.check(np.full((*size, 4), VALUE, np.uint8))
+
+
+def test_twice(pgl_golden):
+    pgl_golden.check(np.full((4, 6, 4), VALUE, np.uint8))
+    with pytest.raises(ValueError, match="name the checks"):
+        pgl_golden.check(np.full((4, 6, 4), VALUE, np.uint8))
+'''
+DEFAULT_NAMES = ("test_conventions_test_unnamed_size0.png", "test_conventions_test_twice.png")
+
+
+@pytest.fixture
+def conventions(pytester: pytest.Pytester) -> pytest.Pytester:
+    pytester.makepyfile(test_conventions=CONVENTIONS)
+    return pytester
+
+
+def test_an_unnamed_check_is_named_after_the_test(conventions: pytest.Pytester) -> None:
+    conventions.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=2)
+    assert sorted(path.name for path in (conventions.path / "goldens").iterdir()) == sorted(DEFAULT_NAMES)
+    conventions.runpytest_subprocess().assert_outcomes(passed=2)
+
+
+def test_the_baseline_dir_option_and_ini_say_where_the_goldens_are(conventions: pytest.Pytester) -> None:
+    conventions.runpytest_subprocess("--pgl-update-goldens", "--pgl-baseline-dir", "base").assert_outcomes(passed=2)
+    assert sorted(path.name for path in (conventions.path / "base").iterdir()) == sorted(DEFAULT_NAMES)
+    assert not (conventions.path / "goldens").exists()
+    conventions.runpytest_subprocess("--pgl-baseline-dir", "base").assert_outcomes(passed=2)
+    conventions.runpytest_subprocess().assert_outcomes(failed=2)  # not in goldens/
+    conventions.makeini("[pytest]\npgl_baseline_dir = base\n")
+    conventions.runpytest_subprocess().assert_outcomes(passed=2)
+
+
+def test_write_missing_writes_only_the_missing_goldens(conventions: pytest.Pytester,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    result = conventions.runpytest_subprocess("--pgl-write-missing")
+    result.assert_outcomes(passed=2)
+    assert "wrote 2 golden(s)" in result.stdout.str()
+    golden = conventions.path / "goldens" / DEFAULT_NAMES[0]
+    before = golden.read_bytes()
+    monkeypatch.setenv("PGL_VALUE", "100")
+    conventions.runpytest_subprocess("--pgl-write-missing").assert_outcomes(failed=2)  # compared, not rewritten
+    assert golden.read_bytes() == before
+
+
+def test_the_html_summary_shows_every_failed_check(conventions: pytest.Pytester,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    conventions.runpytest_subprocess("--pgl-update-goldens").assert_outcomes(passed=2)
+    (conventions.path / "goldens" / DEFAULT_NAMES[1]).unlink()  # a missing golden fails too
+    monkeypatch.setenv("PGL_VALUE", "100")
+    result = conventions.runpytest_subprocess("--pgl-generate-summary=html")
+    result.assert_outcomes(failed=2)
+    artifacts = conventions.path / "artifacts" / "pgl"
+    page = (artifacts / "summary.html").read_text()
+    assert f"summary of 2 failed check(s): {artifacts / 'summary.html'}" in result.stdout.str()
+    assert "test_conventions.py::test_unnamed[size0]" in page and "does not exist" in page
+    triptych = "test_conventions.py_test_unnamed_size0/test_conventions_test_unnamed_size0/triptych.png"
+    assert f'<img src="{triptych}"' in page and (artifacts / triptych).is_file()
+    assert "max abs error" in page or "bad pixels" in page  # the report

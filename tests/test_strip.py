@@ -121,7 +121,8 @@ def test_a_firing_error_and_an_unknown_name_are_one_line_errors_with_the_line():
 @pytest.mark.parametrize(("expression", "value"), [
     ("1 + 2 * 3 == 7", 1), ("(1 + 2) * 3", 9), ("-7 / 2", -3), ("-7 % 2", -1), ("1 << 4 >> 2", 4),
     ("2 > 1 ? 10 : 20", 10), ("0 || 0 ? 1 : 0 ? 2 : 3", 3), ("!0 && ~0 == -1", 1), ("6 & 3 | 8 ^ 1", 11),
-    ("F(2) == 3", 1), ("A", 3), ("010", 8), ("0x10", 16),
+    ("F(2) == 3", 1), ("A", 3), ("010", 8), ("0x10", 16), ("1 || 1 && 0", 1), ("3 == 3 & 1", 1),
+    ("2 + 3 << 1", 10), ("1 ? 2 : 0 ? 3 : 4", 2),
 ])
 def test_the_evaluator_follows_cs_precedence_and_integer_rules(expression, value):
     text = f"#version 330 core\n#define A (1 + B)\n#define B 2\n#define F(x) (x + 1)\n#if ({expression}) == {value}\nyes;\n#endif\n"
