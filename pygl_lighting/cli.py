@@ -309,7 +309,7 @@ def _check(args: argparse.Namespace) -> int:
     renderer = Renderer(ctx, light_epsilon=args.light_epsilon)
     budget = args.budget or scene.budget
     if budget is not None and budget.kind != "exact":
-        return _check_budget(renderer, scene, args.size, budget, start, out)
+        return _check_budget(renderer, scene, args.size, budget, start, out, memory_note)
     scene = _budgeted(renderer, scene, args.size, budget, say=out.budget)
     with StageProgress(CHECK_STAGES, memory_note) as progress:
         result = check_scene(renderer, scene, args.size, progress=progress)
@@ -356,14 +356,19 @@ class _CheckOutput:
 
 
 def _check_budget(renderer: Renderer, scene: Scene, size: tuple[int, int], budget: ErrorBudget, start: float,
-                  out: _CheckOutput) -> int:
+                  out: _CheckOutput, memory_note: str) -> int:
     """``check --budget`` for a budget other than exact: the chosen render against the ideal, within the budget."""
+    from .stage_progress import StageProgress
     from .tradeoff.budget import check_budget
     from .tradeoff.sweep import render_ideal
 
-    ideal = render_ideal(renderer, scene, size)
-    result = check_budget(renderer, _budgeted(renderer, scene, size, budget, ideal, say=out.budget), size, ideal,
-                          budget)
+    with StageProgress(("ideal", "choice", "comparison"), memory_note) as progress:
+        progress("ideal")
+        ideal = render_ideal(renderer, scene, size)
+        progress("choice")
+        chosen = _budgeted(renderer, scene, size, budget, ideal, say=out.budget)
+        progress("comparison")
+        result = check_budget(renderer, chosen, size, ideal, budget)
     return out.finish(renderer, "ideal", time.perf_counter() - start, "ideal, choice, render, comparison",
                       result.format(), result.to_dict(), result.passed)
 

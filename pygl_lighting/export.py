@@ -209,13 +209,16 @@ FORM_NOTES: dict[Form, str] = {
 }
 
 
-def _readme(scene: Scene, plan: RenderPlan, target: Target, form: Form) -> str:
+def _readme(scene: Scene, plan: RenderPlan, target: Target, form: Form, strip: bool) -> str:
     names = variant_names(plan)
+    pairs = ("Each `variantN.vert`/`.frag` pair is preprocessed for its variant alone (`--strip`): no `#if` is "
+             "left, nor any function, struct, uniform or `#define` it does not use; after `#version` come comments"
+             if strip else "Each `variantN.vert`/`.frag` pair is standalone, its `#define`s written in after "
+             "`#version`, followed by comments")
     lines = [f"# Shaders for {scene.source}", "",
-             f"Exported by `pygl-lighting export --target {target} --form {form}` for a "
+             f"Exported by `pygl-lighting export --target {target} --form {form}{' --strip' * strip}` for a "
              f"{plan.size[0]}x{plan.size[1]} view.",
-             "Each `variantN.vert`/`.frag` pair is standalone, its `#define`s written in after `#version`, "
-             "followed by comments saying what the host must fill: the light block's lights and, field by field, "
+             f"{pairs} saying what the host must fill: the light block's lights and, field by field, "
              "what each holds under these knobs, and the uniforms (also `host_fills` in `interface.json`).",
              FORM_NOTES[form],
              "`interface.json` lists, per variant, the attributes (location, mesh field), uniforms, samplers "
@@ -252,7 +255,7 @@ def export_scene(scene: Scene, target: Target, out: Path, size: tuple[int, int],
     texts["interface.json"] = json.dumps(interface_json(plan, target), indent=1) + "\n"
     files = {variant: {suffix: f"{name}.{suffix}" for suffix in ("vert", "frag")} for variant, name in names.items()}
     texts[SCENE_DATA] = json.dumps(scene_data(scene, plan, target, files)) + "\n"
-    texts["README.md"] = _readme(scene, plan, target, form)
+    texts["README.md"] = _readme(scene, plan, target, form, strip)
     written = []
     try:
         out.mkdir(parents=True, exist_ok=True)

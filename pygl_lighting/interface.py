@@ -287,7 +287,7 @@ UNIFORMS: tuple[Uniform, ...] = (
              lambda d: tuple(d.global_ambient), "PGL_USE_AMBIENT",
              "a_global (GL_LIGHT_MODEL_AMBIENT); with PGL_LIGHT_PRODUCTS "
              "(a_global + the directional lights' I_a) × k_a",
-             lambda v: "(a_global + the directional lights' I_a) × k_a" if v.light_products
+             lambda v: "(a_global + the directional lights' I_a) x k_a" if v.light_products
              else "a_global (GL_LIGHT_MODEL_AMBIENT)"),
     _uniform("u_light_texture", "sampler2D", "lighting", lambda v: v.light_texture, lambda d: LIGHT_TEXTURE_UNIT,
              "PGL_LIGHT_TEXTURE", "the unit of the light texture ([layout](#light-texture-layout))"),
@@ -383,7 +383,8 @@ def light_block_needed(variant: ShaderVariant) -> bool:
 class LightField:
     """What a variant's program reads of one field of ``u_light[i]`` (``read``: for which lights
     of the block, "every light", "the spotlights", "the first positional light", or None: not
-    read) and what the host must put in it (``holds``)."""
+    read) and what the host must put in it (``holds``, ASCII: it goes into shader comments, and the
+    shipped shaders are ASCII as GLSL 3.30's character set is)."""
 
     name: str
     read: Callable[[ShaderVariant], str | None]
@@ -391,7 +392,7 @@ class LightField:
 
 
 def _product(light: str, material: str) -> Callable[[ShaderVariant], str]:
-    return lambda v: f"{light} × {material} (the light × material product)" if v.light_products else light
+    return lambda v: f"{light} x {material} (the light x material product)" if v.light_products else light
 
 
 def _attenuation_read(v: ShaderVariant) -> str | None:
@@ -414,7 +415,7 @@ def _fixed(holds: str) -> Callable[[ShaderVariant], str]:
 
 LIGHT_FIELDS: tuple[LightField, ...] = (
     LightField("ambient", lambda v: "every light" if v.uses("ambient") and v.light_ambient else None,
-               lambda v: "I_a × k_a for a positional light, 0 for a directional one (its I_a × k_a is in "
+               lambda v: "I_a x k_a for a positional light, 0 for a directional one (its I_a x k_a is in "
                          "u_light_model_ambient)" if v.light_products else "I_a"),
     LightField("diffuse", lambda v: "every light" if v.uses("diffuse") or (v.uses("specular") and v.light_one_color)
                else None,

@@ -123,10 +123,10 @@ def test_the_host_contract_follows_the_knobs():
     products = ShaderVariant(light_products=True, light_one_color=None)
     general = ShaderVariant()
     fields = {f["name"]: f for f in host_contract(products)["light_block"]["fields"]}
-    assert "I_d × k_d" in fields["diffuse"]["holds"] and "0 for a directional" in fields["ambient"]["holds"]
+    assert "I_d x k_d" in fields["diffuse"]["holds"] and "0 for a directional" in fields["ambient"]["holds"]
     assert {f["name"]: f["holds"] for f in host_contract(general)["light_block"]["fields"]}["diffuse"] == "I_d"
     uniforms = {u["name"]: u["holds"] for u in host_contract(products)["uniforms"]}
-    assert "u_material.ambient" not in uniforms and "× k_a" in uniforms["u_light_model_ambient"]
+    assert "u_material.ambient" not in uniforms and "x k_a" in uniforms["u_light_model_ambient"]
     shared = host_contract(ShaderVariant(num_point=2, light_attenuation="shared"))["light_block"]
     assert {f["name"]: f["read_for"] for f in shared["fields"]}["linearAttenuation"].startswith("the first")
     assert shared["lights"] == ["directional", "point", "point"]

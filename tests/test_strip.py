@@ -79,6 +79,7 @@ def test_stripped_pairs_compile_and_link_desktop_and_es(tmp_path):
         files = []
         for suffix, text in pair.items():
             assert [line for line in directive_lines(text) if not line.startswith(("#version", "#define"))] == []
+            assert text.isascii()  # GLSL 3.30's character set, as the shipped files
             files.append(tmp_path / f"variant.{suffix}")
             files[-1].write_text(text)
         result = subprocess.run([GLSLANG, "-l", *map(str, files)], capture_output=True, text=True)
