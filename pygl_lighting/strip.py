@@ -6,7 +6,8 @@ and does what the preprocessor would, for that variant only: an exact evaluator 
 directive subset (``#define`` of objects and functions, ``#ifdef``, ``#ifndef``, ``#if``, ``#elif``,
 ``#else``, ``#endif``, ``#error``, ``#line``; integer expressions with C's operators; an identifier
 that is no macro in ``#if`` is an error, as GLSL and GLSL ES say) keeps the live lines and drops
-the directives. Then the declarations nothing reaches from ``main`` go: functions, structs and
+the directives. Counted loops that run no time (constant bounds, e.g. over no spotlights) go.
+Then the declarations nothing reaches from ``main`` go: functions, structs and
 uniforms (``in``/``out`` declarations stay: they are the interface), and the ``#define``s no kept
 line names. Comments stay with what they describe: a comment block goes with the line it leads into.
 ``#line`` directives go too: the result's compiler messages point at its own lines.
@@ -344,13 +345,49 @@ def _reached(declarations: list[_Declaration]) -> list[_Declaration]:
     return [d for d in declarations if id(d) in seen]
 
 
+_COUNTED_LOOP = re.compile(r"(\s*)for \(int (\w+) = ([^;]+); \2 < ([^;]+); \+\+\2\) \{\s*$")
+
+
+def _constant(text: str, macros: dict[str, Macro], where: str) -> int | None:
+    """The value of ``text`` when it is an integer constant expression (macros expanded), else None."""
+    try:
+        return _Expression(expand(_tokens(text, where), macros, where), where).value()
+    except ShaderError:  # it names a variable (or is no expression of the preprocessor's)
+        return None
+
+
+def _without_empty_loops(lines: list[tuple[int, str]], macros: dict[str, Macro], name: str
+                         ) -> list[tuple[int, str]]:
+    """``lines`` less each counted loop ``for (int i = A; i < B; ++i) {`` whose bounds are constants
+    with A >= B (e.g. over the spotlights of a variant with none): it runs no time, and so changes
+    nothing. The comment lines leading into it go with it."""
+    out: list[tuple[int, str]] = []
+    closing: str | None = None  # the line that ends the loop being left out
+    for number, line in lines:
+        if closing is not None:
+            closing = None if line.rstrip() == closing else closing
+            continue
+        loop = _COUNTED_LOOP.match(line)
+        if loop is not None:
+            where = f"{name}:{number}"
+            first, end = _constant(loop.group(3), macros, where), _constant(loop.group(4), macros, where)
+            if first is not None and end is not None and first >= end:
+                closing = loop.group(1) + "}"
+                while out and out[-1][1].lstrip().startswith("//"):
+                    out.pop()
+                continue
+        out.append((number, line))
+    return out
+
+
 def strip_shader(text: str, name: str, header: list[str]) -> str:
     """``text`` (with its defines written in) preprocessed for its variant alone, ``header`` (comment
     lines) after its ``#version`` line; blank lines collapsed. ShaderError (file:line) for an
     ``#error`` that fires or a directive outside the pack's subset."""
     resolved = resolve(text, name)
-    lines = [line for _, line in resolved.lines]
-    defines = {i: resolved.macros[resolved.defines[number]] for i, (number, _) in enumerate(resolved.lines)
+    live = _without_empty_loops(resolved.lines, resolved.macros, name)
+    lines = [line for _, line in live]
+    defines = {i: resolved.macros[resolved.defines[number]] for i, (number, _) in enumerate(live)
                if number in resolved.defines}
     kept = sorted(i for d in _reached(list(_declarations(lines, defines))) for i in d.lines)
     out: list[str] = []

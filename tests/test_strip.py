@@ -137,6 +137,9 @@ def test_stripping_keeps_the_used_and_drops_the_rest():
     full = shader_pair(variant, "glsl330")["frag"]
     lean = shader_pair(variant, "glsl330", strip=True)["frag"]
     assert "pgl_specular_factor" in full and "pgl_specular_factor" not in lean
+    # the loop over no positional lights runs no time: it goes, and what only it calls
+    assert "pgl_add_positional_light" in full and "pgl_add_positional_light" not in lean
+    assert "for (int i = 0; i < PGL_NUM_DIRECTIONAL_LIGHTS; ++i) {" in lean
     assert "uniform pgl_MaterialParameters u_back_material;" in full
     assert "u_back_material;" not in lean and "pgl_fetch_light" not in lean
     assert "#define PGL_NUM_DIRECTIONAL_LIGHTS 1" in lean and "#define PGL_TWO_SIDED" not in lean
