@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import json
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -122,9 +123,14 @@ def host_contract(variant: ShaderVariant) -> dict[str, Any]:
                  "fields": [{"name": f.name, "offset": offsets[f.name]["offset"], "type": offsets[f.name]["type"],
                              "read_for": f.read(variant), "holds": f.holds(variant)} for f in LIGHT_FIELDS]}
     return {"light_block": block, "light_texture": variant.light_texture,
-            "uniforms": [{"name": u.name, "type": u.glsl_type, "holds": u.meaning(variant)}
+            "uniforms": [{"name": u.name, "type": u.glsl_type, "holds": _plain(u.meaning(variant))}
                          for u in UNIFORMS if u.needed(variant)],
             "samplers": [{"name": s.name, "unit": s.unit, "map": s.map} for s in SAMPLERS if s.needed(variant)]}
+
+
+def _plain(doc: str) -> str:
+    """A table's doc without its Markdown: a link to a README section as the section's name."""
+    return re.sub(r"\[([^]]+)\]\(#[^)]*\)", r"\1 in the shader pack's README", doc)
 
 
 def contract_lines(variant: ShaderVariant) -> list[str]:
