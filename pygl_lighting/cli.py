@@ -67,7 +67,8 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+        p.add_argument("scene", nargs="?", help="scene file (JSON) or glTF 2.0 file (.gltf, .glb); default: the "
+                                                "built-in scene")
         p.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                        help="image size (default 960x540)")
         p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
@@ -128,6 +129,15 @@ def _parser() -> argparse.ArgumentParser:
     export.add_argument("-o", "--output", required=True, type=Path, metavar="DIR", help="output folder")
     export.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                         help="the view's size, for the projection's aspect (default 960x540)")
+
+    gltf = commands.add_parser("export-gltf", help="write a scene as a glTF 2.0 file (.gltf or .glb) with its lights",
+                               description="Write SCENE as a glTF 2.0 file: .gltf (JSON, its buffer embedded) or "
+                                           ".glb (binary), by OUT's suffix. Lights are KHR_lights_punctual, "
+                                           "materials KHR_materials_common; what those cannot say is kept in "
+                                           "extras.pygl_lighting, so reading OUT back gives the same scene. Says "
+                                           "when it replaces an existing file.")
+    gltf.add_argument("scene", nargs="?", help="scene file (JSON) or glTF file; default: the built-in scene")
+    gltf.add_argument("-o", "--output", required=True, type=Path, metavar="OUT", help="output .gltf or .glb file")
 
     defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs")
     defines.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
@@ -226,15 +236,24 @@ def _save_png(image: np.ndarray, path: Path) -> None:
     Image.fromarray(image, "RGBA").save(path)
 
 
-def _render(args: argparse.Namespace) -> int:
-
-    from .gl import Renderer, create_context
+def _load(path: str | None) -> Scene:
+    """The scene at ``path`` (None: the built-in one), having printed on stderr what reading it
+    approximated (a glTF file's metal-rough materials, say), one note a line."""
     from .scene_file import load_scene
+
+    scene = load_scene(path)
+    for note in scene.notes:
+        print(f"pygl-lighting: note: {note}", file=sys.stderr)
+    return scene
+
+
+def _render(args: argparse.Namespace) -> int:
+    from .gl import Renderer, create_context
 
     png = _output(args.output, ".png", "-o")
     npy = _output(args.float_output, ".npy", "--float") if args.float_output else None
     _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
-    scene = load_scene(args.scene)
+    scene = _load(args.scene)
     if args.budget or scene.budget:  # measuring a budget computes the ideal, as check does
         _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
@@ -250,11 +269,10 @@ def _render(args: argparse.Namespace) -> int:
 
 def _check(args: argparse.Namespace) -> int:
     from .gl import Renderer, create_context
-    from .scene_file import load_scene
     from .verify import check_scene
 
     _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
-    scene = load_scene(args.scene)
+    scene = _load(args.scene)
     ctx = create_context(args.backend)
     width, height = args.size
     print(f"scene      {scene.source}")
@@ -348,21 +366,34 @@ def _examples(args: argparse.Namespace) -> int:
 
 def _export(args: argparse.Namespace) -> int:
     from .export import export_scene
-    from .scene_file import load_scene
 
-    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size).files:
+    for path in export_scene(_load(args.scene), args.target, args.output, args.size).files:
         print(f"wrote {path}")
     return 0
 
 
 def _defines(args: argparse.Namespace) -> int:
     from .export import defines_by_object
-    from .scene_file import load_scene
 
-    for name, values in defines_by_object(load_scene(args.scene), args.size):
+    for name, values in defines_by_object(_load(args.scene), args.size):
         print(f"{name}:")
         for key, value in values.items():
             print(f"  #define {key} {value}")
+    return 0
+
+
+def _export_gltf(args: argparse.Namespace) -> int:
+    from .gltf_export import gltf_file
+
+    out: Path = args.output
+    if out.suffix.lower() not in (".gltf", ".glb"):
+        raise UsageError(f"-o: {out}: the file name must end in .gltf or .glb")
+    if out.is_dir():
+        raise UsageError(f"-o: {out}: is a directory")
+    written = gltf_file(_load(args.scene), out)
+    _write([(out, "-o", lambda path: path.write_bytes(written.content))])
+    for note in written.notes:
+        print(f"pygl-lighting: note: {out}: {note}", file=sys.stderr)
     return 0
 
 
@@ -374,17 +405,16 @@ def _shaders_dir(args: argparse.Namespace) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
-    from .scene_file import load_scene
     from .web_server import serve
 
-    scene = load_scene(args.scene)  # a bad scene fails here, before anything listens
+    scene = _load(args.scene)  # a bad scene fails here, before anything listens
     serve(scene.source, args.port)
     return 0
 
 
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
             "bench": bench_command.run, "lab": lab_command.run, "tradeoff": tradeoff_command.run, "export": _export,
-            "defines": _defines, "shaders-dir": _shaders_dir, "serve": _serve}
+            "export-gltf": _export_gltf, "defines": _defines, "shaders-dir": _shaders_dir, "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:

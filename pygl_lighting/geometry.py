@@ -18,7 +18,7 @@ import numpy as np
 from .errors import MeshError
 from .files import check_regular_file
 from .mesh_files import check_mesh_file
-from .model import Attribute, FileMesh, MeshPart, MeshSource, PrimitiveMesh
+from .model import Attribute, FileMesh, GltfPrimitive, MeshPart, MeshSource, PrimitiveMesh
 
 if TYPE_CHECKING:
     import trimesh
@@ -68,7 +68,7 @@ _ATTRIBUTE_NAMES: dict[Attribute, tuple[str, str]] = {
     "texcoords": ("texture coordinates",
                   "OBJ vt, PLY s/t or u/v vertex properties, glTF TEXCOORD_0 on a primitive with a material"),
     "colors": ("colours", "OBJ 'v x y z r g b', PLY red/green/blue[/alpha] vertex properties, glTF COLOR_0"),
-    "gloss": ("gloss", "a PLY vertex property 'gloss'"),
+    "gloss": ("gloss", "a PLY vertex property 'gloss', a glTF attribute _PGL_GLOSS"),
 }
 
 
@@ -76,6 +76,8 @@ def describe(source: MeshSource) -> str:
     """How messages name a mesh: "the mesh file PATH", "the sphere primitive", or a part of either."""
     if isinstance(source, MeshPart):
         return f"a part of {describe(source.mesh)}"
+    if isinstance(source, GltfPrimitive):
+        return f"meshes[{source.mesh}].primitives[{source.primitive}] of the glTF file {source.path}"
     return f"the mesh file {source.path}" if isinstance(source, FileMesh) else f"the {source.kind} primitive"
 
 
@@ -383,6 +385,10 @@ def build_mesh(source: MeshSource) -> Mesh:
         return part_of(build_mesh(source.mesh), source)
     if isinstance(source, FileMesh):
         mesh = _load_file(source.path)
+    elif isinstance(source, GltfPrimitive):
+        from .gltf_mesh import load_primitive  # imported here: it imports this module
+
+        mesh = load_primitive(source)
     else:
         check_budget(source)
         builders: dict[str, Callable[..., Mesh]] = {"sphere": _sphere, "torus": _torus, "plane": _plane, "cube": _cube}

@@ -185,6 +185,21 @@ class FileMesh:
     path: Path
 
 
+IDENTITY_MATRIX: tuple[float, ...] = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class GltfPrimitive:
+    """One primitive of one mesh of a glTF 2.0 file (``meshes[mesh].primitives[primitive]``), its
+    vertices placed by ``matrix`` (16 numbers, column-major as glTF writes them): the world matrix
+    of the node that draws it, so that any node hierarchy, shear included, is drawn exactly."""
+
+    path: Path
+    mesh: int
+    primitive: int
+    matrix: tuple[float, ...] = IDENTITY_MATRIX
+
+
 @dataclass(frozen=True)
 class MeshPart:
     """Some of another mesh's triangles: ``triangles``, int32 indices into the triangles of
@@ -193,14 +208,14 @@ class MeshPart:
     an object by shading frequency with it): a scene file cannot hold one. ``triangles`` is bytes so
     that a part is hashable cheaply (bytes caches its hash) as the renderer's mesh caches key it."""
 
-    mesh: PrimitiveMesh | FileMesh
+    mesh: PrimitiveMesh | FileMesh | GltfPrimitive
     triangles: bytes
 
 
-MeshSource = PrimitiveMesh | FileMesh | MeshPart
+MeshSource = PrimitiveMesh | FileMesh | GltfPrimitive | MeshPart
 
 
-def base_mesh(source: MeshSource) -> PrimitiveMesh | FileMesh:
+def base_mesh(source: MeshSource) -> PrimitiveMesh | FileMesh | GltfPrimitive:
     """The mesh ``source`` draws triangles of: a part's base, else ``source`` itself."""
     return source.mesh if isinstance(source, MeshPart) else source
 
@@ -252,6 +267,9 @@ class Scene:
     background: Color = (0.0, 0.0, 0.0, 1.0)
     budget: ErrorBudget | None = None  # render and check pick the cheapest shading within it
     source: str = field(default="<memory>", compare=False)
+    # What reading the source approximated or left out (a glTF file's metal-rough materials, say),
+    # one line each, for the user to see; empty for a scene file, which is read exactly.
+    notes: tuple[str, ...] = field(default=(), compare=False)
 
 
 def lit_materials(scene: Scene, obj: SceneObject) -> tuple[Material, ...]:

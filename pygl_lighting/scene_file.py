@@ -20,7 +20,9 @@ from typing import Any, TypeVar
 from .errors import MeshError, SceneError, TextureError
 from .files import check_regular_file
 from .geometry import PRIMITIVE_PARAMS, build_mesh, check_budget, require
+from .gltf_document import GLTF_SUFFIXES
 from .model import (
+    IDENTITY_MATRIX,
     MATERIAL_TERMS,
     MAX_LIGHTS,
     MAX_SCENE_LIGHTS,
@@ -30,6 +32,7 @@ from .model import (
     ErrorBudget,
     FileMesh,
     Filter,
+    GltfPrimitive,
     Light,
     LightType,
     Material,
@@ -95,8 +98,13 @@ def default_scene_path() -> Path:
 
 
 def load_scene(path: str | Path | None = None) -> Scene:
-    """Read and validate a scene file; ``None`` loads the built-in default scene."""
+    """Read and validate a scene file, or a glTF 2.0 file (``.gltf``, ``.glb``: see
+    ``gltf_scene``); ``None`` loads the built-in default scene."""
     path = Path(path) if path is not None else default_scene_path()
+    if path.suffix.lower() in GLTF_SUFFIXES:
+        from .gltf_scene import load_gltf_scene  # imported here: it imports this module
+
+        return load_gltf_scene(path)
     try:
         check_regular_file(path, MAX_SCENE_BYTES)  # a FIFO would block the read, /dev/zero never end it
         text = path.read_text(encoding="utf-8")
@@ -444,8 +452,11 @@ def _name(value: Any, where: str) -> str:
 
 def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     f = _Fields(data, where)
-    if ("primitive" in f.data) == ("file" in f.data):
-        raise SceneError(where, "must have exactly one of 'primitive' or 'file'")
+    # (with "gltf", "primitive" is the index of the glTF mesh's primitive)
+    if ("primitive" in f.data and "gltf" not in f.data) + ("file" in f.data) + ("gltf" in f.data) != 1:
+        raise SceneError(where, "must have exactly one of 'primitive', 'file' or 'gltf'")
+    if "gltf" in f.data:
+        return _gltf_mesh(f, base_dir)
     if "file" in f.data:
         path = f.take("file", _name)
         f.finish(["file"])
@@ -475,7 +486,28 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     return mesh
 
 
-def _built(mesh: FileMesh, where: str) -> FileMesh:
+def _gltf_mesh(f: _Fields, base_dir: Path) -> GltfPrimitive:
+    """``{"gltf": FILE, "mesh": M, "primitive": P, "matrix": [16 numbers, column-major]}``: one
+    primitive of a glTF file's mesh, placed by the matrix (default: the identity)."""
+    path = _resolve(base_dir, f.take("gltf", _name), f.path("gltf"))
+    mesh, primitive = f.take("mesh", _index), f.take("primitive", _index, 0)
+    matrix = f.take("matrix", lambda v, w: _numbers(v, w, (16,)), IDENTITY_MATRIX)
+    f.finish(["gltf", "mesh", "primitive", "matrix"])
+    if matrix[3::4] != (0.0, 0.0, 0.0, 1.0):
+        raise SceneError(f.path("matrix"), "must be affine: its last row (entries 3, 7, 11, 15) must be 0, 0, 0, 1")
+    return _built(GltfPrimitive(path, mesh, primitive, matrix), f.where)
+
+
+def _index(value: Any, where: str) -> int:
+    if type(value) is not int or value < 0:
+        raise SceneError(where, f"must be an integer >= 0, not {_brief(value)}")
+    return value
+
+
+M = TypeVar("M", FileMesh, GltfPrimitive)
+
+
+def _built(mesh: M, where: str) -> M:
     """A mesh file, read now (build_mesh keeps it), so that what is wrong in it is reported with its field."""
     try:
         build_mesh(mesh)

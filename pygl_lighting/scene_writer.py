@@ -19,9 +19,11 @@ from typing import Any
 from .errors import SceneError
 from .geometry import PRIMITIVE_PARAMS
 from .model import (
+    IDENTITY_MATRIX,
     MATERIAL_TERMS,
     Camera,
     FileMesh,
+    GltfPrimitive,
     Light,
     Material,
     MaterialSources,
@@ -44,7 +46,7 @@ def scene_data(scene: Scene, base_dir: Path) -> dict[str, Any]:
         "format": FORMAT,
         "version": VERSION,
         "profile": scene.profile,
-        "camera": _record(scene.camera, Camera),
+        "camera": record_data(scene.camera, Camera),
         "global_ambient": list(scene.global_ambient),
         "specular_model": scene.specular_model,
         "attenuation": scene.attenuation,
@@ -54,8 +56,8 @@ def scene_data(scene: Scene, base_dir: Path) -> dict[str, Any]:
         "separate_specular": scene.separate_specular,
         "background": list(scene.background),
         **({"budget": str(scene.budget)} if scene.budget is not None else {}),
-        "lights": [_light(light) for light in scene.lights],
-        "objects": [_object(obj, base_dir, f"objects[{n}]") for n, obj in enumerate(scene.objects)],
+        "lights": [light_data(light) for light in scene.lights],
+        "objects": [object_data(obj, base_dir, f"objects[{n}]") for n, obj in enumerate(scene.objects)],
     }
 
 
@@ -85,8 +87,8 @@ def write_scene(scene: Scene, path: str | os.PathLike[str], *, overwrite: bool =
     return path
 
 
-def _record(value: Any, cls: type) -> dict[str, Any]:
-    """Every field of a Camera or Transform, tuples as lists."""
+def record_data(value: Any, cls: type) -> dict[str, Any]:
+    """Every field of a Camera or Transform (``cls``), tuples as lists."""
     return {f.name: _plain(getattr(value, f.name)) for f in fields(cls)}
 
 
@@ -94,7 +96,8 @@ def _plain(value: Any) -> Any:
     return list(value) if isinstance(value, tuple) else value
 
 
-def _light(light: Light) -> dict[str, Any]:
+def light_data(light: Light) -> dict[str, Any]:
+    """A light as a scene file's light record."""
     data: dict[str, Any] = {"type": light.type}
     if light.type == "directional":
         data["to_light"] = list(light.vector)
@@ -106,11 +109,12 @@ def _light(light: Light) -> dict[str, Any]:
     return data
 
 
-def _object(obj: SceneObject, base_dir: Path, where: str) -> dict[str, Any]:
+def object_data(obj: SceneObject, base_dir: Path, where: str) -> dict[str, Any]:
+    """An object as a scene file's object record, file names relative to ``base_dir``; ``where`` its path."""
     data: dict[str, Any] = {
         "name": obj.name,
         "mesh": _mesh(obj.mesh, base_dir, f"{where}.mesh"),
-        "transform": _record(obj.transform, Transform),
+        "transform": record_data(obj.transform, Transform),
         "material": _material(obj.material, obj.sources, base_dir),
     }
     if obj.back_material is not None:
@@ -130,6 +134,9 @@ def _mesh(mesh: MeshSource, base_dir: Path, where: str) -> dict[str, Any]:
                                 "form; write the scene before choosing within a budget")
     if isinstance(mesh, FileMesh):
         return {"file": _relative(mesh.path, base_dir)}
+    if isinstance(mesh, GltfPrimitive):
+        matrix = {} if mesh.matrix == IDENTITY_MATRIX else {"matrix": list(mesh.matrix)}
+        return {"gltf": _relative(mesh.path, base_dir), "mesh": mesh.mesh, "primitive": mesh.primitive, **matrix}
     params = PRIMITIVE_PARAMS[mesh.kind]
     # Division counts are integers in the format; the model holds them as floats.
     return {"primitive": mesh.kind, **{name: int(value) if params[name][1] is not None else value

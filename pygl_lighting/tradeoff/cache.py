@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import PglError
-from ..model import FileMesh, Scene, Shading, TextureMap, base_mesh
+from ..model import FileMesh, GltfPrimitive, Scene, Shading, TextureMap, base_mesh
 from ..writing import write_all_atomically
 
 FORMAT, VERSION = "pygl_lighting/budget-measurement", 2
@@ -79,7 +79,7 @@ def _files(scene: Scene) -> list[Path]:
     paths: list[Path] = []
     for obj in scene.objects:
         mesh = base_mesh(obj.mesh)
-        if isinstance(mesh, FileMesh):
+        if isinstance(mesh, (FileMesh, GltfPrimitive)):  # (a glTF's buffers and images: keyed by its own bytes)
             paths.append(mesh.path)
         maps = [obj.texture, *(getattr(obj.sources, f.name) for f in dataclasses.fields(obj.sources))]
         paths += [source.path for source in maps if isinstance(source, TextureMap)]
