@@ -73,11 +73,12 @@ _ATTRIBUTE_NAMES: dict[Attribute, tuple[str, str]] = {
 
 
 def describe(source: MeshSource) -> str:
-    """How messages name a mesh: "the mesh file PATH", "the sphere primitive", or a part of either."""
+    """How messages name a mesh: "the mesh file PATH", "the sphere primitive", "PATH:
+    meshes[M].primitives[P]" (a glTF primitive), or a part of one."""
     if isinstance(source, MeshPart):
         return f"a part of {describe(source.mesh)}"
     if isinstance(source, GltfPrimitive):
-        return f"meshes[{source.mesh}].primitives[{source.primitive}] of the glTF file {source.path}"
+        return f"{source.path}: meshes[{source.mesh}].primitives[{source.primitive}]"  # as GltfError words it
     return f"the mesh file {source.path}" if isinstance(source, FileMesh) else f"the {source.kind} primitive"
 
 

@@ -84,7 +84,7 @@ class GltfDocument:
         kind, component = accessor.get("type"), accessor.get("componentType")
         if kind not in kinds:
             raise self.fail(f"{at}.type", f"must be {' or '.join(kinds)} here ({where}), not {kind!r}")
-        if component not in _COMPONENT_TYPES or (floats_only and component != 5126):
+        if type(component) is not int or component not in _COMPONENT_TYPES or (floats_only and component != 5126):
             allowed = "5126 (float)" if floats_only else ", ".join(str(c) for c in _COMPONENT_TYPES)
             raise self.fail(f"{at}.componentType", f"must be {allowed} here ({where}), not {component!r}")
         if "sparse" in accessor:

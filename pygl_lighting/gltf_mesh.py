@@ -60,13 +60,16 @@ def load_primitive(source: GltfPrimitive) -> Mesh:
     matrix = np.array(source.matrix, np.float64).reshape(4, 4).T  # glTF stores column-major
     linear = matrix[:3, :3]
     with np.errstate(all="ignore"):
+        determinant = np.linalg.det(linear)
+        if not np.isfinite(determinant) or determinant == 0.0:
+            raise document.fail(where, "is placed by a singular matrix (a scale of 0, say): its normals are undefined")
         placed = positions @ linear.T + matrix[:3, 3]
         placed_normals = normals @ np.linalg.inv(linear)  # (inverse transpose) applied to row vectors
     _check_positions(document, f"{at}.POSITION", positions, "")
     _check_positions(document, f"{at}.POSITION", placed, " placed by its node")
     if not np.isfinite(placed_normals).all():
         raise document.fail(f"{at}.NORMAL", "a normal is not finite")
-    if np.linalg.det(linear) < 0.0:
+    if determinant < 0.0:
         indices = indices[:, [0, 2, 1]]
     return Mesh(placed, placed_normals, indices.astype(np.uint32), _texcoords(document, optional["TEXCOORD_0"], at),
                 _colors(document, optional["COLOR_0"], at), _gloss(document, optional[GLOSS_ATTRIBUTE], at))

@@ -153,13 +153,14 @@ class _Reader:
         if "skin" in node:
             raise self.fail(f"{where}.skin", "skinned meshes are not read: apply the armature before export")
         local = _local_matrix(self, node, where)
-        world = parent @ local
+        with np.errstate(all="ignore"):  # an overflow is refused where the matrix is used
+            world = parent @ local
         if "mesh" in node:
             self._objects(index, node, world, parent)
         if "camera" in node:
             self._camera(index, node, world)
-        extensions = node.get("extensions", {})
-        if isinstance(extensions, dict) and LIGHTS in extensions:
+        extensions = _mapping(self, node, "extensions", where)
+        if LIGHTS in extensions:
             self._light(index, node, extensions[LIGHTS], world)
         for i, child in enumerate(_list(self, node.get("children", []), f"{where}.children")):
             self._node(self.document.index(child, "nodes", f"{where}.children[{i}]"), world, seen)
@@ -179,6 +180,10 @@ class _Reader:
         for p, primitive in enumerate(primitives):
             # A node export-gltf wrote places its mesh by the object's own transform (its extras).
             placement = parent if exact is not None else world
+            with np.errstate(all="ignore"):
+                determinant = np.linalg.det(placement[:3, :3])
+            if not np.isfinite(determinant) or determinant == 0.0:
+                raise self.fail(where, "its world transform is singular (a scale of 0, say): its normals are undefined")
             source = GltfPrimitive(self.document.path.resolve(), mesh_index, p,
                                    tuple(float(v) for v in placement.T.ravel()))
             build_mesh(source)  # what is wrong in the mesh is reported with its own path
@@ -210,9 +215,7 @@ class _Reader:
             if not isinstance(double_sided, bool):
                 raise self.fail(f"{at}.doubleSided", f"must be true or false, not {json_type(double_sided)}")
             self.double_sided.add(double_sided)
-            extensions = material.get("extensions", {})
-            if not isinstance(extensions, dict):
-                raise self.fail(f"{at}.extensions", f"must be an object, not {json_type(extensions)}")
+            extensions = _mapping(self, material, "extensions", at)
             self.materials[index] = (self._common(extensions[COMMON], f"{at}.extensions.{COMMON}")
                                      if COMMON in extensions else self._metal_rough(material, at))
         return self.materials[index]
@@ -277,9 +280,10 @@ class _Reader:
         unread: list[str] = [key for key in ("normalTexture", "occlusionTexture", "emissiveTexture") if key in material]
         unread += ["pbrMetallicRoughness.metallicRoughnessTexture"] * ("metallicRoughnessTexture" in pbr)
         unread += [f"extensions.{name}" for name in material.get("extensions", {})]
+        texels = "; baseColorTexture's texels used as stored (no sRGB decoding)" if "baseColorTexture" in pbr else ""
         self.note(at, f"metal-rough approximated as Blinn-Phong: diffuse = ambient = baseColor (1 - metallic), "
                       f"specular = lerp({F0_DIELECTRIC}, baseColor, metallic), shininess = 2 / roughness^4 - 2 = "
-                      f"{shininess:.4g}" + (f"; not read: {', '.join(unread)}" if unread else ""))
+                      f"{shininess:.4g}{texels}" + (f"; not read: {', '.join(unread)}" if unread else ""))
         return {"material": terms}
 
     def _map(self, info: Any, where: str) -> dict[str, Any]:
@@ -288,7 +292,7 @@ class _Reader:
             raise self.fail(where, f"must be a texture reference {{\"index\": T}}, not {json_type(info)}")
         if info.get("texCoord", 0) != 0:
             raise self.fail(f"{where}.texCoord", "only TEXCOORD_0 is read: use texCoord 0")
-        if "KHR_texture_transform" in (info.get("extensions") or {}):
+        if "KHR_texture_transform" in _mapping(self, info, "extensions", where):
             raise self.fail(f"{where}.extensions.KHR_texture_transform", "texture transforms are not read")
         index = self.document.index(info.get("index"), "textures", f"{where}.index")
         texture = self.document.items("textures")[index]
@@ -330,7 +334,7 @@ class _Reader:
             data, media = buffer[start:start + length], image.get("mimeType", "")
         else:
             raise self.fail(where, "has neither a uri nor a bufferView")
-        suffix = _IMAGE_SUFFIXES.get(media) or (".png" if data.startswith(b"\x89PNG") else ".jpg")
+        suffix = _IMAGE_SUFFIXES.get(str(media)) or (".png" if data.startswith(b"\x89PNG") else ".jpg")
         path = image_cache_folder() / f"{hashlib.sha256(data).hexdigest()}{suffix}"
         if not path.exists():
             try:
@@ -387,7 +391,7 @@ class _Reader:
             return
         if not isinstance(reference, dict):
             raise self.fail(where, f"must be an object {{\"light\": L}}, not {json_type(reference)}")
-        extension = self.document.json.get("extensions", {}).get(LIGHTS, {})
+        extension = _mapping(self, _mapping(self, self.document.json, "extensions", ""), LIGHTS, "extensions")
         lights = self.document.items("lights", extension, f"extensions.{LIGHTS}")
         light_index = reference.get("light")
         if type(light_index) is not int or not 0 <= light_index < len(lights):
@@ -453,6 +457,14 @@ def _local_matrix(reader: _Reader, node: dict[str, Any], where: str) -> np.ndarr
     return matrix
 
 
+def _mapping(reader: _Reader, container: dict[str, Any], key: str, where: str) -> dict[str, Any]:
+    """The object ``container[key]`` ({} when absent), ``where`` the container's path."""
+    value = container.get(key, {})
+    if not isinstance(value, dict):
+        raise reader.fail(f"{where}.{key}" if where else key, f"must be an object, not {json_type(value)}")
+    return value
+
+
 def _list(reader: _Reader, value: Any, where: str) -> list[Any]:
     if not isinstance(value, list):
         raise reader.fail(where, f"must be an array, not {json_type(value)}")
@@ -479,7 +491,7 @@ def _numbers(reader: _Reader, value: Any, where: str, sizes: tuple[int, ...]) ->
 
 
 def _known(reader: _Reader, value: Any, names: dict[int, str], where: str) -> str:
-    if value not in names:
+    if type(value) is not int or value not in names:
         raise reader.fail(where, f"must be one of {', '.join(str(k) for k in names)}, not {value!r}")
     return names[value]
 
