@@ -117,9 +117,11 @@ def test_a_scene_written_as_gltf_reads_back_the_same(tmp_path, renderer, source,
         a, b = build_mesh(before.mesh), build_mesh(after.mesh)
         np.testing.assert_array_equal(a.positions.astype(np.float32), b.positions.astype(np.float32))
         np.testing.assert_array_equal(a.indices, b.indices)
-    original = renderer.render(scene, SIZE, "f1").color
-    read_back = renderer.render(back, SIZE, "f1").color
-    assert np.abs(original.astype(int) - read_back.astype(int)).max() <= 1
+    # The vertices reach the shader as they did (float32), the object's transform too; a closed
+    # primitive's back faces are culled and a glTF mesh's drawn, which may change a silhouette pixel.
+    original = renderer.render(scene, SIZE, "f1").color.astype(int)
+    read_back = renderer.render(back, SIZE, "f1").color.astype(int)
+    assert np.abs(original - read_back).max() <= 1 and (original != read_back).any(axis=-1).sum() <= 2
     assert check_scene(renderer, back, SIZE).report.passed
 
 
