@@ -198,7 +198,11 @@ class _Reader:
                 self.origins[f"objects[{len(self.objects)}]"] = f"{where}.extras.{EXTRAS}.object"
             else:
                 material = primitive.get("material")
-                obj.update(self._material(material, f"{mesh_where}.primitives[{p}].material"))
+                fields = self._material(material, f"{mesh_where}.primitives[{p}].material")
+                attributes = primitive.get("attributes", {})
+                if fields.get("metal_rough") and isinstance(attributes, dict) and "COLOR_0" in attributes:
+                    fields = self._vertex_colours(fields, f"{mesh_where}.primitives[{p}].attributes.COLOR_0")
+                obj.update({key: value for key, value in fields.items() if key != "metal_rough"})
                 if material is not None:
                     self.origins[f"objects[{len(self.objects)}].material"] = f"materials[{material}]"
             self.objects.append(obj)
@@ -219,6 +223,17 @@ class _Reader:
             self.materials[index] = (self._common(extensions[COMMON], f"{at}.extensions.{COMMON}")
                                      if COMMON in extensions else self._metal_rough(material, at))
         return self.materials[index]
+
+    def _vertex_colours(self, fields: dict[str, Any], where: str) -> dict[str, Any]:
+        """A metal-rough material's fields on a primitive with COLOR_0, which multiplies the base
+        colour: the diffuse and ambient terms' source is the vertex, their factors as they were."""
+        terms = dict(fields["material"])
+        if isinstance(terms["diffuse"], dict):
+            self.note(where, "not read: the baseColorTexture is the base colour's source (a term has one source)")
+            return fields
+        terms["diffuse"] = {"source": "vertex", "factor": terms["diffuse"]}
+        terms["ambient"] = {"source": "vertex", "factor": terms["ambient"]}
+        return {**fields, "material": terms}
 
     def _common(self, common: Any, where: str) -> dict[str, Any]:
         """KHR_materials_common (BLINN, PHONG, LAMBERT, CONSTANT): this equation's terms, exactly."""
@@ -284,7 +299,7 @@ class _Reader:
         self.note(at, f"metal-rough approximated as Blinn-Phong: diffuse = ambient = baseColor (1 - metallic), "
                       f"specular = lerp({F0_DIELECTRIC}, baseColor, metallic), shininess = 2 / roughness^4 - 2 = "
                       f"{shininess:.4g}{texels}" + (f"; not read: {', '.join(unread)}" if unread else ""))
-        return {"material": terms}
+        return {"material": terms, "metal_rough": True}
 
     def _map(self, info: Any, where: str) -> dict[str, Any]:
         """A texture reference as a scene file's map fields: the image's file, filter and wrap."""

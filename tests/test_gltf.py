@@ -267,3 +267,24 @@ def test_a_mirroring_node_reverses_the_winding_so_front_faces_stay_outside(tmp_p
     corners = mesh.positions[mesh.indices]
     by_winding = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     assert (np.einsum("ij,ij->i", by_winding, mesh.normals[mesh.indices].sum(axis=1)) > 0).all()
+
+
+def test_vertex_colours_multiply_a_metal_rough_base_colour(tmp_path):
+    document, buffer = blender_like_document(embed_image=False)
+    document["materials"][1] = {"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1.0], "metallicFactor": 0}}
+    ball = load_scene(write_gltf(tmp_path / "coloured.gltf", document, buffer)).objects[1]
+    assert ball.sources.diffuse == ball.sources.ambient == "vertex"
+    assert ball.material.diffuse == (0.5, 0.5, 0.5, 1.0) and ball.material.ambient == (0.5, 0.5, 0.5, 1.0)
+
+
+def test_a_scene_files_gltf_mesh_is_checked_where_it_is_named(tmp_path):
+    gltf = blender_like(tmp_path / "blender.gltf")
+    data = json.loads(default_scene_path().read_text())
+    for mesh, message in (({"gltf": gltf.name, "mesh": 1, "primitive": 3}, r"meshes\[1\]\.primitives: has no primitive 3"),
+                          ({"gltf": gltf.name, "mesh": 5}, r"mesh: must be an index into meshes"),
+                          ({"gltf": gltf.name, "file": "x.ply", "mesh": 0}, "exactly one of"),
+                          ({"gltf": gltf.name, "mesh": -1}, r"\.mesh: must be an integer >= 0")):
+        data["objects"][0]["mesh"] = mesh
+        (tmp_path / "scene.json").write_text(json.dumps(data))
+        with pytest.raises(PglError, match=rf"scene\.json: objects\[0\]\.mesh.*{message}"):
+            load_scene(tmp_path / "scene.json")
