@@ -2,6 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+
+def json_type(value: Any) -> str:
+    """How messages name a JSON value's type: "an object", "an array", "a string", "a number", ..."""
+    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(
+        type(value), "a number")
+
 
 class PglError(Exception):
     """Base class of every error the CLI reports as one line (exit status 2), without a traceback."""

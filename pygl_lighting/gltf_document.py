@@ -19,16 +19,17 @@ from typing import Any
 
 import numpy as np
 
-from .errors import MeshError
+from .errors import MeshError, json_type
 from .files import check_regular_file
 
 GLTF_SUFFIXES = (".gltf", ".glb")  # the file names read as glTF (a .glb is binary)
 # A glTF file and each buffer it names may be at most this large: mesh files' limit (geometry's
-# MAX_MESH_FILE_BYTES, 64 MiB; not imported, as geometry imports this module's users).
+# MAX_MESH_FILE_BYTES, 64 MiB; not imported: geometry imports this module, through mesh_files).
 MAX_GLTF_BYTES = 64 * 2**20
 _COMPONENT_TYPES = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32, 5126: np.float32}
 _TYPE_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
-_DATA_URI = re.compile(r"data:([^,;]*)(;[^,]*)?;base64,(.*)", re.DOTALL)
+DATA_URI = re.compile(  # a base64 data URI: its media type, parameters, payload
+    r"data:([^,;]*)(;[^,]*)?;base64,(.*)", re.DOTALL)
 
 
 class GltfError(MeshError):
@@ -120,12 +121,6 @@ class GltfDocument:
         return values
 
 
-def json_type(value: Any) -> str:
-    """What a JSON value is, as messages name it."""
-    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(
-        type(value), "a number")
-
-
 def _integer(document: GltfDocument, item: dict[str, Any], key: str, where: str, *, minimum: int = 0,
              default: int | None = None) -> int:
     value = item.get(key, default)
@@ -153,7 +148,7 @@ def _read(path: Path, mtime_ns: int, size: int) -> GltfDocument:
         data = path.read_bytes()
     except OSError as exc:
         raise GltfError(path, "", f"cannot read the glTF file ({exc.strerror or exc})") from None
-    text, binary = _glb_chunks(path, data) if path.suffix.lower() == GLTF_SUFFIXES[1] else (data, None)
+    text, binary = glb_chunks(path, data) if path.suffix.lower() == GLTF_SUFFIXES[1] else (data, None)
     try:
         document = json.loads(text.decode("utf-8"))
     except UnicodeDecodeError:
@@ -168,8 +163,9 @@ def _read(path: Path, mtime_ns: int, size: int) -> GltfDocument:
     return GltfDocument(path, document, buffers)
 
 
-def _glb_chunks(path: Path, data: bytes) -> tuple[bytes, bytes | None]:
-    """The JSON chunk and the binary chunk (None without one) of a GLB file."""
+def glb_chunks(path: Path, data: bytes) -> tuple[bytes, bytes | None]:
+    """The JSON chunk and the binary chunk (None without one) of a GLB file; GltfError (a
+    MeshError) for bytes that are not one."""
     if len(data) < 20 or data[:4] != b"glTF":
         raise GltfError(path, "", "not a GLB file (it must start with 'glTF' and a 12-byte header)")
     version, length = struct.unpack_from("<II", data, 4)
@@ -211,7 +207,7 @@ def uri_bytes(document: GltfDocument, uri: Any, where: str) -> tuple[bytes, str]
     if not isinstance(uri, str):
         raise document.fail(where, f"must be a string, not {json_type(uri)}")
     if uri.startswith("data:"):
-        match = _DATA_URI.fullmatch(uri)
+        match = DATA_URI.fullmatch(uri)
         try:
             return base64.b64decode(match.group(3) if match else "!", validate=True), match.group(1) if match else ""
         except (binascii.Error, ValueError):

@@ -21,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import SceneError, json_type
 from .geometry import build_mesh
-from .gltf_document import GltfDocument, json_type, read_gltf, uri_bytes, uri_path
+from .gltf_document import GltfDocument, read_gltf, uri_bytes, uri_path
 from .model import GltfPrimitive, Scene
 from .scene_file import PROFILES, parse_scene
 from .writing import write_atomically

@@ -15,8 +15,6 @@ import base64
 import binascii
 import json
 import os
-import re
-import struct
 import urllib.parse
 import warnings
 from pathlib import Path
@@ -26,6 +24,7 @@ import numpy as np
 
 from .errors import MeshError
 from .files import check_regular_file
+from .gltf_document import DATA_URI, glb_chunks
 
 
 def check_mesh_file(path: Path, data: bytes, max_bytes: int) -> None:
@@ -241,13 +240,13 @@ def _row_length(words: list[str], lists: list[bool]) -> int | None:
 
 _COMPONENT_BYTES = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}
 _TYPE_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
-_DATA_URI = re.compile(r"data:[^,]*;base64,(.*)", re.DOTALL)
 
 
 def _check_gltf(path: Path, data: bytes, max_bytes: int) -> None:
     """Buffers hold the bytes they claim, views lie in their buffers, accessors in their views;
     an accessor without a view takes at most ``max_bytes``; referenced files are regular."""
-    document, binary = _glb_chunks(path, data) if path.suffix.lower() == ".glb" else (_json(path, data), None)
+    text, binary = glb_chunks(path, data) if path.suffix.lower() == ".glb" else (data, None)
+    document = _json(path, text)
     if not isinstance(document, dict):
         raise MeshError(f"{path}: the glTF JSON must be an object")
     buffers = [_buffer_size(path, item, f"buffers[{i}]", binary if i == 0 else None)
@@ -314,29 +313,6 @@ def _check_accessor(path: Path, accessor: dict, where: str, views: list[tuple[in
     return count
 
 
-def _glb_chunks(path: Path, data: bytes) -> tuple[Any, bytes | None]:
-    """The JSON document and the binary chunk of a GLB file (glTF 2.0 §4.4)."""
-    if len(data) < 20 or data[:4] != b"glTF":
-        raise MeshError(f"{path}: not a GLB file (it must start with 'glTF' and a 12-byte header)")
-    version, length = struct.unpack_from("<II", data, 4)
-    if version != 2 or length != len(data):
-        raise MeshError(f"{path}: the GLB header says version {version} and {length} bytes; the file has "
-                        f"{len(data)} bytes (version 2 is read)")
-    chunks, offset = [], 12
-    while offset < len(data):
-        if offset + 8 > len(data):
-            raise MeshError(f"{path}: a GLB chunk header at byte {offset} is cut short")
-        size, kind = struct.unpack_from("<I4s", data, offset)
-        if offset + 8 + size > len(data):
-            raise MeshError(f"{path}: the GLB chunk at byte {offset} claims {size} bytes past the end of the file")
-        chunks.append((kind, data[offset + 8:offset + 8 + size]))
-        offset += 8 + size
-    if not chunks or chunks[0][0] != b"JSON":
-        raise MeshError(f"{path}: a GLB file's first chunk must be its JSON")
-    binary = chunks[1][1] if len(chunks) > 1 and chunks[1][0] == b"BIN\x00" else None
-    return _json(path, chunks[0][1]), binary
-
-
 def _json(path: Path, data: bytes) -> Any:
     try:
         return json.loads(_text(path, data))
@@ -365,9 +341,9 @@ def _buffer_size(path: Path, buffer: dict, where: str, binary: bytes | None) -> 
     if uri is None:
         held = len(binary) if binary is not None else 0
     elif isinstance(uri, str) and uri.startswith("data:"):
-        match = _DATA_URI.match(uri)
+        match = DATA_URI.fullmatch(uri)
         try:
-            held = len(base64.b64decode(match.group(1) if match else "!", validate=True))
+            held = len(base64.b64decode(match.group(3) if match else "!", validate=True))
         except (binascii.Error, ValueError):
             raise MeshError(f"{path}: {where}.uri: not a base64 data URI") from None
     else:

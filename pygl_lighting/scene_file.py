@@ -17,7 +17,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import MeshError, SceneError, TextureError
+from .errors import MeshError, SceneError, TextureError, json_type
 from .files import check_regular_file
 from .geometry import PRIMITIVE_PARAMS, build_mesh, check_budget, require
 from .gltf_document import GLTF_SUFFIXES
@@ -136,7 +136,7 @@ class _Fields:
 
     def __init__(self, data: Any, where: str) -> None:
         if not isinstance(data, dict):
-            raise SceneError(where, f"must be an object, not {_json_type(data)}")
+            raise SceneError(where, f"must be an object, not {json_type(data)}")
         self.data = dict(data)
         self.where = where
 
@@ -155,12 +155,6 @@ class _Fields:
             raise SceneError(self.path(key), f"unknown field (expected one of: {', '.join(known)})")
 
 
-def _json_type(value: Any) -> str:
-    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(
-        type(value), "a number"
-    )
-
-
 def _brief(value: Any) -> str:
     """``repr(value)``, cut to 60 characters: a message stays one readable line."""
     text = repr(value)
@@ -169,7 +163,7 @@ def _brief(value: Any) -> str:
 
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(where, f"must be a number, not {_json_type(value)}")
+        raise SceneError(where, f"must be a number, not {json_type(value)}")
     try:
         number = float(value)
     except OverflowError:
@@ -211,7 +205,7 @@ def _color(value: Any, where: str) -> Color:
 
 def _boolean(value: Any, where: str) -> bool:
     if not isinstance(value, bool):
-        raise SceneError(where, f"must be true or false, not {_json_type(value)}")
+        raise SceneError(where, f"must be true or false, not {json_type(value)}")
     return value
 
 
@@ -356,7 +350,7 @@ def _attenuation(value: Any, where: str) -> Vec3:
 
 def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
     if not isinstance(data, list):
-        raise SceneError(where, f"must be an array, not {_json_type(data)}")
+        raise SceneError(where, f"must be an array, not {json_type(data)}")
     if len(data) > profile.max_lights:
         in_profile = " in the gl21 profile" if profile.max_lights == MAX_LIGHTS else ""
         raise SceneError(where, f"at most {profile.max_lights} lights are supported{in_profile}, not {len(data)}")

@@ -117,6 +117,11 @@ def test_a_scene_written_as_gltf_reads_back_the_same(tmp_path, renderer, source,
         a, b = build_mesh(before.mesh), build_mesh(after.mesh)
         np.testing.assert_array_equal(a.positions.astype(np.float32), b.positions.astype(np.float32))
         np.testing.assert_array_equal(a.indices, b.indices)
+        for attribute in ("texcoords", "colors", "gloss"):  # (texcoords: v flipped twice in float32)
+            before_values, after_values = getattr(a, attribute), getattr(b, attribute)
+            assert (before_values is None) == (after_values is None)
+            if before_values is not None:
+                np.testing.assert_allclose(after_values, before_values, atol=1e-7)
     # The vertices reach the shader as they did (float32), the object's transform too; a closed
     # primitive's back faces are culled and a glTF mesh's drawn, which may change a silhouette pixel.
     original = renderer.render(scene, SIZE, "f1").color.astype(int)

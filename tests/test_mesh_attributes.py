@@ -114,7 +114,7 @@ def test_require_returns_the_array_or_says_what_is_missing(tmp_path):
                                         r"and the mesh has none \(OBJ .*PLY red/green/blue.*glTF COLOR_0\)$"):
         require(sphere, "colors", "the diffuse's source")
     with pytest.raises(MeshError, match=r"^the sphere primitive: the shininess's source needs per-vertex gloss, "
-                                        r"and the mesh has none \(a PLY vertex property 'gloss'\)$"):
+                                        r"and the mesh has none \(a PLY vertex property 'gloss', a glTF attribute _PGL_GLOSS\)$"):
         require(sphere, "gloss", "the shininess's source")
     path = tmp_path / "x.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
