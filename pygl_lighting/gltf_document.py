@@ -9,6 +9,7 @@ from __future__ import annotations
 import base64
 import binascii
 import json
+import math
 import re
 import struct
 import urllib.parse
@@ -73,6 +74,32 @@ class GltfDocument:
     def item(self, value: Any, key: str, where: str) -> dict[str, Any]:
         """The object ``key[value]``, ``value`` checked as ``index`` does."""
         return self.items(key)[self.index(value, key, where)]
+
+    def mapping(self, container: dict[str, Any], key: str, where: str) -> dict[str, Any]:
+        """The object ``container[key]`` ({} when absent), ``where`` the container's path."""
+        value = container.get(key, {})
+        if not isinstance(value, dict):
+            raise self.fail(f"{where}.{key}" if where else key, f"must be an object, not {json_type(value)}")
+        return value
+
+    def array(self, value: Any, where: str) -> list[Any]:
+        """``value``, checked to be a JSON array."""
+        if not isinstance(value, list):
+            raise self.fail(where, f"must be an array, not {json_type(value)}")
+        return value
+
+    def number(self, value: Any, where: str) -> float:
+        """``value``, checked to be a finite number (not a boolean)."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            what = json_type(value) if value is not None else "missing"
+            raise self.fail(where, f"must be a finite number, not {what}")
+        return float(value)
+
+    def numbers(self, value: Any, where: str, sizes: tuple[int, ...]) -> list[float]:
+        """``value``, checked to be an array of one of ``sizes`` finite numbers."""
+        if not isinstance(value, list) or len(value) not in sizes:
+            raise self.fail(where, f"must be an array of {' or '.join(str(n) for n in sizes)} numbers")
+        return [self.number(v, f"{where}[{i}]") for i, v in enumerate(value)]
 
     def accessor(self, value: Any, where: str, kinds: tuple[str, ...], floats_only: bool = False) -> np.ndarray:
         """The elements of the accessor ``value`` names (at ``where``): (count, components) float64,

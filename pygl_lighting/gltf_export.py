@@ -26,8 +26,9 @@ from . import __version__
 from .errors import SceneError
 from .geometry import build_mesh
 from .gltf_document import GLTF_SUFFIXES
+from .gltf_materials import COMMON
 from .gltf_mesh import GLOSS_ATTRIBUTE
-from .gltf_scene import COMMON, EXTRAS, GENERATOR, LIGHTS
+from .gltf_scene import EXTRAS, GENERATOR, LIGHTS
 from .model import (
     MATERIAL_TERMS,
     Light,

@@ -13,7 +13,6 @@ A file that ``export-gltf`` wrote (its ``asset.generator``) also carries the exa
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -23,23 +22,18 @@ import numpy as np
 
 from .errors import SceneError, json_type
 from .geometry import build_mesh
-from .gltf_document import GltfDocument, read_gltf, uri_bytes, uri_path
+from .gltf_document import GltfDocument, read_gltf
+from .gltf_materials import COMMON, Materials
 from .model import GltfPrimitive, Scene
-from .scene_file import PROFILES, parse_scene
-from .writing import write_atomically
+from .scene_file import parse_scene
 
 LIGHTS = "KHR_lights_punctual"
-COMMON = "KHR_materials_common"
 EXTRAS = "pygl_lighting"  # the key of this package's extras
 GENERATOR = "pygl_lighting"  # how asset.generator starts in a file export-gltf wrote
 _READ_EXTENSIONS = (LIGHTS, COMMON)
-_FILTERS = {9728: "nearest", 9729: "bilinear"}  # GL_NEAREST, GL_LINEAR
-_WRAPS = {10497: "repeat", 33071: "clamp", 33648: "mirror"}  # GL_REPEAT, _CLAMP_TO_EDGE, _MIRRORED_REPEAT
-_IMAGE_SUFFIXES = {"image/png": ".png", "image/jpeg": ".jpg"}
 _TRS = ("translation", "rotation", "scale")
 QUATERNION_TOLERANCE = 1e-5  # how far from 1 a rotation's length may be (glTF writers round to float32)
 AXES_TOLERANCE = 1e-6  # the largest cosine between a camera's axes: beyond it the node shears the view
-F0_DIELECTRIC = 0.04  # the metal-rough core's specular reflectance of a non-metal (glTF 2.0 Appendix B)
 
 
 def load_gltf_scene(path: Path) -> Scene:
@@ -55,14 +49,6 @@ def load_gltf_scene(path: Path) -> Scene:
     return replace(scene, notes=tuple(reader.notes))
 
 
-def image_cache_folder() -> Path:
-    """Where images embedded in a glTF file are kept as files, named by their SHA-256 (XDG's cache
-    home, then ``pygl_lighting/gltf-images``): a map is a file (``TextureMap.path``)."""
-    from .tradeoff.cache import cache_folder
-
-    return cache_folder().parent / "gltf-images"
-
-
 class _Reader:
     """One glTF document translated into scene-file data; ``notes`` gathers what was approximated,
     ``origins`` the glTF path each scene-file path came from (to word parse_scene's errors)."""
@@ -71,11 +57,11 @@ class _Reader:
         self.document = document
         self.notes: list[str] = []
         self.origins: dict[str, str] = {}
-        self.materials: dict[int | None, dict[str, Any]] = {}
         asset = document.json.get("asset")
         if not isinstance(asset, dict) or not str(asset.get("version", "")).startswith("2."):
             raise document.fail("asset.version", "must be \"2.0\": glTF 2.0 files are read")
         self.ours = str(asset.get("generator", "")).startswith(GENERATOR)
+        self.materials = Materials(document, self.note)
 
     def fail(self, where: str, rule: str) -> Exception:
         return self.document.fail(where, rule)
@@ -93,7 +79,7 @@ class _Reader:
 
     def scene_data(self) -> dict[str, Any]:
         document = self.document
-        for i, name in enumerate(_list(self, document.json.get("extensionsRequired", []), "extensionsRequired")):
+        for i, name in enumerate(document.array(document.json.get("extensionsRequired", []), "extensionsRequired")):
             if name not in _READ_EXTENSIONS:
                 raise self.fail(f"extensionsRequired[{i}]", f"{name!r} is required and not read here (this reader "
                                                             f"reads {', '.join(_READ_EXTENSIONS)})")
@@ -114,8 +100,7 @@ class _Reader:
         self.objects: list[dict[str, Any]] = []
         self.lights: list[dict[str, Any]] = []
         self.cameras: list[tuple[str, dict[str, Any]]] = []
-        self.double_sided: set[bool] = set()
-        roots = _list(self, scenes[index].get("nodes", []), f"{where}.nodes")
+        roots = self.document.array(scenes[index].get("nodes", []), f"{where}.nodes")
         seen: set[int] = set()
         for i, node in enumerate(roots):
             self._node(document.index(node, "nodes", f"{where}.nodes[{i}]"), np.eye(4), seen)
@@ -129,8 +114,8 @@ class _Reader:
         else:
             self.note(where, "no camera: the default one (eye (0, 0, 5), looking at the origin) is used")
         if not self.ours:
-            data["two_sided"] = True in self.double_sided
-            if False in self.double_sided:
+            data["two_sided"] = True in self.materials.double_sided
+            if False in self.materials.double_sided:
                 self.note("materials", "back faces of single-sided materials are drawn (glTF culls them): "
                                        "seen only where a mesh is open")
         data["lights"], data["objects"] = self.lights, _unique_names(self.objects)
@@ -159,10 +144,10 @@ class _Reader:
             self._objects(index, node, world, parent)
         if "camera" in node:
             self._camera(index, node, world)
-        extensions = _mapping(self, node, "extensions", where)
+        extensions = self.document.mapping(node, "extensions", where)
         if LIGHTS in extensions:
             self._light(index, node, extensions[LIGHTS], world)
-        for i, child in enumerate(_list(self, node.get("children", []), f"{where}.children")):
+        for i, child in enumerate(self.document.array(node.get("children", []), f"{where}.children")):
             self._node(self.document.index(child, "nodes", f"{where}.children[{i}]"), world, seen)
 
     # ---- meshes and materials -------------------------------------------------------------------
@@ -198,166 +183,14 @@ class _Reader:
                 self.origins[f"objects[{len(self.objects)}]"] = f"{where}.extras.{EXTRAS}.object"
             else:
                 material = primitive.get("material")
-                fields = self._material(material, f"{mesh_where}.primitives[{p}].material")
+                fields = self.materials.fields(material, f"{mesh_where}.primitives[{p}].material")
                 attributes = primitive.get("attributes", {})
                 if fields.get("metal_rough") and isinstance(attributes, dict) and "COLOR_0" in attributes:
-                    fields = self._vertex_colours(fields, f"{mesh_where}.primitives[{p}].attributes.COLOR_0")
+                    fields = self.materials.vertex_colours(fields, f"{mesh_where}.primitives[{p}].attributes.COLOR_0")
                 obj.update({key: value for key, value in fields.items() if key != "metal_rough"})
                 if material is not None:
                     self.origins[f"objects[{len(self.objects)}].material"] = f"materials[{material}]"
             self.objects.append(obj)
-
-    def _material(self, index: Any, where: str) -> dict[str, Any]:
-        """An object's material fields (scene-file form) for the glTF material ``index`` (None: glTF's
-        default material), each material translated (and noted) once."""
-        if index is not None:
-            index = self.document.index(index, "materials", where)
-        if index not in self.materials:
-            material = {} if index is None else self.document.items("materials")[index]
-            at = "the default material" if index is None else f"materials[{index}]"
-            double_sided = material.get("doubleSided", False)
-            if not isinstance(double_sided, bool):
-                raise self.fail(f"{at}.doubleSided", f"must be true or false, not {json_type(double_sided)}")
-            self.double_sided.add(double_sided)
-            extensions = _mapping(self, material, "extensions", at)
-            self.materials[index] = (self._common(extensions[COMMON], f"{at}.extensions.{COMMON}")
-                                     if COMMON in extensions else self._metal_rough(material, at))
-        return self.materials[index]
-
-    def _vertex_colours(self, fields: dict[str, Any], where: str) -> dict[str, Any]:
-        """A metal-rough material's fields on a primitive with COLOR_0, which multiplies the base
-        colour: the diffuse and ambient terms' source is the vertex, their factors as they were."""
-        terms = dict(fields["material"])
-        if isinstance(terms["diffuse"], dict):
-            self.note(where, "not read: the baseColorTexture is the base colour's source (a term has one source)")
-            return fields
-        terms["diffuse"] = {"source": "vertex", "factor": terms["diffuse"]}
-        terms["ambient"] = {"source": "vertex", "factor": terms["ambient"]}
-        return {**fields, "material": terms}
-
-    def _common(self, common: Any, where: str) -> dict[str, Any]:
-        """KHR_materials_common (BLINN, PHONG, LAMBERT, CONSTANT): this equation's terms, exactly."""
-        if not isinstance(common, dict):
-            raise self.fail(where, f"must be an object, not {json_type(common)}")
-        technique = common.get("technique")
-        if technique not in ("BLINN", "PHONG", "LAMBERT", "CONSTANT"):
-            raise self.fail(f"{where}.technique", f"must be BLINN, PHONG, LAMBERT or CONSTANT, not {technique!r}")
-        values = common.get("values", {})
-        if not isinstance(values, dict):
-            raise self.fail(f"{where}.values", f"must be an object, not {json_type(values)}")
-        unknown = set(values) - {"ambient", "diffuse", "specular", "emission", "shininess", "transparency"}
-        if unknown:
-            raise self.fail(f"{where}.values.{sorted(unknown)[0]}", "is not a term of the equation (ambient, diffuse, "
-                                                                  "specular, emission, shininess, transparency)")
-        black = [0.0, 0.0, 0.0, 1.0]
-        terms: dict[str, Any] = {term: self._term(values.get(term, black), f"{where}.values.{term}")
-                                 for term in ("emission", "ambient", "diffuse", "specular")}
-        terms["shininess"] = _number(self, values.get("shininess", 0.0), f"{where}.values.shininess")
-        transparency = _number(self, values.get("transparency", 1.0), f"{where}.values.transparency")
-        if transparency != 1.0:  # the result's alpha is the diffuse alpha: KHR multiplies it by transparency
-            diffuse = terms["diffuse"]
-            if isinstance(diffuse, dict):
-                raise self.fail(f"{where}.values.transparency", "must be 1 with a diffuse texture (the factor "
-                                                                "would need the texture's alpha times it)")
-            terms["diffuse"] = [*diffuse[:3], (diffuse[3] if len(diffuse) == 4 else 1.0) * transparency]
-        if technique in ("LAMBERT", "CONSTANT"):
-            terms["specular"], terms["shininess"] = black, 0.0
-        if technique == "CONSTANT":
-            terms["diffuse"] = [0.0, 0.0, 0.0, _alpha(terms["diffuse"])]
-        return {"material": terms, "specular_model": "phong" if technique == "PHONG" else "blinn-phong"}
-
-    def _term(self, value: Any, where: str) -> Any:
-        """A KHR_materials_common value: a colour, or ``{"index": T}``, the texture alone."""
-        if isinstance(value, dict):
-            return {"source": "texture", **self._map(value, where)}
-        return _numbers(self, value, where, (3, 4))
-
-    def _metal_rough(self, material: dict[str, Any], at: str) -> dict[str, Any]:
-        """The metal-rough core mapped to Blinn-Phong, approximately, as the note says."""
-        pbr = material.get("pbrMetallicRoughness", {})
-        if not isinstance(pbr, dict):
-            raise self.fail(f"{at}.pbrMetallicRoughness", f"must be an object, not {json_type(pbr)}")
-        base = _numbers(self, pbr.get("baseColorFactor", [1.0, 1.0, 1.0, 1.0]), f"{at}.pbrMetallicRoughness."
-                        "baseColorFactor", (4,))
-        metallic = _unit(self, pbr.get("metallicFactor", 1.0), f"{at}.pbrMetallicRoughness.metallicFactor")
-        roughness = _unit(self, pbr.get("roughnessFactor", 1.0), f"{at}.pbrMetallicRoughness.roughnessFactor")
-        diffuse = [c * (1.0 - metallic) for c in base[:3]]
-        specular = [F0_DIELECTRIC * (1.0 - metallic) + c * metallic for c in base[:3]]
-        most = PROFILES["lecture"].max_exponent
-        shininess = min(2.0 / roughness**4 - 2.0, most) if roughness > 0.0 else most
-        emission = _numbers(self, material.get("emissiveFactor", [0.0, 0.0, 0.0]), f"{at}.emissiveFactor", (3,))
-        terms: dict[str, Any] = {"emission": emission, "ambient": diffuse, "diffuse": [*diffuse, base[3]],
-                                 "specular": specular, "shininess": shininess}
-        if "baseColorTexture" in pbr:
-            texture = self._map(pbr["baseColorTexture"], f"{at}.pbrMetallicRoughness.baseColorTexture")
-            terms["ambient"] = {"source": "texture", "factor": [*diffuse, 1.0], **texture}
-            terms["diffuse"] = {"source": "texture", "factor": [*diffuse, base[3]], **texture}
-        unread: list[str] = [key for key in ("normalTexture", "occlusionTexture", "emissiveTexture") if key in material]
-        unread += ["pbrMetallicRoughness.metallicRoughnessTexture"] * ("metallicRoughnessTexture" in pbr)
-        unread += [f"extensions.{name}" for name in material.get("extensions", {})]
-        texels = "; baseColorTexture's texels used as stored (no sRGB decoding)" if "baseColorTexture" in pbr else ""
-        self.note(at, f"metal-rough approximated as Blinn-Phong: diffuse = ambient = baseColor (1 - metallic), "
-                      f"specular = lerp({F0_DIELECTRIC}, baseColor, metallic), shininess = 2 / roughness^4 - 2 = "
-                      f"{shininess:.4g}{texels}" + (f"; not read: {', '.join(unread)}" if unread else ""))
-        return {"material": terms, "metal_rough": True}
-
-    def _map(self, info: Any, where: str) -> dict[str, Any]:
-        """A texture reference as a scene file's map fields: the image's file, filter and wrap."""
-        if not isinstance(info, dict):
-            raise self.fail(where, f"must be a texture reference {{\"index\": T}}, not {json_type(info)}")
-        if info.get("texCoord", 0) != 0:
-            raise self.fail(f"{where}.texCoord", "only TEXCOORD_0 is read: use texCoord 0")
-        if "KHR_texture_transform" in _mapping(self, info, "extensions", where):
-            raise self.fail(f"{where}.extensions.KHR_texture_transform", "texture transforms are not read")
-        index = self.document.index(info.get("index"), "textures", f"{where}.index")
-        texture = self.document.items("textures")[index]
-        at = f"textures[{index}]"
-        if "source" not in texture:
-            raise self.fail(f"{at}.source", "is missing: the texture has no image this reader can use (an "
-                                            "extension's own, such as KHR_texture_basisu, is not read)")
-        fields: dict[str, Any] = {"map": str(self._image(self.document.index(texture["source"], "images",
-                                                                             f"{at}.source"))),
-                                  "filter": "bilinear", "wrap": ["repeat", "repeat"]}
-        if "sampler" in texture:
-            sampler = self.document.item(texture["sampler"], "samplers", f"{at}.sampler")
-            sampler_at = f"samplers[{texture['sampler']}]"
-            fields["filter"] = _known(self, sampler.get("magFilter", 9729), _FILTERS, f"{sampler_at}.magFilter")
-            fields["wrap"] = [_known(self, sampler.get(key, 10497), _WRAPS, f"{sampler_at}.{key}")
-                              for key in ("wrapS", "wrapT")]
-            if sampler.get("minFilter", 9729) != sampler.get("magFilter", 9729):
-                self.note(f"{sampler_at}.minFilter", f"minification samples level 0 with the magFilter "
-                                                     f"({fields['filter']}): there are no mipmaps here")
-        return fields
-
-    def _image(self, index: int) -> Path:
-        """The file of image ``index``: its URI's, or for an embedded image (a data URI or a buffer
-        view) a file in ``image_cache_folder()`` named by its content."""
-        image = self.document.items("images")[index]
-        where = f"images[{index}]"
-        uri = image.get("uri")
-        if isinstance(uri, str) and not uri.startswith("data:"):
-            return uri_path(self.document, uri, f"{where}.uri")
-        if uri is not None:
-            data, media = uri_bytes(self.document, uri, f"{where}.uri")
-        elif "bufferView" in image:
-            view = self.document.item(image["bufferView"], "bufferViews", f"{where}.bufferView")
-            view_at = f"bufferViews[{image['bufferView']}]"
-            buffer = self.document.buffers[self.document.index(view.get("buffer"), "buffers", f"{view_at}.buffer")]
-            start, length = view.get("byteOffset", 0), view.get("byteLength")
-            if type(start) is not int or type(length) is not int or not 0 <= start <= start + length <= len(buffer):
-                raise self.fail(view_at, f"byteOffset and byteLength must lie within buffer {view.get('buffer')}")
-            data, media = buffer[start:start + length], image.get("mimeType", "")
-        else:
-            raise self.fail(where, "has neither a uri nor a bufferView")
-        suffix = _IMAGE_SUFFIXES.get(str(media)) or (".png" if data.startswith(b"\x89PNG") else ".jpg")
-        path = image_cache_folder() / f"{hashlib.sha256(data).hexdigest()}{suffix}"
-        if not path.exists():
-            try:
-                path.parent.mkdir(parents=True, exist_ok=True)
-                write_atomically(path, lambda temporary: temporary.write_bytes(data))
-            except OSError as exc:
-                raise self.fail(where, f"cannot keep the embedded image as {path} ({exc.strerror or exc})") from None
-        return path
 
     # ---- cameras and lights ---------------------------------------------------------------------
 
@@ -379,7 +212,7 @@ class _Reader:
         if "zfar" not in perspective:
             raise self.fail(f"{at}.perspective.zfar", "is missing (an infinite projection): give the camera a far "
                                                       "clip distance; this renderer's projection is finite")
-        values = {key: _number(self, perspective.get(key), f"{at}.perspective.{key}")
+        values = {key: self.document.number(perspective.get(key), f"{at}.perspective.{key}")
                   for key in ("yfov", "znear", "zfar")}
         if "aspectRatio" in perspective:
             self.note(f"{at}.perspective.aspectRatio", "not used: the image's aspect (--size) is; yfov is kept")
@@ -406,7 +239,8 @@ class _Reader:
             return
         if not isinstance(reference, dict):
             raise self.fail(where, f"must be an object {{\"light\": L}}, not {json_type(reference)}")
-        extension = _mapping(self, _mapping(self, self.document.json, "extensions", ""), LIGHTS, "extensions")
+        root = self.document.mapping(self.document.json, "extensions", "")
+        extension = self.document.mapping(root, LIGHTS, "extensions")
         lights = self.document.items("lights", extension, f"extensions.{LIGHTS}")
         light_index = reference.get("light")
         if type(light_index) is not int or not 0 <= light_index < len(lights):
@@ -418,8 +252,8 @@ class _Reader:
         kind = light.get("type")
         if kind not in ("directional", "point", "spot"):
             raise self.fail(f"{at}.type", f"must be directional, point or spot, not {kind!r}")
-        color = _numbers(self, light.get("color", [1.0, 1.0, 1.0]), f"{at}.color", (3,))
-        intensity = _number(self, light.get("intensity", 1.0), f"{at}.intensity")
+        color = self.document.numbers(light.get("color", [1.0, 1.0, 1.0]), f"{at}.color", (3,))
+        intensity = self.document.number(light.get("intensity", 1.0), f"{at}.intensity")
         radiance = [c * intensity for c in color]
         data: dict[str, Any] = {"ambient": [0.0, 0.0, 0.0], "diffuse": radiance, "specular": radiance}
         axes = world[:3, :3]
@@ -435,8 +269,8 @@ class _Reader:
             spot = light.get("spot", {})
             if not isinstance(spot, dict):
                 raise self.fail(f"{at}.spot", f"must be an object, not {json_type(spot)}")
-            inner = _number(self, spot.get("innerConeAngle", 0.0), f"{at}.spot.innerConeAngle")
-            outer = _number(self, spot.get("outerConeAngle", math.pi / 4.0), f"{at}.spot.outerConeAngle")
+            inner = self.document.number(spot.get("innerConeAngle", 0.0), f"{at}.spot.innerConeAngle")
+            outer = self.document.number(spot.get("outerConeAngle", math.pi / 4.0), f"{at}.spot.outerConeAngle")
             if inner != outer:
                 raise self.fail(f"{at}.spot", f"innerConeAngle {inner:g} differs from outerConeAngle {outer:g}: "
                                               "KHR's smooth falloff between the cones has no exact form in GL's "
@@ -452,13 +286,13 @@ def _local_matrix(reader: _Reader, node: dict[str, Any], where: str) -> np.ndarr
     if "matrix" in node:
         if set(_TRS) & set(node):
             raise reader.fail(where, "has both a matrix and translation, rotation or scale")
-        matrix = np.array(_numbers(reader, node["matrix"], f"{where}.matrix", (16,))).reshape(4, 4).T
+        matrix = np.array(reader.document.numbers(node["matrix"], f"{where}.matrix", (16,))).reshape(4, 4).T
         if matrix[3].tolist() != [0.0, 0.0, 0.0, 1.0]:
             raise reader.fail(f"{where}.matrix", "must be affine: its last row must be 0, 0, 0, 1")
         return matrix
-    t = _numbers(reader, node.get("translation", [0.0, 0.0, 0.0]), f"{where}.translation", (3,))
-    x, y, z, w = _numbers(reader, node.get("rotation", [0.0, 0.0, 0.0, 1.0]), f"{where}.rotation", (4,))
-    s = _numbers(reader, node.get("scale", [1.0, 1.0, 1.0]), f"{where}.scale", (3,))
+    t = reader.document.numbers(node.get("translation", [0.0, 0.0, 0.0]), f"{where}.translation", (3,))
+    x, y, z, w = reader.document.numbers(node.get("rotation", [0.0, 0.0, 0.0, 1.0]), f"{where}.rotation", (4,))
+    s = reader.document.numbers(node.get("scale", [1.0, 1.0, 1.0]), f"{where}.scale", (3,))
     length = math.sqrt(x * x + y * y + z * z + w * w)
     if abs(length - 1.0) > QUATERNION_TOLERANCE:
         raise reader.fail(f"{where}.rotation", f"must be a unit quaternion [x, y, z, w], not of length {length:.6g}")
@@ -470,49 +304,6 @@ def _local_matrix(reader: _Reader, node: dict[str, Any], where: str) -> np.ndarr
     matrix[:3, :3] = rotation * np.array(s)
     matrix[:3, 3] = t
     return matrix
-
-
-def _mapping(reader: _Reader, container: dict[str, Any], key: str, where: str) -> dict[str, Any]:
-    """The object ``container[key]`` ({} when absent), ``where`` the container's path."""
-    value = container.get(key, {})
-    if not isinstance(value, dict):
-        raise reader.fail(f"{where}.{key}" if where else key, f"must be an object, not {json_type(value)}")
-    return value
-
-
-def _list(reader: _Reader, value: Any, where: str) -> list[Any]:
-    if not isinstance(value, list):
-        raise reader.fail(where, f"must be an array, not {json_type(value)}")
-    return value
-
-
-def _number(reader: _Reader, value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise reader.fail(where, f"must be a finite number, not {json_type(value) if value is not None else 'missing'}")
-    return float(value)
-
-
-def _unit(reader: _Reader, value: Any, where: str) -> float:
-    number = _number(reader, value, where)
-    if not 0.0 <= number <= 1.0:
-        raise reader.fail(where, f"must be in [0, 1], not {number:g}")
-    return number
-
-
-def _numbers(reader: _Reader, value: Any, where: str, sizes: tuple[int, ...]) -> list[float]:
-    if not isinstance(value, list) or len(value) not in sizes:
-        raise reader.fail(where, f"must be an array of {' or '.join(str(n) for n in sizes)} numbers")
-    return [_number(reader, v, f"{where}[{i}]") for i, v in enumerate(value)]
-
-
-def _known(reader: _Reader, value: Any, names: dict[int, str], where: str) -> str:
-    if type(value) is not int or value not in names:
-        raise reader.fail(where, f"must be one of {', '.join(str(k) for k in names)}, not {value!r}")
-    return names[value]
-
-
-def _alpha(color: Any) -> float:
-    return color[3] if isinstance(color, list) and len(color) == 4 else 1.0
 
 
 def _unique_names(objects: list[dict[str, Any]]) -> list[dict[str, Any]]:

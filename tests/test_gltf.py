@@ -293,3 +293,21 @@ def test_a_scene_files_gltf_mesh_is_checked_where_it_is_named(tmp_path):
         (tmp_path / "scene.json").write_text(json.dumps(data))
         with pytest.raises(PglError, match=rf"scene\.json: objects\[0\]\.mesh.*{message}"):
             load_scene(tmp_path / "scene.json")
+
+
+@pytest.mark.parametrize(("technique", "specular_model", "diffuse", "specular"), [
+    ("BLINN", "blinn-phong", (0.6, 0.2, 0.2, 0.25), (0.5, 0.5, 0.5, 1.0)),
+    ("PHONG", "phong", (0.6, 0.2, 0.2, 0.25), (0.5, 0.5, 0.5, 1.0)),
+    ("LAMBERT", "blinn-phong", (0.6, 0.2, 0.2, 0.25), (0.0, 0.0, 0.0, 1.0)),
+    ("CONSTANT", "blinn-phong", (0.0, 0.0, 0.0, 0.25), (0.0, 0.0, 0.0, 1.0)),
+])
+def test_khr_materials_common_techniques_are_this_equations_terms(tmp_path, technique, specular_model, diffuse,
+                                                                   specular):
+    document, buffer = blender_like_document(embed_image=False)
+    common = document["materials"][1]["extensions"]["KHR_materials_common"]
+    common["technique"] = technique
+    common["values"]["transparency"] = 0.25  # times the diffuse alpha, the result's alpha
+    ball = load_scene(write_gltf(tmp_path / "common.gltf", document, buffer)).objects[1]
+    assert ball.specular_model == specular_model
+    assert ball.material.diffuse == diffuse and ball.material.specular == specular
+    assert ball.material.ambient == (0.1, 0.1, 0.1, 1.0)
