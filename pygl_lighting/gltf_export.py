@@ -1,6 +1,6 @@
 """A scene written as a glTF 2.0 file (``.gltf`` with its buffer embedded, or ``.glb``), as
-docs/gltf.md states: one node per object (its mesh in object space, placed by translation, rotation
-and scale), the camera, each light a ``KHR_lights_punctual`` light, each material as
+docs/scene-format.md ("glTF 2.0 files") states: one node per object (its mesh in object space,
+placed by translation, rotation and scale), the camera, each light a ``KHR_lights_punctual`` light, each material as
 ``KHR_materials_common`` and, for other viewers, the metal-rough core. What those cannot say (a
 light's ambient, a general attenuation, a spot exponent, material sources, the scene's settings) is
 in ``extras.pygl_lighting``, the scene-file record of each, so that ``load_scene`` reads back the

@@ -1,12 +1,13 @@
-"""A glTF 2.0 file (``.gltf`` or ``.glb``) read as a scene, as docs/gltf.md states.
+"""A glTF 2.0 file (``.gltf`` or ``.glb``) read as a scene, as docs/scene-format.md states (its
+section "glTF 2.0 files").
 
 The file is translated into a scene file's data, which ``scene_file.parse_scene`` then validates as
 it does any scene file: each node's mesh primitives become objects placed by the node's world matrix
 (``{"gltf": FILE, "mesh": M, "primitive": P, "matrix": [...]}``), its camera the scene's camera, its
 ``KHR_lights_punctual`` light a light. What glTF says exactly in this equation is converted exactly;
 what it says that the equation cannot (an orthographic camera, a light's ``range``, a spot's smooth
-cone falloff) is refused, naming the JSON path; the metal-rough material, which has no exact
-Blinn-Phong form, is mapped as stated and named in a note (``Scene.notes``) the user sees.
+cone falloff) is refused, naming the JSON path; what is approximated (the metal-rough material:
+``gltf_materials``) is named in a note (``Scene.notes``) the user sees.
 A file that ``export-gltf`` wrote (its ``asset.generator``) also carries the exact scene in
 ``extras.pygl_lighting``, which is read instead of the standard fields it refines.
 """
