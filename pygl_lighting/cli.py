@@ -70,7 +70,8 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("scene", nargs="?", help="scene file (JSON); default: the built-in scene")
+        p.add_argument("scene", nargs="?", help="scene file (JSON) or glTF 2.0 file (.gltf, .glb); default: the "
+                                                "built-in scene")
         p.add_argument("--size", type=parse_size, default=DEFAULT_SIZE, metavar="WxH",
                        help="image size (default 960x540)")
         p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default=None,
@@ -142,6 +143,15 @@ def _parser() -> argparse.ArgumentParser:
     export.add_argument("--strip", action="store_true",
                         help="write each pair preprocessed for its variant alone: its #if branches resolved, "
                              "the functions, structs, uniforms and #defines it does not use removed")
+
+    gltf = commands.add_parser("export-gltf", help="write a scene as a glTF 2.0 file (.gltf or .glb) with its lights",
+                               description="Write SCENE as a glTF 2.0 file: .gltf (JSON, its buffer embedded) or "
+                                           ".glb (binary), by OUT's suffix. Lights are KHR_lights_punctual, "
+                                           "materials KHR_materials_common; what those cannot say is kept in "
+                                           "extras.pygl_lighting, so reading OUT back gives the same scene. Says "
+                                           "when it replaces an existing file.")
+    gltf.add_argument("scene", nargs="?", help="scene file (JSON) or glTF file; default: the built-in scene")
+    gltf.add_argument("-o", "--output", required=True, type=Path, metavar="OUT", help="output .gltf or .glb file")
 
     defines = commands.add_parser("defines", help="print the #defines each object's shader pair needs, and what "
                                                   "the host must fill for them")
@@ -266,15 +276,24 @@ def _save_float(image: np.ndarray, path: Path) -> None:
     red.save(path, format="TIFF", save_all=True, append_images=others)
 
 
-def _render(args: argparse.Namespace) -> int:
-
-    from .gl import Renderer, create_context
+def _load(path: str | None) -> Scene:
+    """The scene at ``path`` (None: the built-in one), having printed on stderr what reading it
+    approximated (a glTF file's metal-rough materials, say), one note a line."""
     from .scene_file import load_scene
+
+    scene = load_scene(path)
+    for note in scene.notes:
+        print(f"pygl-lighting: note: {note}", file=sys.stderr)
+    return scene
+
+
+def _render(args: argparse.Namespace) -> int:
+    from .gl import Renderer, create_context
 
     png = _output(args.output, ".png", "-o")
     floats = [_output(path, FLOAT_SUFFIXES, "--float") for path in args.float_outputs]
     _check_memory(args.size, RENDER_BYTES_PER_PIXEL)
-    scene = load_scene(args.scene)
+    scene = _load(args.scene)
     if args.budget or scene.budget:  # measuring a budget computes the ideal, as check does
         _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
     renderer = Renderer(create_context(args.backend), light_epsilon=args.light_epsilon)
@@ -293,12 +312,11 @@ CHECK_FORMAT = "pygl-lighting-check/1"  # check --json's "format": its keys are 
 
 def _check(args: argparse.Namespace) -> int:
     from .gl import Renderer, create_context
-    from .scene_file import load_scene
     from .stage_progress import StageProgress
     from .verify import CHECK_STAGES, check_scene
 
     memory = _check_memory(args.size, CHECK_BYTES_PER_PIXEL)
-    scene = load_scene(args.scene)
+    scene = _load(args.scene)
     ctx = create_context(args.backend)
     width, height = args.size
     out = _CheckOutput(args.json, {"format": CHECK_FORMAT, "scene": scene.source,
@@ -436,9 +454,8 @@ def _examples(args: argparse.Namespace) -> int:
 
 def _export(args: argparse.Namespace) -> int:
     from .export import export_scene
-    from .scene_file import load_scene
 
-    for path in export_scene(load_scene(args.scene), args.target, args.output, args.size, args.form,
+    for path in export_scene(_load(args.scene), args.target, args.output, args.size, args.form,
                              args.strip).files:
         print(f"wrote {path}")
     return 0
@@ -447,16 +464,30 @@ def _export(args: argparse.Namespace) -> int:
 def _defines(args: argparse.Namespace) -> int:
     from .export import contract_lines, variants_by_object
     from .interface import defines
-    from .scene_file import load_scene
 
     print(f"// the {args.form} form: " + ("the general contract (shaders/README.md); safe to paste" if args.form ==
           "portable" else "tuned for llvmpipe; fill the block and uniforms as the lines under each object say"))
-    for name, variant in variants_by_object(load_scene(args.scene), args.size, args.form):
+    for name, variant in variants_by_object(_load(args.scene), args.size, args.form):
         print(f"{name}:")
         for key, value in defines(variant).items():
             print(f"  #define {key} {value}")
         for line in contract_lines(variant):
             print(f"  {line}")
+    return 0
+
+
+def _export_gltf(args: argparse.Namespace) -> int:
+    from .gltf_export import gltf_file
+
+    out: Path = args.output
+    if out.suffix.lower() not in (".gltf", ".glb"):
+        raise UsageError(f"-o: {out}: the file name must end in .gltf or .glb")
+    if out.is_dir():
+        raise UsageError(f"-o: {out}: is a directory")
+    written = gltf_file(_load(args.scene), out)
+    _write([(out, "-o", lambda path: path.write_bytes(written.content))])
+    for note in written.notes:
+        print(f"pygl-lighting: note: {out}: {note}", file=sys.stderr)
     return 0
 
 
@@ -468,17 +499,16 @@ def _shaders_dir(args: argparse.Namespace) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
-    from .scene_file import load_scene
     from .web_server import serve
 
-    scene = load_scene(args.scene)  # a bad scene fails here, before anything listens
+    scene = _load(args.scene)  # a bad scene fails here, before anything listens
     serve(scene.source, args.port)
     return 0
 
 
 COMMANDS = {"render": _render, "check": _check, "gallery": _gallery, "diff": _diff, "examples": _examples,
             "bench": bench_command.run, "lab": lab_command.run, "tradeoff": tradeoff_command.run, "export": _export,
-            "defines": _defines, "shaders-dir": _shaders_dir, "serve": _serve}
+            "export-gltf": _export_gltf, "defines": _defines, "shaders-dir": _shaders_dir, "serve": _serve}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,10 +17,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
 
-from .errors import MeshError, SceneError, TextureError
+from .errors import MeshError, SceneError, TextureError, json_type
 from .files import check_regular_file
 from .geometry import PRIMITIVE_PARAMS, build_mesh, check_budget, require
+from .gltf_document import GLTF_SUFFIXES
 from .model import (
+    IDENTITY_MATRIX,
     MATERIAL_TERMS,
     MAX_LIGHTS,
     MAX_SCENE_LIGHTS,
@@ -30,6 +32,7 @@ from .model import (
     ErrorBudget,
     FileMesh,
     Filter,
+    GltfPrimitive,
     Light,
     LightType,
     Material,
@@ -96,9 +99,16 @@ def default_scene_path() -> Path:
 
 
 def load_scene(path: str | Path | None = None) -> Scene:
-    """Read and validate a scene file, and check the whole scene is within its size limits
-    (``scene_size``: objects, triangles drawn, mesh bytes); ``None`` loads the built-in default scene."""
+    """Read and validate a scene file, or a glTF 2.0 file (``.gltf``, ``.glb``: see
+    ``gltf_scene``), and check the whole scene is within its size limits (``scene_size``: objects,
+    triangles drawn, mesh bytes); ``None`` loads the built-in default scene."""
     path = Path(path) if path is not None else default_scene_path()
+    if path.suffix.lower() in GLTF_SUFFIXES:
+        from .gltf_scene import load_gltf_scene  # imported here: it imports this module
+
+        gltf_scene = load_gltf_scene(path)
+        check_scene_size(gltf_scene)
+        return gltf_scene
     try:
         check_regular_file(path, MAX_SCENE_BYTES)  # a FIFO would block the read, /dev/zero never end it
         text = path.read_text(encoding="utf-8")
@@ -132,7 +142,7 @@ class _Fields:
 
     def __init__(self, data: Any, where: str) -> None:
         if not isinstance(data, dict):
-            raise SceneError(where, f"must be an object, not {_json_type(data)}")
+            raise SceneError(where, f"must be an object, not {json_type(data)}")
         self.data = dict(data)
         self.where = where
 
@@ -151,12 +161,6 @@ class _Fields:
             raise SceneError(self.path(key), f"unknown field (expected one of: {', '.join(known)})")
 
 
-def _json_type(value: Any) -> str:
-    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(
-        type(value), "a number"
-    )
-
-
 def _brief(value: Any) -> str:
     """``repr(value)``, cut to 60 characters: a message stays one readable line."""
     text = repr(value)
@@ -165,7 +169,7 @@ def _brief(value: Any) -> str:
 
 def _number(value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(where, f"must be a number, not {_json_type(value)}")
+        raise SceneError(where, f"must be a number, not {json_type(value)}")
     try:
         number = float(value)
     except OverflowError:
@@ -207,7 +211,7 @@ def _color(value: Any, where: str) -> Color:
 
 def _boolean(value: Any, where: str) -> bool:
     if not isinstance(value, bool):
-        raise SceneError(where, f"must be true or false, not {_json_type(value)}")
+        raise SceneError(where, f"must be true or false, not {json_type(value)}")
     return value
 
 
@@ -352,7 +356,7 @@ def _attenuation(value: Any, where: str) -> Vec3:
 
 def _lights(data: Any, where: str, profile: Profile) -> tuple[Light, ...]:
     if not isinstance(data, list):
-        raise SceneError(where, f"must be an array, not {_json_type(data)}")
+        raise SceneError(where, f"must be an array, not {json_type(data)}")
     if len(data) > profile.max_lights:
         in_profile = " in the gl21 profile" if profile.max_lights == MAX_LIGHTS else ""
         raise SceneError(where, f"at most {profile.max_lights} lights are supported{in_profile}, not {len(data)}")
@@ -451,8 +455,11 @@ def _name(value: Any, where: str) -> str:
 
 def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     f = _Fields(data, where)
-    if ("primitive" in f.data) == ("file" in f.data):
-        raise SceneError(where, "must have exactly one of 'primitive' or 'file'")
+    # (with "gltf", "primitive" is the index of the glTF mesh's primitive)
+    if ("primitive" in f.data and "gltf" not in f.data) + ("file" in f.data) + ("gltf" in f.data) != 1:
+        raise SceneError(where, "must have exactly one of 'primitive', 'file' or 'gltf'")
+    if "gltf" in f.data:
+        return _gltf_mesh(f, base_dir)
     if "file" in f.data:
         path = f.take("file", _name)
         f.finish(["file"])
@@ -482,7 +489,28 @@ def _mesh(data: Any, where: str, base_dir: Path) -> MeshSource:
     return mesh
 
 
-def _built(mesh: FileMesh, where: str) -> FileMesh:
+def _gltf_mesh(f: _Fields, base_dir: Path) -> GltfPrimitive:
+    """``{"gltf": FILE, "mesh": M, "primitive": P, "matrix": [16 numbers, column-major]}``: one
+    primitive of a glTF file's mesh, placed by the matrix (default: the identity)."""
+    path = _resolve(base_dir, f.take("gltf", _name), f.path("gltf"))
+    mesh, primitive = f.take("mesh", _index), f.take("primitive", _index, 0)
+    matrix = f.take("matrix", lambda v, w: _numbers(v, w, (16,)), IDENTITY_MATRIX)
+    f.finish(["gltf", "mesh", "primitive", "matrix"])
+    if matrix[3::4] != (0.0, 0.0, 0.0, 1.0):
+        raise SceneError(f.path("matrix"), "must be affine: its last row (entries 3, 7, 11, 15) must be 0, 0, 0, 1")
+    return _built(GltfPrimitive(path, mesh, primitive, matrix), f.where)
+
+
+def _index(value: Any, where: str) -> int:
+    if type(value) is not int or value < 0:
+        raise SceneError(where, f"must be an integer >= 0, not {_brief(value)}")
+    return value
+
+
+M = TypeVar("M", FileMesh, GltfPrimitive)
+
+
+def _built(mesh: M, where: str) -> M:
     """A mesh file, read now (build_mesh keeps it), so that what is wrong in it is reported with its field."""
     try:
         build_mesh(mesh)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import SceneError
 from .geometry import (
     BYTES_PER_FILE_BYTE,
@@ -20,7 +22,7 @@ from .geometry import (
     build_mesh,
     primitive_counts,
 )
-from .model import FileMesh, MeshPart, MeshSource, PrimitiveMesh, Scene, base_mesh
+from .model import FileMesh, GltfPrimitive, MeshPart, MeshSource, PrimitiveMesh, Scene, base_mesh
 
 # Measured on this project's machine (llvmpipe, 2 shared cores, 960x540): a render plans and draws
 # an object in about 1 ms, llvmpipe rasterises about 5 M triangles a second, and check's oracle
@@ -44,8 +46,13 @@ class SceneSize:
     build_bytes: int
 
 
-def _build_bytes(source: PrimitiveMesh | FileMesh) -> int:
-    """The peak bytes of building ``source``, estimated as ``geometry`` bounds one mesh."""
+def _build_bytes(source: PrimitiveMesh | FileMesh | GltfPrimitive) -> int:
+    """The peak bytes of building ``source``, estimated as ``geometry`` bounds one mesh; a glTF
+    primitive's are its built arrays' (one file holds many primitives, each baked by its own node's
+    matrix, so the file's size bounds none of them; building reads only that primitive's accessors)."""
+    if isinstance(source, GltfPrimitive):
+        mesh = build_mesh(source)
+        return sum(a.nbytes for a in vars(mesh).values() if isinstance(a, np.ndarray))
     if isinstance(source, FileMesh):
         try:
             return source.path.stat().st_size * BYTES_PER_FILE_BYTE

@@ -36,7 +36,7 @@ import numpy as np
 
 from .. import __version__
 from ..geometry import build_mesh
-from ..model import FileMesh, Scene, Shading, TextureMap, base_mesh
+from ..model import FileMesh, GltfPrimitive, Scene, Shading, TextureMap, base_mesh
 from ..shaders import SHADER_PAIRS, read_shader
 from ..textures import load_texture
 from ..writing import write_atomically
@@ -136,7 +136,8 @@ def _code_texts() -> list[tuple[str, str]]:
 def measurement_key(scene: Scene, size: tuple[int, int], gl_renderer: str, light_epsilon: float) -> str:
     """The SHA-256 (hex) naming the measurement of ``scene`` at ``size`` on ``gl_renderer``.
 
-    Keyed on what the render reads once loaded, not on the files named: a mesh file's built arrays
+    Keyed on what the render reads once loaded, not on the files named: a mesh file's (or a glTF
+    primitive's) built arrays
     (``build_mesh``, as the renderer and the oracle get them) follow every file its loader resolved,
     and a map's texels (``load_texture``) its image. Raises what those raise for a bad file."""
     digest = hashlib.sha256()
@@ -150,7 +151,7 @@ def measurement_key(scene: Scene, size: tuple[int, int], gl_renderer: str, light
     }
     digest.update(json.dumps(header, sort_keys=True).encode() + b"\n")
     meshes = dict.fromkeys(base_mesh(obj.mesh) for obj in scene.objects)
-    for source in (mesh for mesh in meshes if isinstance(mesh, FileMesh)):
+    for source in (mesh for mesh in meshes if isinstance(mesh, FileMesh | GltfPrimitive)):
         mesh = build_mesh(source)
         for field in dataclasses.fields(mesh):
             value = getattr(mesh, field.name)
