@@ -13,6 +13,12 @@ import numpy as np
 
 from .verdict import LSB8, Report, Tolerance, format_values, to_rgba8
 
+# The largest share of the covered pixels a passing check may leave uncompared (undetermined): past
+# it, too little of the image was verified for a pass to mean anything. Ordinary scenes leave none
+# (the default scene and every example at 160x100: 0); 9 to 64 lights lying in a floor's plane
+# leave 12-19 % of it at 160x100, each pixel within reach of more switches than are enumerated.
+MAX_UNDETERMINED_SHARE = 0.05
+
 
 @dataclass(frozen=True)
 class OracleReport(Report):
@@ -49,12 +55,19 @@ class OracleReport(Report):
         return self.covered_pixels - self.undetermined_pixels
 
     @property
+    def undetermined_share(self) -> float:
+        """The share of the covered pixels left uncompared (0 with none covered)."""
+        return self.undetermined_pixels / self.covered_pixels if self.covered_pixels else 0.0
+
+    @property
     def passed(self) -> bool:
-        """Some pixel compared, no NaN/Inf, exact background, and at most
-        ``tolerance.allowed_bad_pixels`` pixels beyond their tolerance plus allowance, on each render."""
+        """Some pixel compared, at most MAX_UNDETERMINED_SHARE of them left out, no NaN/Inf, exact
+        background, and at most ``tolerance.allowed_bad_pixels`` pixels beyond their tolerance plus
+        allowance, on each render."""
         allowed = self.tolerance.allowed_bad_pixels
         return (
             self.compared_pixels > 0
+            and self.undetermined_share <= MAX_UNDETERMINED_SHARE
             and self.nan_count == 0
             and self.inf_count == 0
             and self.reference_nonfinite == 0
@@ -84,8 +97,9 @@ class OracleReport(Report):
             rows.append(("ambiguous pixels", f"{self.ambiguous_pixels}: within float32 reach of a switch (specular "
                                              "gate, spotlight cone), compared with the side the render took"))
         if self.undetermined_pixels:
-            rows.append(("undetermined pixels", f"{self.undetermined_pixels}: not compared, float32 cannot place "
-                                                "their samples (triangles too thin) or decide their switches"))
+            rows.append(("undetermined pixels", f"{self.undetermined_pixels} ({self.undetermined_share:.1%} of the "
+                                                "covered): not compared, float32 cannot place their samples "
+                                                "(triangles too thin) or decide their switches"))
         if tol.allowed_bad_pixels:
             rows.append(("allowed bad pixels", f"{tol.allowed_bad_pixels} per render"))
         if self.covered_pixels == 0:
@@ -93,6 +107,11 @@ class OracleReport(Report):
                                    "compared (check the camera, the transforms and the mesh coordinates)"))
         elif self.compared_pixels == 0:
             rows.append(("failed", "no covered pixel could be compared: every one is undetermined"))
+        elif self.undetermined_share > MAX_UNDETERMINED_SHARE:
+            rows.append(("failed", f"{self.undetermined_share:.1%} of the covered pixels are undetermined, more than "
+                                   f"the {MAX_UNDETERMINED_SHARE:.0%} a check may leave uncompared "
+                                   "(MAX_UNDETERMINED_SHARE): too little was verified; move lights off the "
+                                   "surfaces' planes, or render larger"))
         return rows
 
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from pygl_lighting import OracleReport, Report, Tolerance, compare_to_oracle
+from pygl_lighting.oracle_report import MAX_UNDETERMINED_SHARE
 from pygl_lighting.verdict import LSB8, to_rgba8
 
 H, W = 6, 8
@@ -68,6 +69,21 @@ def test_allowed_bad_pixels_counts_on_each_render():
     assert report.passed and report.pixels_beyond_allowance == 1 and report.rgba8_pixels_beyond_allowance == 1
     render[2, 4, 0] += 1e-3
     assert not compare_to_oracle(render, reference, ids, BACKGROUND, rgba8, tolerance=one).passed
+
+
+def test_a_check_that_leaves_too_many_pixels_uncompared_fails_and_says_so():
+    """Covered pixels left undetermined are not verified: past MAX_UNDETERMINED_SHARE of them a
+    check fails, whatever the others show (40 pixels covered: 2 left out is 5 %, 3 is 7.5 %)."""
+    reference, ids, render = scene_images()
+    assert MAX_UNDETERMINED_SHARE == 0.05 and (ids[..., 0] > 0).sum() == 40
+    undetermined = np.zeros((H, W), bool)
+    undetermined[1, :2] = True
+    report = compare_to_oracle(render, reference, ids, BACKGROUND, undetermined=undetermined)
+    assert report.passed and report.undetermined_share == 0.05
+    undetermined[1, 2] = True
+    report = compare_to_oracle(render, reference, ids, BACKGROUND, undetermined=undetermined)
+    assert not report.passed and report.undetermined_share == 0.075
+    assert "7.5% of the covered pixels are undetermined, more than the 5%" in report.format()
 
 
 def test_nan_fails_whatever_the_allowed_bad_pixels():
