@@ -18,6 +18,9 @@ Measured (run as ``.venv/bin/python benchmarks/many_lights.py [--size 1920x1080]
    per second counting the lights it evaluates (those ``oracle._reaching`` keeps per batch).
 
 With ``--picture`` it writes the render beside a map of the light list length at each pixel.
+With ``--family N`` it runs only section 1, on the first N scenes of the generated many-light
+family (``lamp_scenes.family_scene``: directional, point and spot lights mixed), one scene at a
+time, and reports each scene's ratios, their geometric mean and the worst.
 """
 
 from __future__ import annotations
@@ -33,16 +36,17 @@ from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+from lamp_scenes import family_scene  # noqa: E402
 
 from pygl_lighting.arguments import parse_size  # noqa: E402
 from pygl_lighting.bench.timing import FrameStats, interleave, time_frames  # noqa: E402
-from pygl_lighting.clusters import ClusterLists  # noqa: E402
+from pygl_lighting.clusters import ClusterLists, list_sizes  # noqa: E402
 from pygl_lighting.geometry import build_mesh  # noqa: E402
 from pygl_lighting.gl import Renderer, create_context  # noqa: E402
 from pygl_lighting.interface import ClusterGrid  # noqa: E402
 from pygl_lighting.oracle import _reaching, interpolate, reference_image  # noqa: E402
 from pygl_lighting.plan import DrawItem, RenderPlan, plan_render  # noqa: E402
-from pygl_lighting.scene_file import load_scene  # noqa: E402
+from pygl_lighting.scene_file import load_scene, parse_scene  # noqa: E402
 
 SCENE = Path(__file__).resolve().parent / "scenes" / "lights_1024.json"
 
@@ -56,6 +60,7 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--oracle-size", type=parse_size, default=(480, 270), metavar="WxH",
                         help="image size of the oracle's run (default 480x270)")
     parser.add_argument("--picture", type=Path, help="write the render and its light-list map to this PNG")
+    parser.add_argument("--family", type=int, metavar="N", help="time the first N scenes of the generated family")
     return parser.parse_args()
 
 
@@ -83,7 +88,7 @@ def list_lengths(plan: RenderPlan, ids: np.ndarray, depth: np.ndarray) -> np.nda
         with np.errstate(divide="ignore", invalid="ignore"):
             s = np.clip(np.floor(scale * np.log(np.maximum(depth, 1e-30) / z0)), 0, slices - 1).astype(int)
         cluster = (s * ny + ty) * nx + tx
-        sizes = np.diff(lists.entries[:nx * ny * slices + 1])
+        sizes = list_sizes(lists.entries, nx * ny * slices)
         lengths[mine] = sizes[cluster[mine]]
     return lengths
 
@@ -96,7 +101,7 @@ def vertex_list_lengths(plan: RenderPlan) -> np.ndarray:
         if item.light_list is None:
             lengths.append(np.full(len(build_mesh(item.mesh).positions), item.variant.num_lights))
         else:
-            lengths.append(np.diff(item.light_list[:item.light_list[0]]))  # entries 0..n: the n lists' offsets
+            lengths.append(list_sizes(item.light_list, len(build_mesh(item.mesh).positions)))
     return np.concatenate(lengths)
 
 
@@ -170,11 +175,9 @@ def block_against_texture(renderer: Renderer, args: argparse.Namespace) -> None:
                   f"{texture.wall.median / block.wall.median:.2f}, {texture.cpu.median / block.cpu.median:.2f} |")
 
 
-def main() -> None:
-    args = parse_args()
-    scene = load_scene(SCENE)
-    ctx = create_context()
-    renderer = Renderer(ctx)
+def every_against_strongest(renderer: Renderer, scene, args: argparse.Namespace
+                            ) -> tuple[dict[str, RenderPlan], dict[str, float], dict[str, FrameStats]]:
+    """Section 1 on ``scene``: the plans, the seconds each shading's planning took, the frame statistics."""
     plans, planned = {}, {}
     for shading in ("fragment", "vertex"):
         shaded = replace(scene, shading=shading)
@@ -182,8 +185,44 @@ def main() -> None:
         plans[f"per {shading}, every light"] = plan_render(shaded, args.size)
         planned[shading] = time.perf_counter() - start
         plans[f"per {shading}, 8 strongest per object"] = plan_render(shaded, args.size, strongest=8)
+    return plans, planned, timed(renderer, plans, args)
 
-    stats = timed(renderer, plans, args)
+
+def family(renderer: Renderer, args: argparse.Namespace) -> None:
+    """Section 1 on the generated family: a row a scene, then the geometric mean and the worst."""
+    print(f"generated family at {args.size[0]}x{args.size[1]}, {args.rounds} rounds x {args.frames} frames; "
+          "every light / 8 strongest per object (wall, cpu)")
+    print("| scene | lights (directional, point, spot) | per fragment | per vertex | planning s (fragment, vertex) |")
+    print("|---|---|---|---|---|")
+    ratios: dict[str, list[tuple[float, float]]] = {"fragment": [], "vertex": []}
+    for seed in range(args.family):
+        scene = parse_scene(family_scene(seed))
+        _, planned, stats = every_against_strongest(renderer, scene, args)
+        cells = []
+        for shading, found in ratios.items():
+            every, strongest = stats[f"per {shading}, every light"], stats[f"per {shading}, 8 strongest per object"]
+            found.append((every.wall.median / strongest.wall.median, every.cpu.median / strongest.cpu.median))
+            cells.append(f"{found[-1][0]:.2f}, {found[-1][1]:.2f}")
+        spots = sum(l.is_spot for l in scene.lights)
+        points = sum(l.type == "positional" for l in scene.lights) - spots
+        print(f"| {seed} | {len(scene.lights)} ({len(scene.lights) - points - spots}, {points}, {spots}) | "
+              f"{cells[0]} | {cells[1]} | {planned['fragment']:.1f}, {planned['vertex']:.1f} |")
+    for shading, found in ratios.items():
+        wall, cpu = np.array(found).T
+        print(f"per {shading}: geometric mean {np.exp(np.log(wall).mean()):.2f}, {np.exp(np.log(cpu).mean()):.2f}; "
+              f"worst {wall.max():.2f}, {cpu.max():.2f} (wall, cpu)")
+
+
+def main() -> None:
+    args = parse_args()
+    scene = load_scene(SCENE)
+    ctx = create_context()
+    renderer = Renderer(ctx)
+    if args.family:
+        family(renderer, args)
+        renderer.release()
+        return
+    plans, planned, stats = every_against_strongest(renderer, scene, args)
     print(f"{SCENE.name} at {args.size[0]}x{args.size[1]}, {args.rounds} rounds x {args.frames} frames, "
           f"GL renderer {ctx.info['GL_RENDERER']}; planning the lists took "
           + ", ".join(f"{seconds:.2f} s per {shading}" for shading, seconds in planned.items()))

@@ -16,6 +16,12 @@ the object's bounding sphere, whichever is farther). The fragment shader finds i
 ``gl_FragCoord`` and its interpolated eye-space depth: the boxes are widened by ``_MARGIN``
 (relative) so that float32 rounding at a boundary cannot put a point in a cluster whose box does
 not hold it.
+
+The entries: a pair (first, end) per list, so that lists alike are stored once (every light that
+reaches everywhere makes every list the same), then the distinct lists. Past the light-list
+texture's MAX_LIST_ENTRIES they fall back to coarser lists that still hold every light the
+finer ones do: each block's candidates, then every light of the object; only the pairs
+themselves can be too many (``RenderError``, up front).
 """
 
 from __future__ import annotations
@@ -38,8 +44,9 @@ from .culling import (
     light_strengths,
     spot_maxima,
 )
+from .errors import RenderError
 from .geometry import build_mesh
-from .interface import ClusterGrid
+from .interface import LIST_HEADER, MAX_LIST_ENTRIES, ClusterGrid
 from .model import Camera, Light, Scene, SceneObject
 from .transforms import model_matrix, transform_points
 
@@ -53,7 +60,7 @@ BLOCK = 8  # tiles a side of the blocks whose lights are chosen first (see clust
 @dataclass(frozen=True)
 class ClusterLists:
     """The clusters of one per-fragment draw and their light lists: ``grid`` (the shader's
-    uniforms) and ``entries``, the R32I contents of ``u_light_list`` (offsets, then light indices)."""
+    uniforms) and ``entries``, the R32I contents of ``u_light_list`` (``light_list_entries``)."""
 
     grid: ClusterGrid
     entries: np.ndarray
@@ -65,14 +72,50 @@ class ClusterLists:
 
 def list_of(entries: np.ndarray, index: int) -> np.ndarray:
     """The light indices of list ``index`` of light list ``entries``."""
-    return entries[entries[index]:entries[index + 1]]
+    first, end = entries[LIST_HEADER * index:LIST_HEADER * index + 2]
+    return entries[first:end]
+
+
+def list_sizes(entries: np.ndarray, count: int) -> np.ndarray:
+    """The lengths of the first ``count`` lists of light list ``entries``."""
+    pairs = entries[:LIST_HEADER * count].reshape(count, LIST_HEADER)
+    sizes: np.ndarray = pairs[:, 1] - pairs[:, 0]
+    return sizes
 
 
 def light_list_entries(lists: list[np.ndarray]) -> np.ndarray:
-    """``u_light_list``'s entries for ``lists`` of light indices: n + 1 offsets, then the lists."""
-    sizes = np.array([len(l) for l in lists], np.int64)
-    offsets = len(lists) + 1 + np.concatenate([[0], np.cumsum(sizes)])
-    return np.concatenate([offsets, *lists]).astype(np.int32)
+    """``u_light_list``'s entries for ``lists`` of light indices: a pair (first entry, end) per
+    list, then the distinct lists, each once."""
+    return _ListTable(len(lists)).filled(lists)
+
+
+class _ListTable:
+    """Light list entries being built: ``boxes`` pairs, each pointing at a distinct list."""
+
+    def __init__(self, boxes: int) -> None:
+        self.pairs = np.zeros((boxes, LIST_HEADER), np.int64)
+        self.lists: list[np.ndarray] = []
+        self.size = LIST_HEADER * boxes  # entries so far
+        self._at: dict[bytes, tuple[int, int]] = {}
+
+    def set(self, boxes: np.ndarray | int, lights: np.ndarray) -> None:
+        """Box or boxes ``boxes`` read the list ``lights`` (stored unless an equal one is)."""
+        key = lights.astype(np.int32).tobytes()
+        at = self._at.get(key)
+        if at is None:
+            at = self._at[key] = (self.size, self.size + len(lights))
+            self.lists.append(lights)
+            self.size += len(lights)
+        self.pairs[boxes] = at
+
+    def filled(self, lists: list[np.ndarray]) -> np.ndarray:
+        """The entries with box i reading ``lists[i]``."""
+        for box, lights in enumerate(lists):
+            self.set(box, lights)
+        return self.entries()
+
+    def entries(self) -> np.ndarray:
+        return np.concatenate([self.pairs.ravel(), *self.lists]).astype(np.int32)
 
 
 def depth_range(camera: Camera, obj: SceneObject, view: np.ndarray) -> tuple[float, float]:
@@ -133,7 +176,7 @@ def cluster_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], ind
         j, i = np.meshgrid(np.arange(by, min(by + BLOCK, ny)), np.arange(bx, min(bx + BLOCK, nx)), indexing="ij")
         block = ((s * ny + j) * nx + i).ravel()
         blocks.append(block[meets[block]])
-    return ClusterLists(grid, _lists(bound, lo, hi, blocks, indices, epsilon))
+    return ClusterLists(grid, _lists(bound, lo, hi, blocks, indices, epsilon, f"object {obj.name!r}'s clusters"))
 
 
 def vertex_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indices: np.ndarray,
@@ -151,11 +194,12 @@ def vertex_lists(scene: Scene, obj: SceneObject, lights: tuple[Light, ...], indi
     key = (cube[:, 2] * side + cube[:, 1]) * side + cube[:, 0]
     order = np.argsort(key, kind="stable")
     blocks = np.split(order, np.flatnonzero(np.diff(key[order])) + 1)
-    return _lists(_Bound(scene, obj, lights, view), points, points, blocks, indices, epsilon)
+    return _lists(_Bound(scene, obj, lights, view), points, points, blocks, indices, epsilon,
+                  f"object {obj.name!r}'s vertices")
 
 
 def _lists(bound: _Bound, lo: np.ndarray, hi: np.ndarray, blocks: Iterable[np.ndarray], indices: np.ndarray,
-           epsilon: float) -> np.ndarray:
+           epsilon: float, what: str) -> np.ndarray:
     """The light list entries of the boxes (lo, hi): each box of ``blocks`` leaves out lights whose
     bounds there are each at most ``epsilon`` and sum to at most MANY_LIGHTS_TAIL, weakest first
     (``epsilon`` 0 keeps every light everywhere); a box in no block gets an empty list.
@@ -163,21 +207,33 @@ def _lists(bound: _Bound, lo: np.ndarray, hi: np.ndarray, blocks: Iterable[np.nd
     Two steps, each with half the tail: each of ``blocks`` (box indices) keeps the lights that the
     box around it does not let skip, and each of its boxes skips from those. A light skipped by the
     block is bounded at each of its boxes by its bound over the block, so each box's skipped lights
-    still sum to at most MANY_LIGHTS_TAIL."""
-    lists: list[np.ndarray] = [_EMPTY] * len(lo)
+    still sum to at most MANY_LIGHTS_TAIL. Past MAX_LIST_ENTRIES each box reads its block's list
+    (the first step's), and past that too every one of ``indices`` (``what`` names the boxes in
+    the error where even the pairs are too many)."""
+    boxes = len(lo)
+    if LIST_HEADER * boxes + len(indices) > MAX_LIST_ENTRIES:
+        raise RenderError(f"{what}: {boxes} light lists need {LIST_HEADER * boxes + len(indices)} entries at "
+                          f"least, more than the light-list texture's {MAX_LIST_ENTRIES} (a smaller mesh or size)")
+    fine, coarse = _ListTable(boxes), _ListTable(boxes)
     budget = MANY_LIGHTS_TAIL / 2.0 if epsilon > 0.0 else 0.0
     for block in blocks:
         if not len(block):
             continue
         block_lo, block_hi = lo[block].min(axis=0), hi[block].max(axis=0)
         candidates = np.flatnonzero(kept_lights(bound(block_lo[None], block_hi[None])[0], budget, epsilon))
+        coarse.set(block, indices[candidates])
+        if (bound.least(block_lo, block_hi, candidates) > epsilon).all():
+            fine.set(block, indices[candidates])  # no box of the block can leave any out: none is at most epsilon
+            continue
         kept = kept_lights(bound(lo[block], hi[block], candidates), budget, epsilon)
         for box, keep in zip(block, kept):
-            lists[box] = indices[candidates[keep]]
-    return light_list_entries(lists)
-
-
-_EMPTY = np.zeros(0, np.int64)
+            fine.set(box, indices[candidates[keep]])
+    for table in (fine, coarse):
+        if table.size <= MAX_LIST_ENTRIES:
+            return table.entries()
+    every = _ListTable(boxes)
+    every.set(np.arange(boxes), indices)
+    return every.entries()
 
 
 def _box_distance(lo: np.ndarray, hi: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -216,3 +272,14 @@ class _Bound:
                                 np.linalg.norm(hi - lo, axis=1) / 2.0)
             strength = self.strength[which] * np.minimum(self.object_cones[which], cones)
         return contribution_bounds(strength, self.positional[which], attenuation)
+
+    def least(self, lo: np.ndarray, hi: np.ndarray, which: np.ndarray) -> np.ndarray:
+        """Lower bounds (lights,) of the bounds of the lights ``which`` over any box inside the box
+        (lo, hi) (each (3,)): at its farthest point from each light (a box inside is nearer, and a
+        bound falls with distance), 0 for a spotlight (the cone over a smaller box may be smaller)."""
+        far = np.linalg.norm(np.maximum(np.abs(self.eye[which] - lo), np.abs(self.eye[which] - hi)), axis=1)
+        attenuation = attenuation_maxima(self.scene, self.attenuations[which],
+                                         np.maximum(far, self.object_distance[which]))
+        least = contribution_bounds(self.strength[which] * self.object_cones[which], self.positional[which],
+                                    attenuation)
+        return np.where(self.spots[which], 0.0, least)

@@ -261,7 +261,12 @@ LIGHT_TEXTURE_LAYOUT: tuple[tuple[str, str, str, str], ...] = (
     ("spotDirection.x", "spotDirection.y", "spotDirection.z", "spotExponent"),
 )
 DIRECTIONAL_MARK = 2.0  # texel 0's w of a directional light (pgl_light_list.glsl's PGL_DIRECTIONAL_MARK)
-LIST_ROW = 1024  # entries a row of the light lists (GL 3.3 guarantees 1024-texel rows)
+# The light lists (pgl_light_list.glsl's PGL_LIST_ROW): rows of 16384 entries, GL 4.1's least
+# GL_MAX_TEXTURE_SIZE (llvmpipe's too), so that up to 16384 rows hold 16384^2 entries; lists of
+# at most one row make a texture only as wide as they are (GL 3.3 guarantees 1024 texels).
+LIST_ROW = 16384
+MAX_LIST_ENTRIES = LIST_ROW * LIST_ROW
+LIST_HEADER = 2  # entries a list's pair takes: its first entry and its end
 
 
 def _per_fragment_texture(variant: ShaderVariant) -> bool:

@@ -27,14 +27,15 @@ def lamp_grid(count: int, span: float, height: float, quadratic: float, seed: in
     return tuple(lights)
 
 
-def lamp_grid_scene(count: int, span: float = 4.0, quadratic: float = 40.0, **changes) -> Scene:
-    """A ground and three spheres under ``count`` lamps, seen from above and in front."""
+def lamp_grid_scene(count: int, span: float = 4.0, quadratic: float = 40.0, divisions: int = 16, **changes) -> Scene:
+    """A ground (a plane of ``divisions`` squares a side) and three spheres under ``count`` lamps,
+    seen from above and in front."""
     from dataclasses import replace
 
     scene = Scene(
         camera=Camera(eye=(0.0, 4.0, 7.0), target=(0.0, 0.0, 0.0), fov_y_deg=50.0, near=0.5, far=30.0),
         lights=lamp_grid(count, span, 0.4, quadratic),
-        objects=(SceneObject("ground", PrimitiveMesh("plane", (("divisions", 16.0), ("size", 2.0 * span + 2.0))),
+        objects=(SceneObject("ground", PrimitiveMesh("plane", (("divisions", float(divisions)), ("size", 2.0 * span + 2.0))),
                              material=GROUND),
                  *(SceneObject(f"ball_{i}", PrimitiveMesh("sphere", (("rings", 16.0), ("segments", 32.0))),
                                Transform((x, 0.35, z), (0.0, 0.0, 0.0), (0.35, 0.35, 0.35)), BALL)
@@ -43,3 +44,10 @@ def lamp_grid_scene(count: int, span: float = 4.0, quadratic: float = 40.0, **ch
         background=(0.0, 0.0, 0.0, 1.0),
     )
     return replace(scene, **changes)
+
+
+def lamps_everywhere_scene(**changes) -> Scene:
+    """1024 lamps whose 1/d^2 tails reach the whole ground: at a ground point the lamps beyond the
+    8 strongest still add several LSB, so no list may cut any; the ground is a plane of 128
+    squares a side (16641 vertices)."""
+    return lamp_grid_scene(1024, quadratic=40.0, divisions=128, **changes)

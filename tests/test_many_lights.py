@@ -15,6 +15,7 @@ from pygl_lighting.clusters import (
     cluster_lists,
     light_list_entries,
     list_of,
+    list_sizes,
     vertex_lists,
 )
 from pygl_lighting.culling import (
@@ -32,6 +33,7 @@ from pygl_lighting.interface import (
     LIGHT_TEXELS,
     LIGHT_TEXTURE_LAYOUT,
     LIST_ROW,
+    MAX_LIST_ENTRIES,
     ClusterGrid,
     defines,
 )
@@ -41,9 +43,9 @@ from pygl_lighting.plan import plan_render
 from pygl_lighting.shaders import SOURCE_DIR, shader_dir
 from pygl_lighting.transforms import model_matrix, transform_points, view_matrix
 from pygl_lighting.variant import active_lights
-from pygl_lighting.verify import check_scene
+from pygl_lighting.verify import check_scene, judge
 
-from .many_lights import lamp_grid_scene
+from .many_lights import lamp_grid_scene, lamps_everywhere_scene
 
 SIZE = (80, 60)
 # Lamps that reach a grid cell or two above the epsilon (about 2 units: each cluster keeps a few),
@@ -155,6 +157,13 @@ def test_dropping_one_light_from_one_cluster_fails_check(renderer):
     assert np.abs(renderer.render_plan(broken_plan).color - reference).max() > 1e-3
 
 
+def _boxes(item) -> int:
+    """How many lists a draw item's light list entries hold: one a vertex, or one a cluster."""
+    if item.variant.shading == "vertex":
+        return len(build_mesh(item.mesh).positions)
+    return int(np.prod(_grid(item).counts))
+
+
 def _grid(item) -> ClusterGrid:
     """The cluster grid a draw item's uniforms carry."""
     values = dict(item.uniforms)
@@ -165,8 +174,8 @@ def test_the_light_texture_layout_is_the_shaders():
     text = (shader_dir() / SOURCE_DIR / "pgl_light_list.glsl").read_text()
     defined = dict(re.findall(r"^#define (PGL_\w+) (\d+)$", text, re.M))
     assert defined == {"PGL_LIGHT_TEXELS": str(LIGHT_TEXELS), "PGL_LIGHT_ROW": str(LIGHT_ROW),
-                       "PGL_LIST_ROW": str(LIST_ROW), "PGL_LIGHTS_PER_ROW_LOG2": "6", "PGL_LIST_ROW_LOG2": "10"}
-    assert LIGHT_ROW == LIGHT_TEXELS * 2**6 and LIST_ROW == 2**10
+                       "PGL_LIST_ROW": str(LIST_ROW), "PGL_LIGHTS_PER_ROW_LOG2": "6", "PGL_LIST_ROW_LOG2": "14"}
+    assert LIGHT_ROW == LIGHT_TEXELS * 2**6 and LIST_ROW == 2**14
     assert len(LIGHT_TEXTURE_LAYOUT) == LIGHT_TEXELS
     assert re.search(r"^#define PGL_DIRECTIONAL_MARK (\S+)$", text, re.M).group(1) == str(DIRECTIONAL_MARK)
 
@@ -189,7 +198,7 @@ def test_each_vertex_list_cuts_only_lights_below_epsilon_at_its_vertex():
     lights = active_lights(scene, ground)
     entries = vertex_lists(scene, ground, lights, np.arange(len(lights)), view, LIGHT_EPSILON)
     positions = transform_points(model_matrix(ground.transform), build_mesh(ground.mesh).positions)
-    assert entries[0] == len(positions) + 1  # one list per vertex
+    assert entries[:2 * len(positions):2].min() == 2 * len(positions)  # a pair per vertex, then the lists
     at = np.array([l.vector for l in lights])
     strength = light_strengths(scene, ground, lights)
     sizes = []
@@ -280,16 +289,84 @@ def test_spotlights_pass_check_and_their_cones_cut_the_lists(renderer, shading):
     scene = replace(lamp_grid_scene(9), lights=spots, shading=shading)
     check = check_scene(renderer, scene, SIZE)
     assert check.report.passed, check.report
-    with_cones = next(item for item in renderer.last_plan.items if item.name == "ground").light_list
     points = replace(scene, lights=tuple(replace(l, spot_cutoff_deg=180.0) for l in spots))
-    without = next(item for item in plan_render(points, SIZE).items if item.name == "ground").light_list
-    assert with_cones is not None and without is not None and len(with_cones) < 0.25 * len(without)
+    with_cones, without = (next(item for item in plan.items if item.name == "ground")
+                           for plan in (renderer.last_plan, plan_render(points, SIZE)))
+    held = [list_sizes(item.light_list, _boxes(item)).sum() for item in (with_cones, without)]
+    assert held[0] < 0.25 * held[1]  # the lights the lists hold, in all
 
 
-def test_light_lists_past_the_largest_texture_are_a_clear_error(renderer):
-    """1024 lamps reaching every cluster at 640x360: about 30 M list entries, more rows than the
-    driver's largest texture: an error naming what, not a render that reads nothing."""
+def _sampled_check(renderer, scene, size, every: int):
+    """check on every ``every``-th pixel (row-major) of a render at ``size``: the other pixels
+    are set to the background in the renders and the coverage, so the oracle shades only the
+    sampled ones (a full check of 1024 lights at 640x360 takes the oracle half a minute)."""
+    frame, frame8 = renderer.render(scene, size, "f4", ids=True), renderer.render(scene, size, "f1")
+    sampled = (np.arange(size[0] * size[1]) % every == 0).reshape(size[1], size[0], 1)
+    ids = np.where(sampled, frame.ids, 0)
+    color = np.where(sampled, frame.color, np.float32(scene.background))
+    color8 = np.where(sampled, frame8.color, np.round(np.array(scene.background) * 255).astype(np.uint8))
+    return judge(scene, color, color8, ids, reference_image(scene, ids)), frame
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+def test_1024_lamps_reaching_everywhere_render_and_check(renderer, shading):
+    """Every list holds all 1024 lamps, one a vertex of the 16641 (17 M entries as one list each,
+    past the 16384 rows of 1024 entries these lists had): lists alike are stored once, and the
+    render is the oracle's on a sample of its pixels."""
+    scene = lamps_everywhere_scene(shading=shading)
+    report, frame = _sampled_check(renderer, scene, (160, 90), every=7)
+    assert report.passed, report
+    ground = next(item for item in renderer.last_plan.items if item.name == "ground")
+    assert len(ground.light_list) == 2 * _boxes(ground) + 1024  # a pair a cluster or vertex, then the one list
+    assert frame.color[..., :3].max() > 0.5
+
+
+def test_1024_lamps_reaching_everywhere_fit_the_texture_at_640x360():
+    """The issue's size: 25.6 k clusters of all 1024 lamps were 26 M entries, 25651 rows of 1024
+    (past GL_MAX_TEXTURE_SIZE, refused); now their pairs and one list."""
+    plan = plan_render(lamps_everywhere_scene(), (640, 360))
+    for item in plan.items:
+        assert len(item.light_list) == 2 * _boxes(item) + 1024 <= MAX_LIST_ENTRIES, item.name
+
+
+def test_no_lamp_of_the_scene_reaching_everywhere_may_be_cut(renderer):
+    """Its 8 strongest lamps alone are far off (the lamps beyond add more than 4 LSB)."""
+    scene = lamps_everywhere_scene()
+    every, strongest = (renderer.render_plan(plan_render(scene, SIZE, strongest=n)).color for n in (None, 8))
+    assert np.abs(every - strongest)[..., :3].max() > 4 / 255
+
+
+def test_light_lists_alike_share_their_entries():
+    entries = light_list_entries([np.array([3, 5]), np.array([], np.int64), np.array([3, 5]), np.array([7])])
+    assert [list(list_of(entries, i)) for i in range(4)] == [[3, 5], [], [3, 5], [7]]
+    assert len(entries) == 2 * 4 + 3 and list(list_sizes(entries, 4)) == [2, 0, 2, 1]
+
+
+@pytest.mark.parametrize("shading", ["fragment", "vertex"])
+def test_lists_past_the_texture_fall_back_to_coarser_ones_that_pass_check(renderer, monkeypatch, shading):
+    """With room for fewer entries than the finest lists take, each box reads its block's list
+    (a superset), then every light; both pass check, and pairs beyond the room are an error
+    naming the numbers."""
+    from pygl_lighting import clusters
     from pygl_lighting.errors import RenderError
 
-    with pytest.raises(RenderError, match=r"light lists need a 1024x.* texture, more than this GL's"):
-        renderer.render(lamp_grid_scene(1024, quadratic=GENTLE), (640, 360))
+    scene = lamp_grid_scene(64, quadratic=STEEP, shading=shading)
+    scene = replace(scene, objects=scene.objects[:1])  # the ground alone: the room is each object's
+
+    def ground_list(room: int) -> tuple[np.ndarray, int]:
+        monkeypatch.setattr(clusters, "MAX_LIST_ENTRIES", room)
+        check = check_scene(renderer, scene, SIZE)
+        assert check.report.passed, (room, check.report)
+        ground = next(item for item in renderer.last_plan.items if item.name == "ground")
+        return ground.light_list, _boxes(ground)
+
+    finest, boxes = ground_list(10**9)
+    coarse, _ = ground_list(len(finest) - 1)
+    every, _ = ground_list(len(coarse) - 1)
+    assert len(every) == 2 * boxes + 64 < len(coarse) < len(finest)
+    for i in range(boxes):
+        assert set(list_of(finest, i)) <= set(list_of(coarse, i)) <= set(range(64))
+    monkeypatch.setattr(clusters, "MAX_LIST_ENTRIES", 2 * boxes + 63)
+    with pytest.raises(RenderError, match=rf"object 'ground''s \w+: {boxes} light lists need {2 * boxes + 64} "
+                                          rf"entries at least, more than the light-list texture's {2 * boxes + 63}"):
+        renderer.render(scene, SIZE)

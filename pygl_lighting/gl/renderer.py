@@ -296,8 +296,7 @@ class Renderer:
         if max(rows, width) > largest:  # the driver would not say so: the draw would read nothing
             what = "the light texture" if key is None else f"object {key}'s light lists"
             raise RenderError(f"{what} need a {width}x{rows} texture, more than this GL's "
-                              f"{largest} (GL_MAX_TEXTURE_SIZE): too many lights reach too many clusters "
-                              "(fewer or weaker lights, narrower spotlights or a smaller size)")
+                              f"{largest} (GL_MAX_TEXTURE_SIZE; the light lists' rows are {LIST_ROW} wide)")
         try:
             texture = self.ctx.texture((width, rows), components, np.ascontiguousarray(texels), dtype=dtype)
         except moderngl.Error as exc:
@@ -408,7 +407,10 @@ class Renderer:
 
 
 def _rows(entries: np.ndarray) -> np.ndarray:
-    """Light list ``entries`` as the rows (rows, LIST_ROW, 1) of ``u_light_list``, the last filled up."""
+    """Light list ``entries`` as the rows (rows, LIST_ROW, 1) of ``u_light_list``, the last filled
+    up; entries that fit one row make one row of their own length."""
+    if len(entries) <= LIST_ROW:
+        return entries.reshape(1, len(entries), 1)
     rows = -(-len(entries) // LIST_ROW)
     return np.concatenate([entries, np.zeros(rows * LIST_ROW - len(entries), np.int32)]).reshape(rows, LIST_ROW, 1)
 

@@ -256,8 +256,8 @@ layout(std140) uniform pgl_LightBlock {
 //       light needs only the first four (interface.LIGHT_TEXTURE_LAYOUT); light i's texel j at
 //       texel index t = PGL_LIGHT_TEXELS * i + j, (t % PGL_LIGHT_ROW, t / PGL_LIGHT_ROW)
 //   isampler2D u_light_list     R32I, entry e at (e % PGL_LIST_ROW, e / PGL_LIST_ROW):
-//       entries 0..n are the offsets of n lists (list c holds the entries offset[c]..offset[c+1]),
-//       then the lists' light indices. Per fragment (PGL_LIGHT_CLUSTERS) there is one per cluster
+//       entries 2c and 2c + 1 are list c's first entry and its end (lists alike share their
+//       entries), then the lists' light indices. Per fragment (PGL_LIGHT_CLUSTERS) there is one per cluster
 //       of the view: a screen tile of u_light_tile_size pixels square times a slice of eye-space
 //       depth; u_light_clusters holds the counts (tiles across, tiles up, depth slices) and
 //       u_light_depths = (z0, s) with slice floor(s * log(depth / z0)). Per vertex there is one
@@ -270,7 +270,7 @@ layout(std140) uniform pgl_LightBlock {
 #define PGL_LIGHT_TEXELS 5
 #define PGL_LIGHT_ROW 320
 #define PGL_DIRECTIONAL_MARK 2.0
-#define PGL_LIST_ROW 1024
+#define PGL_LIST_ROW 16384
 
 uniform sampler2D u_light_texture;
 uniform isampler2D u_light_list;
@@ -283,7 +283,7 @@ uniform vec2 u_light_depths;
 // Rows of powers of two, so that the texel coordinates are masks and shifts, not divisions.
 #define PGL_LIGHTS_PER_ROW (PGL_LIGHT_ROW / PGL_LIGHT_TEXELS)
 #define PGL_LIGHTS_PER_ROW_LOG2 6
-#define PGL_LIST_ROW_LOG2 10
+#define PGL_LIST_ROW_LOG2 14
 
 /// Entry ``e`` of the light lists.
 int pgl_list_entry(int e)
@@ -335,9 +335,9 @@ ivec2 pgl_light_range(vec3 P)
     int slice = int(floor(u_light_depths.y * log(max(-P.z, 1e-30) / u_light_depths.x)));
     slice = clamp(slice, 0, u_light_clusters.z - 1);
     int cluster = (slice * u_light_clusters.y + tile.y) * u_light_clusters.x + tile.x;
-    return ivec2(pgl_list_entry(cluster), pgl_list_entry(cluster + 1));
+    return ivec2(pgl_list_entry(2 * cluster), pgl_list_entry(2 * cluster + 1));
 #else
-    return ivec2(pgl_list_entry(gl_VertexID), pgl_list_entry(gl_VertexID + 1));
+    return ivec2(pgl_list_entry(2 * gl_VertexID), pgl_list_entry(2 * gl_VertexID + 1));
 #endif
 }
 #endif
