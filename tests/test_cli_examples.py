@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pygl_lighting.cli import main
@@ -37,7 +38,7 @@ def test_the_examples_read_only_files_beside_them():
         for name in files_named(json.loads(scene_file.read_text(encoding="utf-8"))):
             assert Path(name).name == name and (REPO / "examples" / name).is_file(), (scene_file.name, name)
             named.add(name)
-    assert named == {"checker.png", "coloured_sphere.ply"}
+    assert named == {"checker.png", "coloured_sphere.ply", "lace.png"}
 
 
 def test_copies_every_example_and_the_files_they_read(tmp_path, capsys):
@@ -88,3 +89,16 @@ def test_output_is_required(capsys):
         main(["examples"])
     assert info.value.code == 2
     assert "-o/--output" in capsys.readouterr().err
+
+
+def test_the_example_lace_map_is_what_the_test_assets_make(tmp_path):
+    """examples/lace.png (gl21_two_sided.json's modulating map: texels with alpha below 1, so that
+    a texture environment modulating RGB only fails check) was written by tests/assets.py."""
+    from PIL import Image
+
+    from . import assets
+
+    made = assets.checker_image(tmp_path / "lace.png", 4, 4, (240, 232, 214, 255), (150, 70, 40, 96))
+    with Image.open(made) as ours, Image.open(REPO / "examples" / "lace.png") as shipped:
+        assert shipped.mode == "RGBA" and np.array_equal(np.asarray(ours), np.asarray(shipped))
+        assert np.asarray(shipped)[..., 3].min() < 255

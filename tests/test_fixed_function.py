@@ -46,6 +46,7 @@ SCENES = {
     "directional and point lights": _scene(),
     "local viewer": _scene(local_viewer=True),
     "spotlights": None,  # examples/gl21_spotlights.json
+    "two-sided open surfaces, texture alpha": None,  # examples/gl21_two_sided.json
     "two-sided, seen from below": _scene(
         two_sided=True, camera={"eye": [0.3, -3.0, 2.0], "target": [0, -1, 0], "near": 0.5, "far": 20},
         lights=[{"type": "positional", "position": [0.5, -2.0, 1.0], "attenuation": [1, 0, 0.05],
@@ -87,9 +88,12 @@ SCENES |= {
 }
 
 
+EXAMPLE_FILES = {"spotlights": "gl21_spotlights.json", "two-sided open surfaces, texture alpha": "gl21_two_sided.json"}
+
+
 def _scene_file(folder: Path, name: str) -> Path:
     if SCENES[name] is None:
-        return ROOT / "examples" / "gl21_spotlights.json"
+        return ROOT / "examples" / EXAMPLE_FILES[name]
     assets.coloured_sphere_ply(folder / "ball.ply", rings=24, segments=48)
     assets.wide_uv_plane_obj(folder / "floor.obj", divisions=8)
     assets.checker_image(folder / "checker.png", 4, 4, (250, 250, 250), (90, 160, 240))

@@ -1,6 +1,7 @@
 """check has teeth: each mutation of the shipped shaders (a wrong exponent, a dropped term, a
-missing gate, an off-by-one light loop, swapped models, a wrong attenuation form, ...) must make
-check fail on the shipped scene set: the default scene and every example, each in both shadings.
+missing gate, an off-by-one light loop, swapped models, a wrong attenuation form, two-sided
+lighting without its flip or its back material, ...) must make check fail on what users run it on:
+the default scene or an example, in either shading; the few that cannot are argued in EQUIVALENT.
 A mutation is applied to the text of the shipped files in memory and compiled by the renderer."""
 
 from __future__ import annotations
@@ -79,31 +80,35 @@ MUTATIONS = [
     ("vertex colour ignored", "material.diffuse *= color;", ""),
     ("diffuse map ignored", "material.diffuse *= textureLod(u_diffuse_map, uv, 0.0);", ""),
     ("normal matrix replaced by the model-view", "u_normal_matrix * a_normal", "mat3(u_model_view) * a_normal"),
+    ("back faces lit with the front normal, per fragment", "gloss, uv), P, -normal", "gloss, uv), P, normal"),
+    ("back faces lit with the front normal, per vertex", "gloss, uv), position_eye.xyz, -normal",
+     "gloss, uv), position_eye.xyz, normal"),
+    ("front material on back faces", "pgl_surface_material(u_back_material,", "pgl_surface_material(u_material,"),
+    ("back faces with the front alpha", ": u_back_material.diffuse.a;", ": u_material.diffuse.a;"),
+    ("texture modulating RGB only", "primary *= textureLod(u_modulate_map, uv, 0.0);",
+     "primary.rgb *= textureLod(u_modulate_map, uv, 0.0).rgb;"),
+    ("specular gate at N.L >= 0", "float gated_att = NdotL > 0.0 ? att : 0.0;", "float gated_att = NdotL >= 0.0 ? att : 0.0;"),
+    ("spot cone edge unlit", "return cosine >= light.spotCosCutoff ?", "return cosine > light.spotCosCutoff ?"),
 ]
 
-# Mutations no shipped scene can catch, and why (a survivor gets a scene that catches it, or a reason here).
+# Mutations no shipped example can catch, and why: each is argued in docs/oracle.md ("What check
+# catches") with what would tell it apart; any other survivor gets an example that catches it.
 EQUIVALENT: dict[str, str] = {
     "directional L not normalised": "the host sends unit directions (normalised in float64 by plan.pack_lights); "
                                     "the shader's normalize is there for hosts that do not",
-    "one attenuation from the first light": "no shipped scene has a directional light before positional lights that "
-                                            "share one attenuation; test_gpu_vs_oracle's "
-                                            "test_shared_attenuation_is_read_from_the_first_positional_light has one",
+    "specular gate at N.L >= 0": "N.L = 0 exactly lies within float32's reach of the gate, where the oracle "
+                                 "takes either side as legitimate (docs/oracle.md, Switches)",
+    "spot cone edge unlit": "-L.D = cos(cutoff) exactly lies within float32's reach of the cone's edge, where the "
+                            "oracle takes either side as legitimate",
 }
 
 
-# The bench's scenes of at most 8 lights: unlike the examples, some read the lights' own colours
-# with the material's constants rather than products (variant.prefers_products).
-BENCH_SCENES = [path for path in sorted((EXAMPLES[0].parents[1] / "benchmarks" / "scenes").glob("*.json"))
-                if path.name != "set.json" and len(load_scene(path).lights) <= 8]
-
-
 def _scenes():
+    """The scenes users run check on: the default scene and every example, in both shadings."""
     for path in [None, *EXAMPLES]:
         scene = load_scene(path)
         for shading in ("fragment", "vertex"):
             yield f"{'default' if path is None else path.stem}, per {shading}", replace(scene, shading=shading)
-    for path in BENCH_SCENES:  # the lighting code is the same in both pairs: per fragment stands for them
-        yield f"{path.stem}, per fragment", replace(load_scene(path), shading="fragment")
 
 
 def _passes(renderer: Renderer, scene) -> bool:
@@ -121,12 +126,12 @@ def test_each_mutation_fails_check_on_the_shipped_scenes(ctx, monkeypatch, name,
     assert sum(old in read_shader(file) for file in SHIPPED) >= 1, f"the mutation no longer applies: {old!r}"
     monkeypatch.setattr(programs_module, "read_shader", lambda file: read_shader(file).replace(old, new))
     renderer = Renderer(ctx)
-    caught = [label for label, scene in _scenes() if not _passes(renderer, scene)]
+    caught = next((label for label, scene in _scenes() if not _passes(renderer, scene)), None)
     renderer.release()
     if name in EQUIVALENT:
-        assert not caught, f"{name} is caught by {caught}: drop it from EQUIVALENT"
+        assert caught is None, f"{name} is caught by {caught}: drop it from EQUIVALENT"
     else:
-        assert caught, f"no shipped scene fails check with {name!r}"
+        assert caught is not None, f"no shipped example fails check with {name!r}"
 
 
 def test_there_are_at_least_30_mutations():
