@@ -12,9 +12,12 @@ import numpy as np
 import pytest
 
 from pygl_lighting.lab import edits
+from pygl_lighting.lab.budget_view import BudgetView
 from pygl_lighting.lab.edits import EditRefused
 from pygl_lighting.lab.gizmos import PICK_RADIUS_PX, drag_changes, gizmos, pick
-from pygl_lighting.lab.oracle_job import OracleJob
+from pygl_lighting.lab.heatmap import COOL_WARM, diverging
+from pygl_lighting.lab.layout import MIN_PANEL_WIDTH, MIN_SCENE_WIDTH, SceneArea, panel_width, scene_area
+from pygl_lighting.lab.oracle_job import Checked, OracleJob
 from pygl_lighting.lab.scene_watch import FileWatch
 from pygl_lighting.lab.state import (
     LabState,
@@ -26,12 +29,14 @@ from pygl_lighting.lab.state import (
     with_scene,
     without_light,
 )
-from pygl_lighting.model import MAX_LIGHTS, Light
+from pygl_lighting.model import MAX_LIGHTS, ErrorBudget, Light
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.scene_writer import write_scene
+from pygl_lighting.tradeoff.budget import Choice, ObjectChoice
 from pygl_lighting.transforms import view_matrix
 from pygl_lighting.variant import variant_for
+from pygl_lighting.verdict import to_rgba8
 from pygl_lighting.verify import check_scene
 
 from .scenes import LAMP, SUN, sphere_scene, with_material
@@ -260,5 +265,47 @@ def test_the_background_check_reports_what_check_scene_reports(renderer):
     heat = job.result.heatmap("float32", None)
     background = frame.ids[..., 0] == 0
     assert heat.shape == (*SIZE[::-1], 4) and (heat[background, 3] == 0).all()
-    assert heat[..., :3].max() == 255  # the largest error is at full brightness
-    assert (heat[~background, 3] == 255).any()
+    assert (heat[~background, 3] == 255).all()
+
+
+# ---- the docked panel and the error overlay --------------------------------------------------------
+
+def test_the_docked_panel_leaves_the_scene_the_rest_of_the_window():
+    assert scene_area((640, 200), (640, 200), 360.0) == SceneArea((280, 200), (280, 200))
+    assert scene_area((640, 200), (1280, 400), 360.0) == SceneArea((280, 200), (560, 400))  # HiDPI
+    assert scene_area((640, 200), (640, 200), 0.0) == SceneArea((640, 200), (640, 200))  # hidden
+    assert panel_width(600.0, 640.0, 1.0) == 640.0 - MIN_SCENE_WIDTH  # the scene keeps a strip
+    assert panel_width(100.0, 640.0, 2.0) == 2 * MIN_PANEL_WIDTH
+    assert panel_width(300.0, 200.0, 1.0) == 200.0 - MIN_SCENE_WIDTH  # a narrow window narrows the panel
+    assert panel_width(300.0, 20.0, 1.0) == 0.0
+
+
+def test_the_error_overlay_reads_on_a_coloured_surface():
+    """On a saturated red surface, no error is neutral grey, an error brighter than the oracle red
+    and one darker blue, once the overlay is laid over the frame as the window does."""
+    red = np.broadcast_to(np.array([0.9, 0.05, 0.05, 1.0]), (1, 3, 4)).copy()
+    color = red.copy()
+    color[0, 1, 0] += 1e-3
+    color[0, 2, 0] -= 1e-3
+    color8 = to_rgba8(red)
+    checked = Checked(None, color.astype(np.float32), color8, red, np.ones((1, 3), bool))  # type: ignore[arg-type]
+    heat = checked.heatmap("float32", 1e-3).astype(float)
+    alpha = heat[..., 3:] / 255.0
+    equal, brighter, darker = (heat[..., :3] * alpha + color8[..., :3] * (1.0 - alpha))[0]
+    assert np.ptp(equal) < 1.0
+    assert brighter[0] > brighter[2] + 60 and darker[2] > darker[0] + 60
+    assert (heat[..., 3] == 255).all()
+    assert (diverging(np.array([-1.0, 0.0, 1.0])) == COOL_WARM[[0, 4, -1]]).all()
+
+
+def test_the_budgets_choice_is_said_per_object():
+    scene = sphere_scene()
+    scene = replace(scene, objects=(*scene.objects, replace(scene.objects[0], name="twin")))
+    split = ObjectChoice((("vertex", np.arange(3, dtype=np.int32)), ("fragment", np.arange(3, 5, dtype=np.int32))))
+    choice = Choice(ErrorBudget("lsb", 1.0), (ObjectChoice((("hybrid", np.arange(5, dtype=np.int32)),)), split),
+                    ("sphere: why one", "twin: why two"))
+    view = BudgetView(scene, (64, 48), choice, "measured now")
+    assert view.object_lines() == [("sphere", "hybrid"), ("twin", "per triangle: per vertex 3, per fragment 2")]
+    assert view.summary() == ["budget: 1lsb at 64x48 (measured now)", "budget: sphere: hybrid",
+                              "budget: twin: per triangle: per vertex 3, per fragment 2",
+                              "budget: why: sphere: why one", "budget: why: twin: why two"]

@@ -92,6 +92,12 @@ class LabWindow:
         path = Path(self.expect("wrote ").split(" ", 1)[1])
         return np.asarray(Image.open(path))
 
+    def window_screenshot(self) -> np.ndarray:
+        """The whole window (Shift+S: panel, gizmos and overlay included), RGB8."""
+        self.keys("shift+s")
+        path = Path(self.expect("wrote ").split(" ", 1)[1])
+        return np.asarray(Image.open(path))
+
     def drag(self, start: tuple[int, int], end: tuple[int, int]) -> None:
         self.xdotool("mousemove", "--window", self.window, *map(str, start), "mousedown", "1",
                      "mousemove", "--window", self.window, *map(str, end), "mouseup", "1")
@@ -173,6 +179,47 @@ def test_scripted_input_changes_the_image_as_the_oracle_says(display, tmp_path, 
     _replace_file(scene_file, "{ not json")
     assert "invalid JSON" in lab.expect("lab: error: ")
     assert np.array_equal(lab.screenshot(), reloaded)  # the last good scene stays
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_the_scene_is_drawn_beside_the_docked_panel(display, tmp_path, renderer):
+    """With the panel shown, the scene is drawn left of it at that size, as the oracle says, and
+    the window shows it there uncovered; H hides the panel, saying so, and the scene takes the
+    whole window."""
+    scene = load_scene(default_scene_path())
+    lab = LabWindow(display, ["--size", "640x200", "--no-gizmos", "--ui-scale", "1"], tmp_path)
+    docked = lab.screenshot()
+    assert docked.shape[:2] == (200, 280)  # the panel is 360 wide at a UI scale of 1
+    assert_as_the_oracle_says(renderer, docked, scene)
+    assert np.array_equal(lab.window_screenshot()[:, :280], docked[..., :3])
+
+    lab.keys("h")
+    assert lab.expect("panel: ") == "panel: hidden, the scene 640x200 pixels"
+    assert lab.screenshot().shape[:2] == (200, 640)
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_the_ui_scale_scales_the_panel(display, tmp_path):
+    lab = LabWindow(display, ["--size", "960x120", "--no-gizmos", "--ui-scale", "2"], tmp_path)
+    assert lab.screenshot().shape[:2] == (120, 240)  # a panel 2 x 360 wide
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_each_key_prints_what_it_changed(display, tmp_path, monkeypatch):
+    """As docs/lab.md says: H, Space, the arrows, zoom and U print a line each."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the budget's measurement
+    lab = LabWindow(display, ["--size", "160x120", "--no-gizmos"], tmp_path)
+    for key, line in [("h", "panel: hidden, the scene 160x120 pixels"), ("h", "panel: shown, the scene "),
+                      ("space", "spin: on"), ("space", "spin: off"), ("Left", "camera: eye ("),
+                      ("minus", "camera: "), ("u", "budget: 1lsb at ")]:
+        lab.keys(key)
+        assert lab.expect(line.split(":")[0] + ":").startswith(line), key
     assert lab.close() == 0
 
 

@@ -15,12 +15,13 @@ from typing import Literal
 
 import numpy as np
 
-from pygl_lighting.image_diff import diff_heatmap
 from pygl_lighting.model import Scene
 from pygl_lighting.oracle import interpolate, shade
 from pygl_lighting.oracle_report import OracleReport, abs_error
 from pygl_lighting.verdict import Tolerance
 from pygl_lighting.verify import judge
+
+from .heatmap import error_overlay
 
 _REFERENCE_SHARE = 0.9  # of the progress bar: the reference image; the rest is the allowance
 _SMALLEST_SCALE = 1e-9  # the automatic full scale of an image equal to the oracle everywhere
@@ -39,19 +40,21 @@ class Checked:
     reference: np.ndarray  # float64 (H, W, 4)
     covered: np.ndarray  # bool (H, W): the pixels an object covers
 
-
     def heatmap(self, source: HeatmapSource, full_scale: float | None) -> np.ndarray:
-        """The signed error of ``source`` as RGBA8 (H, W, 4) for an overlay: red where the render is
-        brighter than the oracle, blue where darker (green: NaN/Inf), ``full_scale`` (default: the
-        largest error) at full brightness and full opacity, smaller errors as much more transparent,
-        and the background transparent (the report holds it to the float32 background exactly)."""
-        image = self.color.astype(np.float64) if source == "float32" else self.color8 / 255.0
-        error = np.where(self.covered, abs_error(image, self.reference), 0.0)
-        largest = float(error[np.isfinite(error)].max(initial=0.0))
-        scale = full_scale or max(largest, _SMALLEST_SCALE)
-        rgb = diff_heatmap(image, self.reference, full_scale=scale)
-        alpha = np.where(self.covered, rgb.max(axis=-1), 0).astype(np.uint8)
-        return np.concatenate([rgb, alpha[..., None]], axis=-1)
+        """The signed error of ``source`` as an RGBA8 overlay (H, W, 4), ``heatmap.error_overlay``:
+        blue where the render is darker than the oracle, grey where equal, red where brighter (green:
+        NaN/Inf) at ``full_scale`` (default: the largest error), opaque on the covered pixels and
+        transparent on the background (the report holds it to the float32 background exactly)."""
+        scale = full_scale or self.largest_error(source)
+        return error_overlay(self._image(source), self.reference, self.color8, self.covered, scale)
+
+    def largest_error(self, source: HeatmapSource) -> float:
+        """The largest finite error of ``source`` on a covered pixel (the heatmap's automatic full scale)."""
+        error = np.where(self.covered, abs_error(self._image(source), self.reference), 0.0)
+        return max(float(error[np.isfinite(error)].max(initial=0.0)), _SMALLEST_SCALE)
+
+    def _image(self, source: HeatmapSource) -> np.ndarray:
+        return self.color.astype(np.float64) if source == "float32" else self.color8 / 255.0
 
 
 class OracleJob:

@@ -20,13 +20,17 @@ from pygl_lighting.variant import source_kind
 from pygl_lighting.verdict import LSB8
 
 from . import edits
+from .budget_view import BudgetView
 from .edits import LIGHT_KINDS, EditRefused
+from .heatmap import COOL_WARM
+from .layout import PANEL_WIDTH, panel_width
 from .oracle_job import Checked, HeatmapSource, OracleJob
 from .state import TERMS, LabState, toggle_light, toggle_term, with_scene, without_light
 
-Command = Literal["check", "reload", "save", "overwrite", "screenshot", "window_screenshot", "benchmark"]
-PANEL_WIDTH = 360
-_LABEL_WIDTH = 130  # kept free for the labels right of the widgets
+Command = Literal["check", "reload", "save", "overwrite", "screenshot", "window_screenshot", "benchmark",
+                  "choose_budget"]
+_LABEL_WIDTH = 130  # kept free for the labels right of the widgets, at a UI scale of 1
+_LEGEND_HEIGHT = 10
 _ERROR_COLOUR = imgui.ImVec4(1.0, 0.45, 0.4, 1.0)
 _DIM_COLOUR = imgui.ImVec4(0.65, 0.65, 0.65, 1.0)
 _HDR = imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.hdr
@@ -49,6 +53,8 @@ class PanelInfo:
     checked: Checked | None  # the check of the frame on screen
     stale_check: bool  # a check exists, of an earlier frame
     benchmark: str | None  # the last benchmark's result
+    budget: BudgetView | None  # the budget's choice for the frame on screen
+    stale_budget: bool  # a choice exists, for an earlier frame
 
 
 @dataclass
@@ -63,8 +69,11 @@ class PanelOutcome:
 class Panel:
     """The panel and its own options."""
 
-    def __init__(self, save_path: str) -> None:
+    def __init__(self, save_path: str, scale: float = 1.0, budget: str = "1lsb") -> None:
         self.visible = True
+        self.scale = scale  # the UI scale: fonts and sizes
+        self.width = PANEL_WIDTH * scale  # docked at the right edge; the user drags its left edge
+        self.budget = budget  # the budget the Choose button applies, as typed
         self.save_path = save_path
         self.save_toggled_view = False
         self.confirm_overwrite = False  # the window asks: the save path exists
@@ -73,7 +82,7 @@ class Panel:
         self.heatmap_source: HeatmapSource = "float32"
         self.heatmap_auto_scale = True
         self.heatmap_scale_lsb = 2.0
-        self.heatmap_opacity = 0.85
+        self.heatmap_opacity = 1.0
         self.spin = False
         self._outcome: PanelOutcome  # of the frame being drawn
 
@@ -85,26 +94,31 @@ class Panel:
     def draw(self, state: LabState, info: PanelInfo) -> PanelOutcome:
         self._outcome = PanelOutcome(state)
         display = imgui.get_io().display_size
-        imgui.set_next_window_pos((display.x - PANEL_WIDTH - 8, 8), imgui.Cond_.first_use_ever)
-        imgui.set_next_window_size((PANEL_WIDTH, max(display.y - 16, 200)), imgui.Cond_.first_use_ever)
-        expanded, _ = imgui.begin("pygl_lighting lab", None, imgui.WindowFlags_.no_saved_settings)
-        if expanded:
-            imgui.push_item_width(-_LABEL_WIDTH)
-            self._header(info)
-            self._check(info)
-            if imgui.collapsing_header("Scene file"):
-                self._file()
-            if imgui.collapsing_header("Light model", imgui.TreeNodeFlags_.default_open):
-                self._light_model()
-            if imgui.collapsing_header("Terms", imgui.TreeNodeFlags_.default_open):
-                self._terms()
-            if imgui.collapsing_header("Lights"):
-                self._lights()
-            if imgui.collapsing_header("Objects"):
-                self._objects()
-            if imgui.collapsing_header("Shader variants"):
-                self._variants(info.plan)
-            imgui.pop_item_width()
+        self.width = panel_width(self.width, display.x, self.scale)
+        # Docked: placed and sized every frame, the user's drag of the left edge read back below.
+        imgui.set_next_window_pos((display.x - self.width, 0), imgui.Cond_.always)
+        imgui.set_next_window_size((self.width, display.y), imgui.Cond_.always)
+        imgui.set_next_window_bg_alpha(1.0)
+        flags = imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+        imgui.begin("pygl_lighting lab", None, flags)
+        self.width = imgui.get_window_width()
+        imgui.push_item_width(-_LABEL_WIDTH * self.scale)
+        self._header(info)
+        self._check(info)
+        self._budget(info)
+        if imgui.collapsing_header("Scene file"):
+            self._file()
+        if imgui.collapsing_header("Light model", imgui.TreeNodeFlags_.default_open):
+            self._light_model()
+        if imgui.collapsing_header("Terms", imgui.TreeNodeFlags_.default_open):
+            self._terms()
+        if imgui.collapsing_header("Lights"):
+            self._lights()
+        if imgui.collapsing_header("Objects"):
+            self._objects()
+        if imgui.collapsing_header("Shader variants"):
+            self._variants(info.plan)
+        imgui.pop_item_width()
         imgui.end()
         return self._outcome
 
@@ -142,7 +156,7 @@ class Panel:
         if times.size:
             latest = float(np.median(times[-10:]))
             imgui.text(f"frame {latest:.1f} ms, {1000.0 / latest:.0f} FPS (drawn on change only)")
-            imgui.plot_lines("##frame", times, graph_size=(PANEL_WIDTH - 24, 40), scale_min=0.0)
+            imgui.plot_lines("##frame", times, graph_size=(-1, 40 * self.scale), scale_min=0.0)
         if imgui.button("Benchmark (B)"):
             self._command("benchmark")
         imgui.same_line()
@@ -155,7 +169,7 @@ class Panel:
     def _check(self, info: PanelInfo) -> None:
         imgui.separator_text("Error against the oracle")
         if info.job is not None:
-            imgui.progress_bar(info.job.progress, (PANEL_WIDTH - 24, 0), f"oracle {100 * info.job.progress:.0f} %")
+            imgui.progress_bar(info.job.progress, (-1, 0), f"oracle {100 * info.job.progress:.0f} %")
         elif imgui.button("Check this frame (C)"):
             self._command("check")
         if info.checked is None:
@@ -172,7 +186,8 @@ class Panel:
             for name, value in report.rows():
                 imgui.text_wrapped(f"{name}: {value}")
             imgui.tree_pop()
-        _, self.show_heatmap = imgui.checkbox("heatmap (red: brighter than the oracle)", self.show_heatmap)
+        _, self.show_heatmap = imgui.checkbox("heatmap", self.show_heatmap)
+        self._legend(self.heatmap_full_scale or info.checked.largest_error(self.heatmap_source))
         if imgui.radio_button("float32 render", self.heatmap_source == "float32"):
             self.heatmap_source = "float32"
         imgui.same_line()
@@ -183,6 +198,46 @@ class Panel:
             _, self.heatmap_scale_lsb = imgui.slider_float("full scale (LSB)", self.heatmap_scale_lsb, 1e-4, 64.0,
                                                            "%.4g", _LOG)
         _, self.heatmap_opacity = imgui.slider_float("opacity", self.heatmap_opacity, 0.0, 1.0)
+
+    def _legend(self, full_scale: float) -> None:
+        """The heatmap's colour bar, from -full scale (darker than the oracle) to +full scale (brighter)."""
+        draw = imgui.get_window_draw_list()
+        left, top = imgui.get_cursor_screen_pos()
+        width, height = imgui.get_content_region_avail().x, _LEGEND_HEIGHT * self.scale
+        codes = np.round(COOL_WARM * 255).astype(int).tolist()
+        colours = [imgui.IM_COL32(red, green, blue, 255) for red, green, blue in codes]
+        step = width / (len(colours) - 1)
+        for i in range(len(colours) - 1):
+            a, b = colours[i], colours[i + 1]
+            draw.add_rect_filled_multi_color((left + i * step, top), (left + (i + 1) * step, top + height), a, b, b, a)
+        imgui.dummy((width, height))
+        lsb = full_scale / LSB8
+        imgui.text(f"-{lsb:.3g} LSB darker")
+        imgui.same_line(width / 2 - imgui.calc_text_size("0").x / 2)
+        imgui.text("0")
+        label = f"brighter +{lsb:.3g} LSB"
+        imgui.same_line(width - imgui.calc_text_size(label).x)
+        imgui.text(label)
+
+    def _budget(self, info: PanelInfo) -> None:
+        imgui.separator_text("Error budget")
+        _, self.budget = imgui.input_text("budget", self.budget)
+        imgui.same_line()
+        if imgui.button("Choose (U)"):
+            self._command("choose_budget")
+        if info.budget is None:
+            imgui.push_style_color(imgui.Col_.text, _DIM_COLOUR)
+            imgui.text_wrapped("the choice is of an earlier frame: press U again" if info.stale_budget
+                               else "U picks each object's cheapest shading within the budget (exact, Nlsb or 1e-3)")
+            imgui.pop_style_color()
+            return
+        imgui.text_wrapped(f"drawn as {info.budget.choice.budget} chose ({info.budget.source}):")
+        for name, what in info.budget.object_lines():
+            imgui.bullet_text(f"{name}: {what}")
+        if imgui.tree_node("why"):
+            for reason in info.budget.choice.reasons:
+                imgui.text_wrapped(reason)
+            imgui.tree_pop()
 
     def _file(self) -> None:
         changed, self.save_path = imgui.input_text("save to", self.save_path)
@@ -249,7 +304,7 @@ class Panel:
             if changed:
                 self._outcome.state = toggle_term(self._state, term)
             if key % 2:
-                imgui.same_line(PANEL_WIDTH / 2)
+                imgui.same_line(self.width / 2)
 
     def _lights(self) -> None:
         scene = self._scene

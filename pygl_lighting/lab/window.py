@@ -23,13 +23,16 @@ from PIL import Image
 
 from pygl_lighting.errors import PglError
 from pygl_lighting.gl import Renderer, create_context
-from pygl_lighting.model import Camera, Scene
+from pygl_lighting.model import Camera, ErrorBudget, Scene
 from pygl_lighting.scene_file import load_scene
 from pygl_lighting.scene_writer import write_scene
+from pygl_lighting.tradeoff.budget import budget_scene, choose_for
 
 from . import edits
+from .budget_view import BudgetView
 from .edits import EditRefused
 from .gizmos import Handle, Point2, drag_changes, gizmos, pick
+from .layout import SceneArea, panel_width, scene_area
 from .oracle_job import Checked, OracleJob
 from .panel import Command, Panel, PanelInfo
 from .scene_watch import FileWatch
@@ -49,6 +52,10 @@ _SWITCH_KEYS = {glfw.KEY_P: "specular_model", glfw.KEY_G: "shading", glfw.KEY_A:
                 glfw.KEY_V: "local_viewer", glfw.KEY_T: "two_sided"}
 _ORBIT_KEYS = {glfw.KEY_LEFT: (-ORBIT_KEY_RAD, 0.0), glfw.KEY_RIGHT: (ORBIT_KEY_RAD, 0.0),
                glfw.KEY_UP: (0.0, ORBIT_KEY_RAD), glfw.KEY_DOWN: (0.0, -ORBIT_KEY_RAD)}
+_CURSORS: dict[int, int] = {imgui.MouseCursor_.text_input: glfw.IBEAM_CURSOR,
+                            imgui.MouseCursor_.resize_ew: glfw.HRESIZE_CURSOR,
+                            imgui.MouseCursor_.resize_ns: glfw.VRESIZE_CURSOR,
+                            imgui.MouseCursor_.hand: glfw.HAND_CURSOR}
 _ZOOM_KEYS = {glfw.KEY_EQUAL: ZOOM_STEP, glfw.KEY_KP_ADD: ZOOM_STEP,
               glfw.KEY_MINUS: 1 / ZOOM_STEP, glfw.KEY_KP_SUBTRACT: 1 / ZOOM_STEP}
 
@@ -91,20 +98,28 @@ class Lab:
     draws every frame, as a plain render loop does (for comparing idle costs)."""
 
     def __init__(self, window: Window, state: LabState, scene_path: Path, save_path: Path, shots: Path,
-                 continuous: bool = False) -> None:
+                 continuous: bool = False, ui_scale: float | None = None) -> None:
         self.window = window
         self.ctx = create_context("current")
         self.renderer = Renderer(self.ctx)
         imgui.create_context()
         imgui.get_io().set_ini_filename(None)  # no imgui.ini left behind in the working folder
         self.imgui = GlfwRenderer(window, attach_callbacks=False)
+        # ImGui resizes a window from its edges (the docked panel's left one) only with cursors to show.
+        imgui.get_io().backend_flags |= imgui.BackendFlags_.has_mouse_cursors
+        self.cursors: dict[int, Any] = {}
+        scale = ui_scale if ui_scale is not None else glfw.get_window_content_scale(window)[0]
+        imgui.get_style().scale_all_sizes(scale)
+        imgui.get_style().font_scale_dpi = scale
         self.state = state
         self.scene_path = scene_path
         self.file_scene = state.scene  # the last good scene read from the file
         self.watch = FileWatch(scene_path)
         self.shots = shots
         self.continuous = continuous
-        self.panel = Panel(str(save_path))
+        self.panel = Panel(str(save_path), scale, str(state.scene.budget or "1lsb"))
+        self.budget: BudgetView | None = None
+        self.reported_width: float | None = None  # the panel's width when it was last said
         self.load_error: str | None = None
         self.status = ""
         self.frame_ms: deque[float] = deque(maxlen=120)
@@ -166,33 +181,39 @@ class Lab:
         """Draw one frame; False when the window has no area (minimised)."""
         self.pending = max(self.pending - 1, 0)
         width, height = glfw.get_framebuffer_size(self.window)
-        size = (int(width), int(height))
-        if 0 in size:
+        window_size = (int(width), int(height))
+        area = self._area()
+        if 0 in area.pixels:
             return False
         start = time.perf_counter()
         self._animate(start)
-        shown = shown_scene(self.state)
+        shown = self._drawn_scene()
         self.imgui.process_inputs()
         imgui.new_frame()
-        target = self.renderer.draw(shown, size, "f1")
-        self.ctx.copy_framebuffer(self.ctx.screen, target)
-        self._overlay(shown, size)
+        self.ctx.screen.use()
+        self.ctx.clear(*imgui.get_style().color_(imgui.Col_.window_bg))  # under the panel, while it is dragged
+        target = self.renderer.draw(shown, area.pixels, "f1")
+        self.ctx.copy_framebuffer(self.ctx.screen, target)  # to the left edge, the target's size
+        self._overlay(shown, area)
         if self.panel.show_gizmos:
-            self._draw_gizmos()
+            self._draw_gizmos(area)
         if self.panel.visible:
-            outcome = self.panel.draw(self.state, self._panel_info(shown, size))
-            if outcome.state != self.state:
+            width_before = self.panel.width
+            outcome = self.panel.draw(self.state, self._panel_info(shown, area))
+            if outcome.state != self.state or self.panel.width != width_before:
                 self.state = outcome.state
                 self.touch()
+            self._report_panel_width()
             if outcome.refusal:
                 self.say(outcome.refusal)
             for command in sorted(outcome.commands):
                 self._command(command)
         imgui.render()
+        self._set_cursor()
         self.ctx.screen.use()
         self.imgui.render(imgui.get_draw_data())
         if self.window_shot is not None:
-            self._save_window(self.window_shot, size)
+            self._save_window(self.window_shot, window_size)
         glfw.swap_buffers(self.window)
         elapsed = (time.perf_counter() - start) * 1000.0
         self.frame_ms.append(elapsed)
@@ -216,13 +237,30 @@ class Lab:
 
     # ---- what the frame shows -------------------------------------------------------------
 
+    def _area(self) -> SceneArea:
+        """The window's part left of the docked panel (all of it while the panel is hidden)."""
+        window = glfw.get_window_size(self.window)
+        panel = panel_width(self.panel.width, window[0], self.panel.scale) if self.panel.visible else 0.0
+        return scene_area(window, glfw.get_framebuffer_size(self.window), panel)
+
+    def _current_budget(self) -> BudgetView | None:
+        """The budget's choice, if it was made for the scene and size on screen now."""
+        budget, shown = self.budget, shown_scene(self.state)
+        return budget if budget is not None and (budget.scene, budget.size) == (shown, self._area().pixels) else None
+
+    def _drawn_scene(self) -> Scene:
+        """The scene shown, as the budget chose to draw it where its choice is of this frame."""
+        budget = self._current_budget()
+        return shown_scene(self.state) if budget is None else budget_scene(budget.scene, budget.choice)
+
     def _current_check(self, shown: Scene, size: tuple[int, int]) -> Checked | None:
         if self.checked is None or self.checked[0] != (shown, size):
             return None
         return self.checked[1]
 
-    def _overlay(self, shown: Scene, size: tuple[int, int]) -> None:
+    def _overlay(self, shown: Scene, area: SceneArea) -> None:
         """The signed error heatmap of the check of this very frame, if there is one."""
+        size = area.pixels
         checked = self._current_check(shown, size)
         if checked is None or not self.panel.show_heatmap:
             return
@@ -234,15 +272,15 @@ class Lab:
             texture = self.ctx.texture(size, 4, np.ascontiguousarray(pixels).tobytes())
             texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self.heat = (key, texture)
-        display = imgui.get_io().display_size
         alpha = round(255 * self.panel.heatmap_opacity)
-        imgui.get_background_draw_list().add_image(imgui.ImTextureRef(self.heat[1].glo), (0, 0),
-                                                   (display.x, display.y), col=imgui.IM_COL32(255, 255, 255, alpha))
+        imgui.get_background_draw_list().add_image(imgui.ImTextureRef(self.heat[1].glo), (0, 0), area.window,
+                                                   col=imgui.IM_COL32(255, 255, 255, alpha))
 
-    def _draw_gizmos(self) -> None:
+    def _draw_gizmos(self, area: SceneArea) -> None:
         draw = imgui.get_background_draw_list()
+        draw.push_clip_rect((0, 0), area.window)
         selected = self.drag.handle.light if isinstance(self.drag, _Dragging) else None
-        for gizmo in gizmos(self.state.scene, glfw.get_window_size(self.window)):
+        for gizmo in gizmos(self.state.scene, area.window):
             light = self.state.scene.lights[gizmo.light]
             on = gizmo.light not in self.state.lights_off
             rgb = np.clip(light.diffuse[:3], 0.0, 1.0) if on else (0.4, 0.4, 0.4)
@@ -257,19 +295,37 @@ class Lab:
                 draw.add_circle_filled(handle.at, radius, fill)
                 draw.add_circle(handle.at, radius, outline, 0, 1.5)
                 draw.add_text((handle.at[0] + 9, handle.at[1] - 7), outline, str(gizmo.light))
+        draw.pop_clip_rect()
 
-    def _panel_info(self, shown: Scene, size: tuple[int, int]) -> PanelInfo:
-        checked = self._current_check(shown, size)
+    def _report_panel_width(self) -> None:
+        """Say the panel's width once a drag of its edge has ended (the window's size moves it too)."""
+        if self.panel.width != self.reported_width and not imgui.is_mouse_down(imgui.MouseButton_.left):
+            if self.reported_width is not None:
+                self.say(f"panel: {self.panel.width:.0f} wide, the scene {_size(self._area().pixels)} pixels")
+            self.reported_width = self.panel.width
+
+    def _set_cursor(self) -> None:
+        """The mouse cursor ImGui asks for (a resize arrow on the panel's edge, a text bar in a field)."""
+        shape = _CURSORS.get(int(imgui.get_mouse_cursor()), glfw.ARROW_CURSOR)
+        if shape not in self.cursors:
+            self.cursors[shape] = glfw.create_standard_cursor(shape)
+        glfw.set_cursor(self.window, self.cursors[shape])
+
+    def _panel_info(self, shown: Scene, area: SceneArea) -> PanelInfo:
+        checked = self._current_check(shown, area.pixels)
+        budget = self._current_budget()
         return PanelInfo(scene_file=_shown_path(self.scene_path), load_error=self.load_error, status=self.status,
                          frame_ms=tuple(self.frame_ms), plan=self.renderer.last_plan, job=self.job, checked=checked,
-                         stale_check=self.checked is not None and checked is None, benchmark=self.benchmark)
+                         stale_check=self.checked is not None and checked is None, benchmark=self.benchmark,
+                         budget=budget, stale_budget=self.budget is not None and budget is None)
 
     # ---- commands ---------------------------------------------------------------------------
 
     def _command(self, command: Command) -> None:
         actions = {"check": self.check, "reload": self.reload, "save": self.save,
                    "overwrite": lambda: self.save(overwrite=True), "screenshot": self.screenshot,
-                   "window_screenshot": self.request_window_screenshot, "benchmark": self.start_benchmark}
+                   "window_screenshot": self.request_window_screenshot, "benchmark": self.start_benchmark,
+                   "choose_budget": self.choose_budget}
         actions[command]()
         self.touch()
 
@@ -285,16 +341,32 @@ class Lab:
     def check(self) -> None:
         """Start the oracle on the frame on screen (its float32 render, coverage and RGBA8 image
         are rendered here, on the GL thread)."""
-        shown = shown_scene(self.state)
-        width, height = glfw.get_framebuffer_size(self.window)
-        size = (int(width), int(height))
-        if self.job is not None or 0 in size:
+        shown, size = self._drawn_scene(), self._area().pixels
+        if self.job is not None:
+            self.say("check: the oracle is still computing the last one")
+            return
+        if 0 in size:
             return
         frame = self.renderer.render(shown, size, "f4", ids=True)
         frame8 = self.renderer.render(shown, size, "f1")
         assert frame.ids is not None
         self.job = OracleJob(shown, frame.color, frame.ids, frame8.color, glfw.post_empty_event)
         self.say("check: the oracle is computing this frame")
+
+    def choose_budget(self) -> None:
+        """The budget typed in the panel's choice for the frame on screen (measured, or from the
+        cache), printed; the frame is drawn as it chose until the scene or the size changes."""
+        try:
+            budget = ErrorBudget.parse(self.panel.budget)
+        except ValueError as exc:
+            self.say(f"budget: {exc}")
+            return
+        shown, size = shown_scene(self.state), self._area().pixels
+        choice, source = choose_for(self.renderer, shown, size, budget)
+        self.budget = BudgetView(shown, size, choice, source)
+        for line in self.budget.summary():
+            _say(line)
+        self.status = self.budget.summary()[0]
 
     def reload(self) -> None:
         """Read the scene file again; on an error, keep the last good scene and show the error."""
@@ -331,7 +403,7 @@ class Lab:
     def screenshot(self) -> None:
         """The scene as rendered (RGBA8, without the panel, gizmos or overlay), to the next free
         lab-NNNN.png."""
-        frame = self.renderer.render(shown_scene(self.state), tuple(glfw.get_framebuffer_size(self.window)), "f1")  # type: ignore[arg-type]
+        frame = self.renderer.render(self._drawn_scene(), self._area().pixels, "f1")
         path = _next_free(self.shots, "lab")
         Image.fromarray(np.ascontiguousarray(frame.color)).save(path)
         self.say(f"wrote {path}")
@@ -395,8 +467,11 @@ class Lab:
         scene = self.state.scene
         if key in _ORBIT_KEYS:
             self._set_camera(edits.orbit(scene.camera, *_ORBIT_KEYS[key]))
+            self.say(f"camera: eye {_vector(self.state.scene.camera.eye)}")
         elif key in _ZOOM_KEYS:
             self._set_camera(edits.zoom(scene.camera, _ZOOM_KEYS[key]))
+            camera = self.state.scene.camera
+            self.say(f"camera: {np.linalg.norm(np.subtract(camera.eye, camera.target)):.4g} from the target")
         elif key in _SWITCH_KEYS:
             self.state = with_scene(self.state, edits.toggled(scene, _SWITCH_KEYS[key]))  # type: ignore[arg-type]
             new = self.state.scene
@@ -419,13 +494,19 @@ class Lab:
             self.check()
         elif key == glfw.KEY_R:
             self.reload()
+        elif key == glfw.KEY_U:
+            self.choose_budget()
         elif key == glfw.KEY_H:
             self.panel.visible = not self.panel.visible
+            shown = "shown" if self.panel.visible else "hidden"
+            self.say(f"panel: {shown}, the scene {_size(self._area().pixels)} pixels")
         elif key == glfw.KEY_SPACE:
             self.panel.spin = not self.panel.spin
+            self.say(f"spin: {'on' if self.panel.spin else 'off'}")
         elif key == glfw.KEY_B:
             self.start_benchmark()
         elif key == glfw.KEY_ESCAPE:
+            self.say("quit")
             glfw.set_window_should_close(self.window, True)
 
     def _on_button(self, window: Window, button: int, action: int, mods: int) -> None:
@@ -439,12 +520,13 @@ class Lab:
         if imgui.get_io().want_capture_mouse:
             return
         cursor = self.cursor
-        shown = gizmos(self.state.scene, glfw.get_window_size(window)) if self.panel.show_gizmos else []
+        shown = gizmos(self.state.scene, self._area().window) if self.panel.show_gizmos else []
         handle = pick(shown, cursor) if shown else None
         self.drag = _Orbiting(cursor) if handle is None else _Dragging(handle, cursor, self.state.scene)
 
     def _on_cursor(self, window: Window, x: float, y: float) -> None:
-        self.imgui.mouse_callback(window, x, y)
+        # Where the event says, not the backend's glfw.get_cursor_pos (see self.cursor).
+        imgui.get_io().add_mouse_pos_event(x, y)
         self.cursor = (x, y)
         self.touch()
         if isinstance(self.drag, _Orbiting):
@@ -454,7 +536,7 @@ class Lab:
             self.drag = _Orbiting((x, y))
         elif isinstance(self.drag, _Dragging):
             d = self.drag
-            changes = drag_changes(d.scene, glfw.get_window_size(window), d.handle, d.press, (x, y))
+            changes = drag_changes(d.scene, self._area().window, d.handle, d.press, (x, y))
             self.state = with_scene(self.state, edits.edit_light(self.state.scene, d.handle.light, **changes))
 
     def _on_scroll(self, window: Window, dx: float, dy: float) -> None:
@@ -465,6 +547,14 @@ class Lab:
 
     def _set_camera(self, camera: Camera) -> None:
         self.state = with_scene(self.state, replace(self.state.scene, camera=camera))
+
+
+def _size(size: tuple[int, int]) -> str:
+    return f"{size[0]}x{size[1]}"
+
+
+def _vector(v: tuple[float, ...]) -> str:
+    return "(" + ", ".join(f"{c:.4g}" for c in v) + ")"
 
 
 def _next_free(folder: Path, stem: str) -> Path:
