@@ -12,10 +12,10 @@ class FileWatch:
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        self._stamp = self._read()
+        self._stamp = file_stamp(path)
 
     def changed(self) -> bool:
-        stamp = self._read()
+        stamp = file_stamp(self.path)
         if stamp == self._stamp:
             return False
         self._stamp = stamp
@@ -23,11 +23,13 @@ class FileWatch:
 
     def accept(self) -> None:
         """Take the file as it is now as seen (after the lab wrote it itself)."""
-        self._stamp = self._read()
+        self._stamp = file_stamp(self.path)
 
-    def _read(self) -> tuple[int, int, int] | None:
-        try:
-            info = os.stat(self.path)
-        except OSError:
-            return None
-        return (info.st_mtime_ns, info.st_size, info.st_ino)
+
+def file_stamp(path: Path) -> tuple[int, int, int] | None:
+    """The file's modification time, size and inode (None where there is no file): what moves when it changes."""
+    try:
+        info = os.stat(path)
+    except OSError:
+        return None
+    return (info.st_mtime_ns, info.st_size, info.st_ino)
