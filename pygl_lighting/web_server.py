@@ -1,8 +1,9 @@
 """``pygl-lighting serve``: the WebGL2 page on a local HTTP server. No OpenGL here.
 
 It serves only what the page needs: the page's files (``web/``), the shader pack's ES pairs
-(``shaders/es300/``), the list of scenes, and each scene as the page draws it
-(``export.web_scene``). It binds 127.0.0.1 unless told otherwise, lists no folder, and answers
+(``shaders/es300/``), the list of scenes, each scene as the page draws it (``export.web_scene``,
+with the page's edits applied: ``web_edits``) and each scene file's stamp, which the page polls to
+reload a file that changed. It binds 127.0.0.1 unless told otherwise, lists no folder, and answers
 404 for any path that is not a regular file inside those roots after resolving ``..``,
 percent-encoding and symbolic links.
 """
@@ -12,7 +13,7 @@ from __future__ import annotations
 import json
 import mimetypes
 import threading
-from functools import cache
+from functools import lru_cache
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
@@ -20,10 +21,11 @@ from typing import ClassVar
 from urllib.parse import parse_qs, unquote, urlsplit
 
 from .errors import PglError
-from .export import web_scene
+from .lab.scene_watch import file_stamp
 from .scene_file import default_scene_path, load_scene
 from .shaders import ES_DIR, shader_dir
 from .shipped import shipped_dir
+from .web_edits import page_scene
 
 HOST = "127.0.0.1"
 SCENE_SIZE = (960, 540)  # the aspect the exported plan assumes; the page recomputes the projection
@@ -69,7 +71,10 @@ class _Handler(BaseHTTPRequestHandler):
         elif route == "/scenes.json":
             self._json(list(self.scenes))
         elif route == "/scene.json":
-            self._scene(parse_qs(url.query).get("name", [""])[0])
+            query = parse_qs(url.query)
+            self._scene(query.get("name", [""])[0], query.get("edits", [""])[0])
+        elif route == "/scene-stamp.json":
+            self._stamp(parse_qs(url.query).get("name", [""])[0])
         elif route.startswith("/web/"):
             self._file(inside(web_dir(), route[len("/web/"):]))
         elif route.startswith(f"/shaders/{ES_DIR}/"):
@@ -77,17 +82,24 @@ class _Handler(BaseHTTPRequestHandler):
         else:
             self._file(None)
 
-    def _scene(self, name: str) -> None:
+    def _scene(self, name: str, edits: str) -> None:
         path = self.scenes.get(name)
         if path is None:
             self.send_error(HTTPStatus.NOT_FOUND, f"no scene {name!r}")
             return
         try:
-            data = _scene_json(path, path.stat().st_mtime_ns)
+            data = _scene_json(path, file_stamp(path), edits)
         except PglError as exc:
             self.send_error(HTTPStatus.UNPROCESSABLE_ENTITY, str(exc).splitlines()[0])
             return
         self._send(data, "application/json")
+
+    def _stamp(self, name: str) -> None:
+        path = self.scenes.get(name)
+        if path is None:
+            self.send_error(HTTPStatus.NOT_FOUND, f"no scene {name!r}")
+            return
+        self._json({"stamp": file_stamp(path)})
 
     def _json(self, value: object) -> None:
         self._send(json.dumps(value).encode(), "application/json")
@@ -108,10 +120,11 @@ class _Handler(BaseHTTPRequestHandler):
         self.wfile.write(body)
 
 
-@cache
-def _scene_json(path: Path, mtime_ns: int) -> bytes:
-    """The page's JSON for the scene file at ``path``, made again when the file changes."""
-    return json.dumps(web_scene(load_scene(path), SCENE_SIZE)).encode()
+@lru_cache(maxsize=64)  # a file version and an edit an entry: a dragged slider sends many edits
+def _scene_json(path: Path, stamp: tuple[int, int, int] | None, edits: str) -> bytes:
+    """The page's JSON for the scene file at ``path`` with ``edits`` (JSON, or empty), made again
+    when the file changes (its ``stamp``)."""
+    return json.dumps(page_scene(load_scene(path), SCENE_SIZE, edits)).encode()
 
 
 def make_server(first_scene: str | Path | None = None, port: int = 0, host: str = HOST) -> ThreadingHTTPServer:
