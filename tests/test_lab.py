@@ -304,7 +304,7 @@ def test_the_budgets_choice_is_said_per_object():
     split = ObjectChoice((("vertex", np.arange(3, dtype=np.int32)), ("fragment", np.arange(3, 5, dtype=np.int32))))
     choice = Choice(ErrorBudget("lsb", 1.0), (ObjectChoice((("hybrid", np.arange(5, dtype=np.int32)),)), split),
                     ("sphere: why one", "twin: why two"))
-    view = BudgetView(scene, (64, 48), choice, "measured now")
+    view = BudgetView(scene, (64, 48), choice, "measured now", scene)
     assert view.object_lines() == [("sphere", "hybrid"), ("twin", "per triangle: per vertex 3, per fragment 2")]
     assert view.summary() == ["budget: 1lsb at 64x48 (measured now)", "budget: sphere: hybrid",
                               "budget: twin: per triangle: per vertex 3, per fragment 2",

@@ -15,12 +15,14 @@ SHADING_NAMES: dict[Shading, str] = {"vertex": "per vertex", "hybrid": "hybrid",
 @dataclass(frozen=True, eq=False)  # compared by identity: one choice is one object
 class BudgetView:
     """The budget's ``choice`` for ``scene`` (the scene shown, before the budget split it) at
-    ``size`` pixels, and where its measurement came from (``source``)."""
+    ``size`` pixels, where its measurement came from (``source``), and ``drawn``, the scene as the
+    budget draws it (``tradeoff.budget.budget_scene``)."""
 
     scene: Scene
     size: tuple[int, int]
     choice: Choice
     source: str
+    drawn: Scene
 
     def object_lines(self) -> list[tuple[str, str]]:
         """Per object: its name and what the budget chose for it, one frequency or, where its

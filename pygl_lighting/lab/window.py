@@ -181,7 +181,7 @@ class Lab:
         """Draw one frame; False when the window has no area (minimised)."""
         self.pending = max(self.pending - 1, 0)
         width, height = glfw.get_framebuffer_size(self.window)
-        window_size = (int(width), int(height))
+        framebuffer = (int(width), int(height))
         area = self._area()
         if 0 in area.pixels:
             return False
@@ -213,7 +213,7 @@ class Lab:
         self.ctx.screen.use()
         self.imgui.render(imgui.get_draw_data())
         if self.window_shot is not None:
-            self._save_window(self.window_shot, window_size)
+            self._save_window(self.window_shot, framebuffer)
         glfw.swap_buffers(self.window)
         elapsed = (time.perf_counter() - start) * 1000.0
         self.frame_ms.append(elapsed)
@@ -251,7 +251,7 @@ class Lab:
     def _drawn_scene(self) -> Scene:
         """The scene shown, as the budget chose to draw it where its choice is of this frame."""
         budget = self._current_budget()
-        return shown_scene(self.state) if budget is None else budget_scene(budget.scene, budget.choice)
+        return shown_scene(self.state) if budget is None else budget.drawn
 
     def _current_check(self, shown: Scene, size: tuple[int, int]) -> Checked | None:
         if self.checked is None or self.checked[0] != (shown, size):
@@ -363,7 +363,7 @@ class Lab:
             return
         shown, size = shown_scene(self.state), self._area().pixels
         choice, source = choose_for(self.renderer, shown, size, budget)
-        self.budget = BudgetView(shown, size, choice, source)
+        self.budget = BudgetView(shown, size, choice, source, budget_scene(shown, choice))
         for line in self.budget.summary():
             _say(line)
         self.status = self.budget.summary()[0]
