@@ -4,14 +4,19 @@ the float32 allowance made for SwiftShader's rasteriser (oracle.SWIFTSHADER)."""
 
 from __future__ import annotations
 
+import json
+import os
 from collections.abc import Iterator
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from pygl_lighting.model import Scene
 from pygl_lighting.oracle import LLVMPIPE, SWIFTSHADER, Rasterizer, float32_reach, reference_image
 from pygl_lighting.oracle_report import OracleReport, compare_to_oracle
-from pygl_lighting.scene_file import load_scene
+from pygl_lighting.scene_file import default_scene_path, load_scene
 from pygl_lighting.verdict import Tolerance, to_rgba8
 from pygl_lighting.web_server import scene_files, serve_in_thread, url_of
 
@@ -28,30 +33,47 @@ TOLERANCE = Tolerance(max_abs=1.0, reason="RGBA8 only (the float view is not che
 
 
 @pytest.fixture(scope="module")
-def page() -> Iterator[object]:
-    """One browser for the module, on the page served from a free local port."""
-    server, _ = serve_in_thread()
-    try:
-        with chromium_page(url_of(server), READY) as page:
-            yield page
-    finally:
-        server.shutdown()
-        server.server_close()
+def server(tmp_path_factory):
+    """The page's server on a free local port; its first scene, "watched", a copy of the default
+    scene in a folder of the test's (so that a test can change the file)."""
+    watched = tmp_path_factory.mktemp("web") / "watched.json"
+    watched.write_text(default_scene_path().read_text())
+    server, _ = serve_in_thread(watched)
+    yield server
+    server.shutdown()
+    server.server_close()
+
+
+@pytest.fixture(scope="module")
+def page(server) -> Iterator[object]:
+    """One browser for the module, on the page."""
+    with chromium_page(url_of(server, "default_scene"), READY) as page:
+        yield page
 
 
 def browser_render(page, name: str) -> tuple[np.ndarray, np.ndarray]:
     """Scene ``name`` rendered by the page: RGBA8 colour and coverage ids, top row first."""
+    return _pixels(page.evaluate("([name, w, h]) => window.pgl.render(name, w, h)", [name, *SIZE]))
+
+
+def browser_frame(page) -> tuple[np.ndarray, np.ndarray]:
+    """The scene on the page's screen (its edits included) rendered at SIZE: colour and ids."""
+    return _pixels(page.evaluate("([w, h]) => window.pgl.frame(w, h)", list(SIZE)))
+
+
+def _pixels(pixels: dict) -> tuple[np.ndarray, np.ndarray]:
     width, height = SIZE
-    pixels = page.evaluate("([name, w, h]) => window.pgl.render(name, w, h)", [name, width, height])
     color = np.array(pixels["color"], np.uint8).reshape(height, width, 4)[::-1]
     ids = np.array(pixels["ids"], np.int32).reshape(height, width, 4)[::-1, :, :2]
     return color, ids
 
 
-def oracle_report(name: str, color: np.ndarray, ids: np.ndarray, rasterizer: Rasterizer = SWIFTSHADER) -> OracleReport:
-    """The browser's RGBA8 render against the oracle, as ``verify.check_scene`` compares a desktop
-    one: the sides of the switches within reach, the allowance with ``rasterizer``'s term."""
-    scene = load_scene(scene_files()[name])
+def oracle_report(name: str | Scene, color: np.ndarray, ids: np.ndarray,
+                  rasterizer: Rasterizer = SWIFTSHADER) -> OracleReport:
+    """The browser's RGBA8 render of scene ``name`` (or the scene itself) against the oracle, as
+    ``verify.check_scene`` compares a desktop one: the sides of the switches within reach, the
+    allowance with ``rasterizer``'s term."""
+    scene = name if isinstance(name, Scene) else load_scene(scene_files()[name])
     reference = reference_image(scene, ids)
     actual = (color / 255.0).astype(np.float32)
     reach = float32_reach(scene, ids, ids[..., 0] > 0, reference, (actual,), rasterizer)
@@ -135,3 +157,61 @@ def test_a_broken_shader_or_upload_fails_the_check(page, pattern, edit):
         page.reload()
         page.wait_for_function(READY)
     assert not oracle_report(name, color, ids).passed
+
+
+def test_the_controls_edit_a_light_and_a_material_as_the_oracle_of_the_edited_scene(server, page):
+    """A light's colour and position and a material's specular colour and shininess, set in the
+    page's controls: the page's image is the oracle's of the scene so edited, and not of the file's."""
+    page.goto(url_of(server, "default_scene"))
+    page.wait_for_function(READY)
+    page.fill("#light-1-diffuse", "#ff8000")
+    page.fill("#light-1-vector-0", "1.5")
+    page.fill("#object-1-specular", "#336699")
+    page.fill("#object-1-shininess", "30")
+    page.evaluate("() => window.pgl.settled")
+    assert page.text_content("#error") == ""
+    color, ids = browser_frame(page)
+    scene = load_scene(default_scene_path())
+    lamp, sphere = scene.lights[1], scene.objects[1]
+    edited = replace(scene, lights=(scene.lights[0], replace(lamp, diffuse=(1.0, 128 / 255, 0.0, 1.0),
+                                                             vector=(1.5, *lamp.vector[1:]))),
+                     objects=(scene.objects[0], replace(sphere, material=replace(
+                         sphere.material, specular=(0x33 / 255, 0x66 / 255, 0x99 / 255, 1.0), shininess=30.0)),
+                              *scene.objects[2:]))
+    report = oracle_report(edited, color, ids)
+    assert report.covered_pixels > 0
+    assert report.passed, report.format()
+    assert not oracle_report(scene, color, ids).passed
+
+
+def test_the_page_draws_at_device_pixels_and_reloads_a_changed_file(server, page):
+    """At a devicePixelRatio of 2 the canvas holds twice its CSS size in pixels; a scene file
+    replaced on disk is drawn again from the file, as the oracle says."""
+    cdp = page.context.new_cdp_session(page)
+    cdp.send("Emulation.setDeviceMetricsOverride", {"width": 400, "height": 160, "deviceScaleFactor": 2,
+                                                    "mobile": False})
+    try:
+        page.goto(url_of(server, "watched"))
+        page.wait_for_function(READY)
+        sizes = page.evaluate("() => { const c = document.getElementById('view'); "
+                              "return [c.width, c.height, c.clientWidth, c.clientHeight]; }")
+        assert sizes[:2] == [2 * sizes[2], 2 * sizes[3]] and sizes[2] > 0, sizes
+        scene_file = server.RequestHandlerClass.scenes["watched"]
+        data = json.loads(scene_file.read_text())
+        data["objects"][1]["material"]["diffuse"] = [0.1, 0.8, 0.2]
+        _replace_file(scene_file, json.dumps(data))
+        page.wait_for_function("window.pgl.reloads === 1")
+        color, ids = browser_frame(page)
+    finally:
+        cdp.send("Emulation.clearDeviceMetricsOverride")
+        cdp.detach()
+    report = oracle_report(load_scene(scene_file), color, ids)
+    assert report.passed, report.format()
+    assert not oracle_report(load_scene(default_scene_path()), color, ids).passed
+
+
+def _replace_file(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` as an editor does: a new file renamed over the old one."""
+    new = path.with_suffix(".new")
+    new.write_text(text)
+    os.replace(new, path)
