@@ -21,9 +21,10 @@ from PIL import Image
 from pygl_lighting.gl import Renderer
 from pygl_lighting.lab import edits
 from pygl_lighting.lab.gizmos import drag_changes, gizmos, pick
-from pygl_lighting.model import Scene
+from pygl_lighting.model import ErrorBudget, Scene
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import default_scene_path, load_scene
+from pygl_lighting.tradeoff.budget import budget_scene, choose_for
 from pygl_lighting.verdict import to_rgba8
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -211,15 +212,24 @@ def test_the_ui_scale_scales_the_panel(display, tmp_path):
 
 @needs_display
 @needs_xdotool
-def test_each_key_prints_what_it_changed(display, tmp_path, monkeypatch):
-    """As docs/lab.md says: H, Space, the arrows, zoom and U print a line each."""
+def test_each_key_prints_what_it_changed(display, tmp_path, monkeypatch, renderer):
+    """As docs/lab.md says: H, Space, the arrows, zoom and U print a line each; after U the frame
+    is drawn as the budget chose, as the oracle says."""
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the budget's measurement
-    lab = LabWindow(display, ["--size", "160x120", "--no-gizmos"], tmp_path)
-    for key, line in [("h", "panel: hidden, the scene 160x120 pixels"), ("h", "panel: shown, the scene "),
-                      ("space", "spin: on"), ("space", "spin: off"), ("Left", "camera: eye ("),
-                      ("minus", "camera: "), ("u", "budget: 1lsb at ")]:
+    lab = LabWindow(display, ["--size", "240x120", "--no-gizmos", "--no-panel"], tmp_path)
+    def press(key: str, line: str) -> None:
         lab.keys(key)
         assert lab.expect(line.split(":")[0] + ":").startswith(line), key
+
+    for key, line in [("h", "panel: shown, the scene "), ("h", "panel: hidden, the scene 240x120 pixels"),
+                      ("Left", "camera: eye ("), ("minus", "camera: "), ("u", "budget: 1lsb at 240x120 (measured now)")]:
+        press(key, line)
+    scene = load_scene(default_scene_path())
+    scene = replace(scene, camera=edits.zoom(edits.orbit(scene.camera, -0.05, 0.0), 1 / 0.9))
+    choice, _ = choose_for(renderer, scene, (240, 120), ErrorBudget("lsb", 1.0))
+    assert_as_the_oracle_says(renderer, lab.screenshot(), budget_scene(scene, choice))
+    press("space", "spin: on")
+    press("space", "spin: off")
     assert lab.close() == 0
 
 
