@@ -21,9 +21,10 @@ from PIL import Image
 from pygl_lighting.gl import Renderer
 from pygl_lighting.lab import edits
 from pygl_lighting.lab.gizmos import drag_changes, gizmos, pick
-from pygl_lighting.model import Scene
+from pygl_lighting.model import ErrorBudget, Scene
 from pygl_lighting.oracle import reference_image
 from pygl_lighting.scene_file import default_scene_path, load_scene
+from pygl_lighting.tradeoff.budget import budget_scene, choose_for
 from pygl_lighting.verdict import to_rgba8
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -89,6 +90,12 @@ class LabWindow:
     def screenshot(self) -> np.ndarray:
         """What the lab renders (S: the scene without panel or gizmos), RGBA8."""
         self.keys("s")
+        path = Path(self.expect("wrote ").split(" ", 1)[1])
+        return np.asarray(Image.open(path))
+
+    def window_screenshot(self) -> np.ndarray:
+        """The whole window (Shift+S: panel, gizmos and overlay included), RGB8."""
+        self.keys("shift+s")
         path = Path(self.expect("wrote ").split(" ", 1)[1])
         return np.asarray(Image.open(path))
 
@@ -173,6 +180,56 @@ def test_scripted_input_changes_the_image_as_the_oracle_says(display, tmp_path, 
     _replace_file(scene_file, "{ not json")
     assert "invalid JSON" in lab.expect("lab: error: ")
     assert np.array_equal(lab.screenshot(), reloaded)  # the last good scene stays
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_the_scene_is_drawn_beside_the_docked_panel(display, tmp_path, renderer):
+    """With the panel shown, the scene is drawn left of it at that size, as the oracle says, and
+    the window shows it there uncovered; H hides the panel, saying so, and the scene takes the
+    whole window."""
+    scene = load_scene(default_scene_path())
+    lab = LabWindow(display, ["--size", "640x200", "--no-gizmos", "--ui-scale", "1"], tmp_path)
+    docked = lab.screenshot()
+    assert docked.shape[:2] == (200, 280)  # the panel is 360 wide at a UI scale of 1
+    assert_as_the_oracle_says(renderer, docked, scene)
+    assert np.array_equal(lab.window_screenshot()[:, :280], docked[..., :3])
+
+    lab.keys("h")
+    assert lab.expect("panel: ") == "panel: hidden, the scene 640x200 pixels"
+    assert lab.screenshot().shape[:2] == (200, 640)
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_the_ui_scale_scales_the_panel(display, tmp_path):
+    lab = LabWindow(display, ["--size", "960x120", "--no-gizmos", "--ui-scale", "2"], tmp_path)
+    assert lab.screenshot().shape[:2] == (120, 240)  # a panel 2 x 360 wide
+    assert lab.close() == 0
+
+
+@needs_display
+@needs_xdotool
+def test_each_key_prints_what_it_changed(display, tmp_path, monkeypatch, renderer):
+    """As docs/lab.md says: H, Space, the arrows, zoom and U print a line each; after U the frame
+    is drawn as the budget chose, as the oracle says."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the budget's measurement
+    lab = LabWindow(display, ["--size", "240x120", "--no-gizmos", "--no-panel"], tmp_path)
+    def press(key: str, line: str) -> None:
+        lab.keys(key)
+        assert lab.expect(line.split(":")[0] + ":").startswith(line), key
+
+    for key, line in [("h", "panel: shown, the scene "), ("h", "panel: hidden, the scene 240x120 pixels"),
+                      ("Left", "camera: eye ("), ("minus", "camera: "), ("u", "budget: 1lsb at 240x120 (measured now)")]:
+        press(key, line)
+    scene = load_scene(default_scene_path())
+    scene = replace(scene, camera=edits.zoom(edits.orbit(scene.camera, -0.05, 0.0), 1 / 0.9))
+    choice, _ = choose_for(renderer, scene, (240, 120), ErrorBudget("lsb", 1.0))
+    assert_as_the_oracle_says(renderer, lab.screenshot(), budget_scene(scene, choice))
+    press("space", "spin: on")
+    press("space", "spin: off")
     assert lab.close() == 0
 
 
