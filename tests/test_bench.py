@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from pygl_lighting.bench import family
 from pygl_lighting.bench.cases import select_cases
 from pygl_lighting.bench.images import image_difference
 from pygl_lighting.bench.scenes import DEFAULT_SIZE, load_set
@@ -252,3 +253,70 @@ def test_a_case_beyond_the_gl_limits_is_unsupported_not_an_abort(monkeypatch):
     workers._serve(child, "ours")
     assert parent.recv() == ("ready", "a renderer with small limits")
     assert parent.recv() == ("unsupported", "object 0's light lists need a 1024x16658 texture, more than this GL's 16384")
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_the_family_is_valid_deterministic_and_its_first_scenes_are_a_smaller_familys(tmp_path):
+    """Every scene of the default family loads; the same seed writes the same bytes, scene i of a
+    family does not depend on its count; the family holds what the issue asks of it."""
+    full = load_set(family.generate_family(tmp_path / "full"))
+    assert len(full) == family.FAMILY_COUNT >= 40
+    for bench_scene in full:
+        load_scene(tmp_path / "full" / f"{bench_scene.name}.json")  # raises on an invalid scene
+    small = _files(family.generate_family(tmp_path / "small", count=4).parent)
+    big = _files(tmp_path / "full")
+    assert {name: data for name, data in small.items() if name != family.SET_NAME} == {
+        name: big[name] for name in small if name != family.SET_NAME}
+    scenes = [s.scene for s in full]
+    lights = [light for scene in scenes for light in scene.lights]
+    attenuated = [any(light.attenuation != (1.0, 0.0, 0.0) for light in scene.lights if light.type == "positional")
+                  for scene in scenes]
+    assert sum(attenuated) >= len(scenes) / 2
+    assert {light.type for light in lights} == {"directional", "positional"} and any(light.is_spot for light in lights)
+    assert all(1 <= len(scene.lights) <= 8 for scene in scenes)
+    assert {scene.two_sided for scene in scenes} == {scene.local_viewer for scene in scenes} == {True, False}
+    assert {Path(name).suffix for name in big if name.startswith("meshes/")} >= {".ply", ".obj", ".glb"}
+    objects = [obj for scene in scenes for obj in scene.objects]
+    assert any(obj.texture is not None for obj in objects)
+    assert any(obj.sources.of("diffuse") == "vertex" for obj in objects)
+    assert {s.size for s in full} >= {(512, 512), (1920, 1080)}
+
+
+def test_a_tiny_family_end_to_end_and_its_figures_over_the_scenes(tmp_path, capsys, monkeypatch):
+    """``bench --family`` on 3 small scenes at 64x48, one of them with more lights than fixed-function
+    GL has: the geometric mean, p90 and worst of each peer are those of its per-scene ratios, and
+    the scene it cannot run is listed, not counted."""
+    monkeypatch.setattr(family, "TRIANGLES", (500, 2_000))
+    monkeypatch.setattr(family, "LIGHTS", (8, 9))  # 9 lights: beyond fixed-function GL's 8
+    out = tmp_path / "out"
+    assert main(["bench", "--family", "--family-count", "3", "--size", "64x48", "--frames", "1", "--rounds", "1",
+                 "--peers", "-o", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    data = json.loads((out / "bench.json").read_text(encoding="utf-8"))
+    assert [s["name"] for s in data["scenes"]] == ["family_00", "family_01", "family_02"]
+    fixed = [c for c in data["cases"] if c["case"] == "GL fixed function"]
+    timed = {c["scene"]: c["ratio"] for c in fixed if c["ratio"] is not None}
+    skipped = {c["scene"]: c for c in fixed if c["ratio"] is None}
+    assert timed and any(c["reason"] == "fixed-function OpenGL has 8 lights, not 9" for c in skipped.values()), fixed
+    (summary,) = [a for a in data["aggregates"] if a["peer"] == "GL fixed function"]
+    assert (summary["ours"], summary["timed_scenes"], summary["scenes"]) == ("ours, per vertex", len(timed), 3)
+    for measure in ("wall", "cpu"):
+        ratios = np.array([ratio[measure] for ratio in timed.values()])
+        assert summary[measure]["geometric_mean"] == pytest.approx(np.prod(ratios) ** (1 / len(ratios)))
+        ranked = np.sort(ratios)
+        rank = 0.9 * (len(ranked) - 1)  # p90 between the order statistics around rank 0.9 (n - 1)
+        low = int(rank)
+        p90 = ranked[low] + (rank - low) * (ranked[min(low + 1, len(ranked) - 1)] - ranked[low])
+        assert summary[measure]["p90"] == pytest.approx(p90)
+        assert summary[measure]["worst"] == ratios.max()
+        assert timed[summary[measure]["worst_scene"]][measure] == ratios.max()
+    assert [entry["scene"] for entry in summary["not_counted"]] == list(skipped)
+    markdown = (out / "bench.md").read_text(encoding="utf-8")
+    for scene in skipped:
+        assert f"- GL fixed function, not counted: {scene} (unsupported: fixed-function OpenGL has 8 lights" in markdown
+    assert f"ours, per vertex / GL fixed function: timed on {len(timed)} of 3 scenes; geometric mean" in stdout
+    assert f"not counted: unsupported: {len(skipped)}" in stdout
+    assert (out / "family" / "family_00.json").is_file()

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..arguments import parse_size, whole_number
+from .family import FAMILY_COUNT, FAMILY_SEED
 
 DEFAULT_OUTPUT = Path("bench_results")
 
@@ -30,6 +31,13 @@ def add_parser(commands: Any) -> None:
     bench.add_argument("--peers", action="store_true", help="also time fixed-function OpenGL and VTK")
     bench.add_argument("--skips", action="store_true",
                        help="also time ours without each of its skips (light, view and back-face culling)")
+    bench.add_argument("--family", action="store_true",
+                       help="run the generated family instead of the set: scenes like users' drawn from a fixed "
+                            "seed, written into DIR/family/ (benchmarks/README.md states the distributions)")
+    bench.add_argument("--family-count", type=whole_number(1), default=FAMILY_COUNT, metavar="N",
+                       help=f"with --family, its first N scenes (default {FAMILY_COUNT})")
+    bench.add_argument("--family-seed", type=whole_number(0), default=FAMILY_SEED, metavar="S",
+                       help=f"with --family, the seed it is drawn from (default {FAMILY_SEED})")
     bench.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT, metavar="DIR",
                        help=f"folder for bench.json, bench.md and bench.png (default {DEFAULT_OUTPUT})")
 
@@ -40,12 +48,13 @@ def run(args: argparse.Namespace) -> int:
     from . import BenchError
     from .report import summary_text, write_chart, write_json, write_markdown
     from .run import run_bench
-    from .scenes import from_files, load_set
 
     if args.output.exists() and not args.output.is_dir():
         raise BenchError(f"-o: {args.output}: is not a folder")
+    if args.family and args.scenes:
+        raise BenchError("--family: give scene files or --family, not both")
     require("matplotlib", "plots", "bench's chart (bench.png)")
-    scenes = from_files(args.scenes, args.size) if args.scenes else load_set(size=args.size)
+    scenes = _scenes(args)
     try:
         result = run_bench(scenes, args.frames, args.rounds, args.peers, _progress_bar(), args.skips)
     except MemoryError:
@@ -59,6 +68,24 @@ def run(args: argparse.Namespace) -> int:
     print(summary_text(result))
     print(f"wrote {args.output / 'bench.json'}, bench.md, bench.png")
     return 0
+
+
+def _scenes(args: argparse.Namespace) -> list:
+    """The scenes ``args`` name: the files, the generated family (written under the output folder), or the set."""
+    from . import BenchError
+    from .family import generate_family
+    from .scenes import from_files, load_set
+
+    if args.scenes:
+        return from_files(args.scenes, args.size)
+    if not args.family:
+        return load_set(size=args.size)
+    folder = args.output / "family"
+    try:
+        set_file = generate_family(folder, args.family_count, args.family_seed)
+    except OSError as exc:
+        raise BenchError(f"-o: {folder}: cannot write the family ({exc.strerror or exc})") from None
+    return load_set(set_file, size=args.size)
 
 
 def _progress_bar() -> Callable[[str, int], Any] | None:

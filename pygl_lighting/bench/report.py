@@ -7,16 +7,19 @@ import json
 from pathlib import Path
 
 from ..writing import write_atomically
+from .aggregate import aggregate, aggregate_json, aggregate_lines, aggregate_table
 from .cases import ALL_CASES
 from .run import BenchResult, CaseResult
 
 FORMAT, VERSION = "pygl_lighting/bench", 1
+CHART_COLUMNS = 8
 ENGINE_NAMES = {"ours": "ours", "fixed-function": "GL fixed function", "vtk": "VTK"}
 
 
 def to_json(result: BenchResult) -> dict:
-    """The whole run as JSON data: settings, machine, scenes, and per case its status, image
-    difference, statistics, ratio and every frame's (wall, CPU) milliseconds."""
+    """The whole run as JSON data: settings, machine, scenes, per case its status, image
+    difference, statistics, ratio and every frame's (wall, CPU) milliseconds, and per peer its
+    ratios over the scenes (``aggregate``)."""
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -27,6 +30,7 @@ def to_json(result: BenchResult) -> dict:
         "scenes": [{"name": s.name, "file": s.file, "size": list(s.size), "triangles": s.triangles,
                     "lights": len(s.scene.lights)} for s in result.scenes],
         "cases": [_case_json(result, r) for r in result.results],
+        "aggregates": aggregate_json(aggregate(result)),
     }
 
 
@@ -113,20 +117,36 @@ def machine_lines(result: BenchResult) -> list[str]:
 def write_markdown(result: BenchResult, path: Path) -> None:
     lines = ["# pygl-lighting bench", "", *(f"- {line}" for line in machine_lines(result)), "",
              "## Median ms per frame (for the peers, ours / peer)", "", *_markdown(*summary_table(result)), "",
-             "## Every case", "", *_markdown(*detail_table(result)), ""]
+             *_aggregate_markdown(result), "## Every case", "", *_markdown(*detail_table(result)), ""]
     write_atomically(path, lambda temporary: temporary.write_text("\n".join(lines), encoding="utf-8"))
 
 
+def _aggregate_markdown(result: BenchResult) -> list[str]:
+    """Each peer over the scenes, and every scene it was not timed on, with why; nothing without peers."""
+    aggregates = aggregate(result)
+    if not aggregates:
+        return []
+    lines = ["## Over the scenes: ours / peer (geometric mean, p90, worst)", "",
+             *_markdown(*aggregate_table(aggregates)), ""]
+    for a in aggregates:
+        lines += [f"- {a.peer}, not counted: {scene} ({why})" for scene, why in a.not_counted]
+    return [*lines, ""] if any(a.not_counted for a in aggregates) else lines
+
+
 def write_chart(result: BenchResult, path: Path) -> None:
-    """A panel per scene, a bar per timed case (median ms), a dot at each minimum."""
+    """A panel per scene (up to 8 a row), a bar per timed case (median ms), a dot at each minimum."""
     import matplotlib
 
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
     colors = {"ours": "tab:blue", "fixed-function": "tab:orange", "vtk": "tab:green"}  # the skips: grey
-    figure, axes = plt.subplots(1, len(result.scenes), figsize=(3.2 * len(result.scenes), 4.2), squeeze=False)
-    for ax, scene in zip(axes[0], result.scenes):
+    columns = min(len(result.scenes), CHART_COLUMNS)
+    panel_rows = -(-len(result.scenes) // columns)
+    figure, axes = plt.subplots(panel_rows, columns, figsize=(3.2 * columns, 4.2 * panel_rows), squeeze=False)
+    for ax in axes.ravel()[len(result.scenes):]:
+        ax.set_visible(False)
+    for ax, scene in zip(axes.ravel(), result.scenes):
         rows = [r for r in result.results if r.scene is scene]
         x = range(len(rows))
         stats = [r.stats for r in rows]
@@ -144,7 +164,8 @@ def write_chart(result: BenchResult, path: Path) -> None:
 
 
 def summary_text(result: BenchResult) -> str:
-    """The terminal summary: the machine, then per scene a line per case (median, CPU, ratio, image)."""
+    """The terminal summary: the machine, per scene a line per case (median, CPU, ratio, image),
+    then each peer over the scenes."""
     lines = machine_lines(result)
     width = max((len(r.case.name) for r in result.results), default=0)
     for scene in result.scenes:
@@ -162,4 +183,5 @@ def summary_text(result: BenchResult) -> str:
             if r.difference is not None:
                 text += f"  image: max {r.difference.max_abs} LSB, {r.difference.edge_over_1_lsb} edge px > 1 LSB"
             lines.append(f"  {r.case.name:{width}s}  {text}")
-    return "\n".join(lines)
+    over_scenes = [f"  {line}" for line in aggregate_lines(aggregate(result))]
+    return "\n".join([*lines, *(["", "over the scenes:", *over_scenes] if over_scenes else [])])
