@@ -320,3 +320,18 @@ def test_a_tiny_family_end_to_end_and_its_figures_over_the_scenes(tmp_path, caps
     assert f"ours, per vertex / GL fixed function: timed on {len(timed)} of 3 scenes; geometric mean" in stdout
     assert f"not counted: unsupported: {len(skipped)}" in stdout
     assert (out / "family" / "family_00.json").is_file()
+
+
+def test_the_scaling_slope_is_the_least_squares_exponent_on_log_log_axes():
+    from pygl_lighting.bench.scaling import fit_slope, scaling_scene
+
+    xs = [1e3, 1e4, 1e5, 1e6]
+    assert fit_slope(xs, [3 * x**1.5 for x in xs]) == pytest.approx(1.5)
+    assert fit_slope(xs, [7.0] * 4) == pytest.approx(0.0, abs=1e-12)
+    # off the line, the least-squares fit: log y = 0, 0, 2 log 10 at log x = 0, log 10, 2 log 10 gives slope 1
+    assert fit_slope([1, 10, 100], [1, 1, 100]) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="two distinct x"):
+        fit_slope([5, 5], [1, 2])
+    scene = scaling_scene(10_000, 16)
+    assert len(scene.lights) == 16 and all(light.attenuation != (1.0, 0.0, 0.0) for light in scene.lights)
+    assert 8_000 < len(build_mesh(scene.objects[0].mesh).indices) < 12_000
