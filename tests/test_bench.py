@@ -145,10 +145,14 @@ def test_bench_errors_are_one_line_with_exit_status_2(tmp_path, capsys):
     assert main(["bench", str(tmp_path / "missing.json"), "-o", str(tmp_path / "out")]) == 2
     (tmp_path / "file").write_text("")
     assert main(["bench", "-o", str(tmp_path / "file")]) == 2
+    assert main(["bench", "--family-count", "3", "-o", str(tmp_path / "out")]) == 2
+    assert main(["bench", "--family", "x.json", "-o", str(tmp_path / "out")]) == 2
     lines = capsys.readouterr().err.splitlines()
-    assert len(lines) == 2
+    assert len(lines) == 4
     assert "missing.json: scene file not found" in lines[0]
     assert lines[1].endswith("-o: " + str(tmp_path / "file") + ": is not a folder")
+    assert lines[2].endswith("--family-count: only with --family")
+    assert lines[3].endswith("--family: give scene files or --family, not both")
 
 
 def test_without_vtk_the_bench_says_so_in_one_line_and_runs_the_rest(tmp_path, capsys, monkeypatch):

@@ -5,10 +5,13 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..arguments import parse_size, whole_number
 from .family import FAMILY_COUNT, FAMILY_SEED
+
+if TYPE_CHECKING:
+    from .scenes import BenchScene
 
 DEFAULT_OUTPUT = Path("bench_results")
 
@@ -34,9 +37,9 @@ def add_parser(commands: Any) -> None:
     bench.add_argument("--family", action="store_true",
                        help="run the generated family instead of the set: scenes like users' drawn from a fixed "
                             "seed, written into DIR/family/ (benchmarks/README.md states the distributions)")
-    bench.add_argument("--family-count", type=whole_number(1), default=FAMILY_COUNT, metavar="N",
+    bench.add_argument("--family-count", type=whole_number(1), default=None, metavar="N",
                        help=f"with --family, its first N scenes (default {FAMILY_COUNT})")
-    bench.add_argument("--family-seed", type=whole_number(0), default=FAMILY_SEED, metavar="S",
+    bench.add_argument("--family-seed", type=whole_number(0), default=None, metavar="S",
                        help=f"with --family, the seed it is drawn from (default {FAMILY_SEED})")
     bench.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT, metavar="DIR",
                        help=f"folder for bench.json, bench.md and bench.png (default {DEFAULT_OUTPUT})")
@@ -53,6 +56,9 @@ def run(args: argparse.Namespace) -> int:
         raise BenchError(f"-o: {args.output}: is not a folder")
     if args.family and args.scenes:
         raise BenchError("--family: give scene files or --family, not both")
+    for option, value in (("--family-count", args.family_count), ("--family-seed", args.family_seed)):
+        if value is not None and not args.family:
+            raise BenchError(f"{option}: only with --family")
     require("matplotlib", "plots", "bench's chart (bench.png)")
     scenes = _scenes(args)
     try:
@@ -70,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _scenes(args: argparse.Namespace) -> list:
+def _scenes(args: argparse.Namespace) -> list[BenchScene]:
     """The scenes ``args`` name: the files, the generated family (written under the output folder), or the set."""
     from . import BenchError
     from .family import generate_family
@@ -82,7 +88,8 @@ def _scenes(args: argparse.Namespace) -> list:
         return load_set(size=args.size)
     folder = args.output / "family"
     try:
-        set_file = generate_family(folder, args.family_count, args.family_seed)
+        set_file = generate_family(folder, args.family_count or FAMILY_COUNT,
+                                   FAMILY_SEED if args.family_seed is None else args.family_seed)
     except OSError as exc:
         raise BenchError(f"-o: {folder}: cannot write the family ({exc.strerror or exc})") from None
     return load_set(set_file, size=args.size)

@@ -208,14 +208,14 @@ def _object(rng: Rng, name: str, folder: Path, triangles: float, place: list[flo
 
 def _primitive(rng: Rng, triangles: float) -> dict:
     kind = ("sphere", "torus", "cube", "plane")[rng.integers(4)]
-    n = max(4, round(math.sqrt(triangles / 2)))
+    segments, rings = _sphere_counts(triangles)  # 2 x segments x rings triangles
     if kind == "sphere":
-        return {"primitive": "sphere", "segments": 2 * n, "rings": n}
+        return {"primitive": "sphere", "segments": segments, "rings": rings}
     if kind == "torus":
-        return {"primitive": "torus", "major_radius": 0.8, "minor_radius": 0.3, "segments": 2 * n, "sides": n}
+        return {"primitive": "torus", "major_radius": 0.8, "minor_radius": 0.3, "segments": segments, "sides": rings}
     if kind == "cube":
         return {"primitive": "cube", "size": 1.4}
-    return {"primitive": "plane", "size": 2.5, "divisions": n}
+    return {"primitive": "plane", "size": 2.5, "divisions": max(2, round(math.sqrt(triangles / 2)))}
 
 
 def _write_mesh(rng: Rng, folder: Path, name: str, file_format: str, triangles: float, is_open: bool,
@@ -258,14 +258,15 @@ def _write_bytes(path: Path, data: bytes) -> None:
 
 
 def _sphere_counts(triangles: float) -> list[int]:
-    n = max(6, round(math.sqrt(triangles / 2)))
+    """Segments and rings, two to one, of a grid of about ``triangles`` triangles (2 a cell)."""
+    n = max(3, round(math.sqrt(triangles / 4)))
     return [2 * n, n]
 
 
 def _sphere(triangles: float) -> Any:
     import trimesh
 
-    return trimesh.creation.uv_sphere(radius=0.8, count=_sphere_counts(triangles))
+    return trimesh.creation.uv_sphere(radius=0.8, count=_sphere_counts(triangles / 2))  # it doubles the rings
 
 
 def _torus(triangles: float) -> Any:
