@@ -25,6 +25,7 @@ import numpy as np
 from ..model import ErrorBudget, Light, Scene
 from ..scene_file import parse_scene
 from ..writing import write_atomically
+from . import BenchError
 from .cases import FIXED_FUNCTION, OURS_FRAGMENT, OURS_VERTEX, VTK_BLINN_PHONG
 from .engines import OursEngine
 from .run import run_bench
@@ -133,7 +134,14 @@ def measure_axis(axis: Axis, frames: int, rounds: int, peers: bool, budget: Erro
     for value in axis.values:
         point = axis.point(value)
         x = float(point.triangles if axis.name == "triangles" else value)
-        result = run_bench([point], frames, rounds, peers)
+        try:
+            result = run_bench([point], frames, rounds, peers)
+        except BenchError as exc:  # a peer's process died (say, VTK on 1024 lights): ours alone at this point
+            if not peers:
+                raise
+            for case in (FIXED_FUNCTION, VTK_BLINN_PHONG):
+                curves[case.name].missing.append(f"{x:g}: the run with the peers failed ({exc})")
+            result = run_bench([point], frames, rounds, False)
         for r in result.results:
             if r.case.name not in curves:
                 continue
