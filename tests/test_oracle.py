@@ -132,8 +132,8 @@ def test_the_allowance_from_reshaded_samples_is_its_definition(renderer, files, 
 
 
 def test_the_oracle_imports_no_opengl_and_no_host_code():
-    code = ("import sys, pygl_lighting.oracle; print(sorted(m for m in sys.modules if m.startswith("
-            "('moderngl', 'pygl_lighting.gl', 'pygl_lighting.uniforms', 'pygl_lighting.variant'))))")
+    code = ("import sys, pygl_lighting.oracle; print(sorted(m for m in sys.modules if m.split('.')[:2] in ("
+            "['moderngl'], ['pygl_lighting', 'gl'], ['pygl_lighting', 'uniforms'], ['pygl_lighting', 'variant'])))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "[]"
 

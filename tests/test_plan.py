@@ -22,7 +22,7 @@ from .test_gpu_vs_oracle import OPENGL_DEFAULT_LIGHTS
 def test_the_plan_needs_no_opengl():
     code = ("import sys; import pygl_lighting.plan as p; from pygl_lighting.scene_file import load_scene; "
             "p.plan_render(load_scene(), (64, 48), ids=True); "
-            "assert not [m for m in sys.modules if m.startswith(('moderngl', 'pygl_lighting.gl'))], sys.modules")
+            "assert not [m for m in sys.modules if m.split('.')[:2] in (['moderngl'], ['pygl_lighting', 'gl'])], sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 
 
